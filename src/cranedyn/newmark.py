@@ -1,0 +1,176 @@
+"""Newmark-β time integration with Newton iterations: the readable reference implementation.
+
+Each step solves ``R(ü_{n+1}) = 0`` for the new acceleration, with
+``u_{n+1} = ũ + βΔt² ü_{n+1}``, ``u̇_{n+1} = ṽ + γΔt ü_{n+1}`` and the predictors
+``ũ = u_n + Δt u̇_n + (½ − β)Δt² ü_n``, ``ṽ = u̇_n + (1 − γ)Δt ü_n``. Newton uses the exact
+tangent ``S = ∂R/∂ü + γΔt ∂R/∂u̇ + βΔt² ∂R/∂u``, so it converges to the exact solution of the
+equations of motion, not to a lagged linearisation.
+
+At a breakpoint of the trolley motion (a jump or kink in its acceleration, or the trolley
+crossing a support) the acceleration is restarted from the equations of motion with the
+one-sided limit of the new step. Without this, a jump in ``a(t)`` inside a step makes the
+trapezoidal velocity update first order; with it, every step sees smooth data and the method
+keeps its second order.
+
+This module is the reference that faster kernels are tested against; it favours clarity.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import SimulationError
+from .models import CraneModel
+
+
+@dataclass(frozen=True)
+class NewmarkSettings:
+    """Newmark parameters and Newton controls.
+
+    ``gamma`` and ``beta`` (1): the Newmark parameters (½, ¼ is average acceleration, second
+    order, unconditionally stable for linear problems). ``tol`` (1): Newton stops when the
+    acceleration update satisfies ``‖Δü‖∞ <= tol (1 + ‖ü‖∞)``. ``max_iter``: the cap per step.
+    """
+
+    gamma: float = 0.5
+    beta: float = 0.25
+    tol: float = 1e-10
+    max_iter: int = 25
+
+    #: the order of accuracy the method promises (measured in the test suite)
+    @property
+    def order(self) -> int:
+        return 2 if self.gamma == 0.5 else 1
+
+
+@dataclass(frozen=True)
+class Drive:
+    """The trolley motion sampled on the time grid.
+
+    Attributes
+    ----------
+    t : ndarray, shape (n + 1,)
+        Step boundaries (s), with every motion breakpoint among them.
+    x, v : ndarray, shape (n + 1,)
+        Trolley position (m) and speed (m/s); both continuous.
+    a_start, a_end : ndarray, shape (n,)
+        Acceleration (m/s²) of step k at its start (right limit at t_k) and at its end (left
+        limit at t_{k+1}).
+    on_span : ndarray of bool, shape (n,)
+        Whether the trolley is on the girder during step k.
+    restart : ndarray of bool, shape (n,)
+        Whether step k starts at a breakpoint, so its initial acceleration must be recomputed.
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    a_start: np.ndarray
+    a_end: np.ndarray
+    on_span: np.ndarray
+    restart: np.ndarray
+
+    @classmethod
+    def sample(cls, motion, t: np.ndarray, span: float) -> Drive:
+        """Sample a :class:`~cranedyn.motion.TrolleyMotion` on the grid ``t`` for a span (m)."""
+        left, right = motion.evaluate(t, side=-1), motion.evaluate(t, side=+1)
+        middle = motion.evaluate((t[:-1] + t[1:]) / 2).x
+        restart = np.isin(t[:-1], motion.breakpoints)
+        restart[0] = True
+        return cls(
+            t=t,
+            x=left.x,
+            v=left.v,
+            a_start=right.a[:-1],
+            a_end=left.a[1:],
+            on_span=(middle > 0) & (middle < span),
+            restart=restart,
+        )
+
+    @property
+    def n_steps(self) -> int:
+        return len(self.t) - 1
+
+
+@dataclass
+class Trajectory:
+    """Raw integrator output at the step boundaries.
+
+    ``u, vel, acc`` have shape (n + 1, n_dof); row k is the state at ``t[k]`` (for ``acc``, the
+    left limit, i.e. the value that ends step k - 1; row 0 is the initial acceleration).
+    ``iterations`` (shape (n,)) counts Newton iterations per step.
+    """
+
+    u: np.ndarray
+    vel: np.ndarray
+    acc: np.ndarray
+    iterations: np.ndarray
+
+
+def initial_acceleration(model: CraneModel, u, vel, point) -> np.ndarray:
+    """ü from the equations of motion at a given state (``R`` is affine in ü)."""
+    m_acc, _, _ = model.jacobians(np.zeros_like(u), u, vel, point)
+    return np.linalg.solve(m_acc, -model.residual(np.zeros_like(u), u, vel, point))
+
+
+def integrate(
+    model: CraneModel, drive: Drive, u0: np.ndarray, v0: np.ndarray, settings: NewmarkSettings
+) -> Trajectory:
+    """Integrate the model over the drive's grid from the state ``(u0, v0)``.
+
+    Raises
+    ------
+    SimulationError
+        When Newton does not converge within ``settings.max_iter`` or the state stops being
+        finite, naming the time at which it happened.
+    """
+    n, dof = drive.n_steps, model.n_dof
+    gamma, beta = settings.gamma, settings.beta
+    u_all = np.empty((n + 1, dof))
+    v_all = np.empty((n + 1, dof))
+    a_all = np.empty((n + 1, dof))
+    iterations = np.zeros(n, dtype=np.int64)
+    u, vel = np.array(u0, float), np.array(v0, float)
+    acc = np.zeros(dof)
+    u_all[0], v_all[0] = u, vel
+    for k in range(n):
+        if drive.restart[k]:
+            start = model.load_point(drive.x[k], drive.v[k], drive.a_start[k], drive.on_span[k])
+            acc = initial_acceleration(model, u, vel, start)
+            if k == 0:
+                a_all[0] = acc
+        dt = drive.t[k + 1] - drive.t[k]
+        u_pred = u + dt * vel + (0.5 - beta) * dt**2 * acc
+        v_pred = vel + (1 - gamma) * dt * acc
+        end = model.load_point(drive.x[k + 1], drive.v[k + 1], drive.a_end[k], drive.on_span[k])
+        new = acc.copy()
+        for it in range(1, settings.max_iter + 1):
+            u_new = u_pred + beta * dt**2 * new
+            v_new = v_pred + gamma * dt * new
+            r = model.residual(new, u_new, v_new, end)
+            s = model.tangent(new, u_new, v_new, end, gamma * dt, beta * dt**2)
+            delta = np.linalg.solve(s, -r)
+            new = new + delta
+            iterations[k] = it
+            if not np.all(np.isfinite(new)):
+                raise SimulationError(
+                    f"the solution diverged at t = {drive.t[k + 1]:.6g} s (non-finite "
+                    "acceleration); reduce simulation.dt",
+                    float(drive.t[k + 1]),
+                )
+            if model.linear or np.max(np.abs(delta)) <= settings.tol * (1 + np.max(np.abs(new))):
+                break
+        else:
+            raise SimulationError(
+                f"Newton did not converge at t = {drive.t[k + 1]:.6g} s: |Δü| = "
+                f"{np.max(np.abs(delta)):.3g} after {settings.max_iter} iterations; reduce "
+                "simulation.dt or raise simulation.max_newton_iter",
+                float(drive.t[k + 1]),
+            )
+        acc = new
+        u = u_pred + beta * dt**2 * acc
+        vel = v_pred + gamma * dt * acc
+        u_all[k + 1], v_all[k + 1], a_all[k + 1] = u, vel, acc
+    return Trajectory(u_all, v_all, a_all, iterations)

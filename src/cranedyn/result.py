@@ -1,0 +1,217 @@
+"""The result of one simulation: labelled time histories, a summary, and file output.
+
+The time histories are plain numpy arrays (so building a Result costs almost nothing); xarray
+is imported only by :meth:`Result.to_xarray` and the writers.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: name -> (unit, long name) of every time history a Result carries
+VARIABLES: dict[str, tuple[str, str]] = {
+    "trolley_position": ("m", "trolley position x_c"),
+    "trolley_velocity": ("m/s", "trolley speed v"),
+    "trolley_acceleration": ("m/s^2", "trolley acceleration a"),
+    "midspan_deflection": ("m", "girder deflection at midspan (downward positive)"),
+    "trolley_deflection": ("m", "girder deflection under the trolley (downward positive)"),
+    "swing_angle": ("rad", "payload swing angle from the downward vertical"),
+    "swing_rate": ("rad/s", "payload swing rate"),
+    "wheel_load": ("N", "wheel load of the trolley on the girder"),
+    "rope_tension": ("N", "rope tension"),
+    "midspan_moment": ("N m", "bending moment at midspan (sagging positive)"),
+}
+
+
+def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
+    """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it into place.
+
+    A crash or an exception never leaves a half-written ``path`` behind.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    tmp_path = Path(tmp)
+    try:
+        write(tmp_path)
+        os.replace(tmp_path, path)
+    except BaseException:
+        tmp_path.unlink(missing_ok=True)
+        raise
+    return path
+
+
+@dataclass
+class Result:
+    """Time histories of one run, and the inputs that produced them.
+
+    Attributes
+    ----------
+    scenario : Scenario
+        The validated input.
+    time : ndarray, shape (n,)
+        Output times (s).
+    modal_coordinates : ndarray, shape (n, N)
+        Girder modal coordinates q_i (m).
+    histories : dict of str to ndarray, shape (n,)
+        Every variable of :data:`VARIABLES`.
+    stop_time : float or None
+        Time (s) from which the trolley rests; None if it never stops.
+    stats : dict
+        Solver statistics: steps, Newton iterations, integrator name.
+    extremes : dict
+        Summary values taken over every integration step (they may differ from the output
+        arrays when output is decimated); filled by the integrator.
+    """
+
+    scenario: Any
+    time: np.ndarray
+    modal_coordinates: np.ndarray
+    histories: dict[str, np.ndarray]
+    stop_time: float | None
+    stats: dict[str, Any] = field(default_factory=dict)
+    extremes: dict[str, Any] = field(default_factory=dict)
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.histories[name]
+
+    def __getattr__(self, name: str) -> np.ndarray:
+        histories = self.__dict__.get("histories", {})
+        if name in histories:
+            return histories[name]
+        raise AttributeError(name)
+
+    # -- summary --------------------------------------------------------------------------
+    def summary(self) -> dict[str, Any]:
+        """Key numbers of the run (SI units, JSON-serialisable).
+
+        ``residual_swing_amplitude_rad`` is the largest |θ| after the trolley has stopped, or
+        None if it never stops within the duration.
+        """
+        h, t = self.histories, self.time
+        w = h["midspan_deflection"]
+        k = int(np.argmax(w))
+        theta = np.abs(h["swing_angle"])
+        duration = float(t[-1])
+        if self.stop_time is None or self.stop_time > duration:
+            residual = None
+        else:
+            after = t >= self.stop_time - 1e-9 * max(1.0, duration)
+            residual = float(theta[after].max())
+        out = {
+            "model": self.scenario.simulation.model,
+            "modes": self.scenario.simulation.modes,
+            "duration_s": duration,
+            "max_midspan_deflection_m": float(w[k]),
+            "time_of_max_midspan_deflection_s": float(t[k]),
+            "max_abs_swing_angle_rad": float(theta.max()),
+            "residual_swing_amplitude_rad": residual,
+            "max_abs_trolley_acceleration_m_s2": float(np.abs(h["trolley_acceleration"]).max()),
+            "max_wheel_load_N": float(h["wheel_load"].max()),
+            "min_wheel_load_N": float(h["wheel_load"].min()),
+            "max_rope_tension_N": float(h["rope_tension"].max()),
+            "max_trolley_deflection_m": float(h["trolley_deflection"].max()),
+            "max_midspan_moment_Nm": float(h["midspan_moment"].max()),
+            "trolley_stop_time_s": self.stop_time,
+        }
+        out.update(self.extremes)
+        out["steps"] = int(self.stats.get("steps", len(t) - 1))
+        return out
+
+    # -- conversion and output ------------------------------------------------------------
+    def to_xarray(self):
+        """The run as an :class:`xarray.Dataset` with ``units`` and ``long_name`` attributes.
+
+        Dimensions: ``time`` (s) and ``mode`` (1..N). The scenario and the summary are stored
+        as JSON in the attributes ``scenario`` and ``summary``.
+        """
+        import xarray as xr
+
+        n_modes = self.modal_coordinates.shape[1]
+        data_vars = {
+            name: ("time", self.histories[name], {"units": unit, "long_name": long})
+            for name, (unit, long) in VARIABLES.items()
+        }
+        data_vars["modal_coordinates"] = (
+            ("time", "mode"),
+            self.modal_coordinates,
+            {"units": "m", "long_name": "girder modal coordinate q_i"},
+        )
+        summary = self.summary()
+        ds = xr.Dataset(
+            data_vars,
+            coords={
+                "time": ("time", self.time, {"units": "s", "long_name": "time"}),
+                "mode": ("mode", np.arange(1, n_modes + 1), {"long_name": "mode number i"}),
+            },
+            attrs={
+                "title": self.scenario.title or "cranedyn simulation",
+                "model": self.scenario.simulation.model,
+                "scenario": json.dumps(self.scenario.to_dict()),
+                "summary": json.dumps(summary),
+                "stop_time": -1.0 if self.stop_time is None else float(self.stop_time),
+                "Conventions": "CF-1.8",
+                "source": "cranedyn",
+            },
+        )
+        return ds
+
+    def to_netcdf(self, path: str | Path) -> Path:
+        """Write the Dataset to a netCDF file, atomically. Returns the path."""
+        ds = self.to_xarray()
+        return atomic_write(path, lambda tmp: ds.to_netcdf(tmp, engine="netcdf4"))
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Write the time histories as CSV (one column per variable, units in the header)."""
+        names = list(VARIABLES)
+        header = ["time_s"] + [
+            f"{n}_{VARIABLES[n][0].replace('/', '_per_').replace(' ', '')}" for n in names
+        ]
+        table = np.column_stack([self.time] + [self.histories[n] for n in names])
+
+        def write(tmp: Path) -> None:
+            np.savetxt(tmp, table, delimiter=",", header=",".join(header), comments="", fmt="%.10g")
+
+        return atomic_write(path, write)
+
+    @classmethod
+    def from_xarray(cls, ds) -> Result:
+        """Rebuild a Result from :meth:`to_xarray` output (e.g. a saved netCDF file)."""
+        from .scenario import load_scenario
+
+        scenario = load_scenario(json.loads(ds.attrs["scenario"]))
+        stop = float(ds.attrs.get("stop_time", -1.0))
+        summary = json.loads(ds.attrs.get("summary", "{}"))
+        return cls(
+            scenario=scenario,
+            time=ds["time"].values,
+            modal_coordinates=ds["modal_coordinates"].values,
+            histories={name: ds[name].values for name in VARIABLES},
+            stop_time=None if stop < 0 else stop,
+            stats={"steps": summary.get("steps")},
+        )
+
+
+def open_result(path: str | Path) -> Result:
+    """Read a Result written by :meth:`Result.to_netcdf`."""
+    import xarray as xr
+
+    from .errors import ScenarioError
+
+    path = Path(path)
+    if not path.is_file():
+        raise ScenarioError(f"results: file '{path}' not found")
+    try:
+        with xr.open_dataset(path, engine="netcdf4") as ds:
+            return Result.from_xarray(ds.load())
+    except (OSError, KeyError, ValueError) as exc:
+        raise ScenarioError(f"results: '{path}' is not a cranedyn netCDF file ({exc})") from None

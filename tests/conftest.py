@@ -1,0 +1,30 @@
+"""Shared fixtures: small, fast scenarios built from the representative crane."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+import cranedyn
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
+
+
+@pytest.fixture
+def qd300() -> cranedyn.Scenario:
+    """The representative QD-300t/31m scenario (assumed parameters)."""
+    return cranedyn.load_scenario(EXAMPLES / "qd300t31m.toml")
+
+
+@pytest.fixture
+def short_qd300(qd300) -> cranedyn.Scenario:
+    """The same crane on a short, coarse run: for plumbing tests, not for accuracy."""
+    return qd300.replace(
+        {
+            "simulation.dt": 0.01,
+            "simulation.modes": 4,
+            "motion.distance": 3.0,
+            "motion.accel_time": 2.0,
+        }
+    )
