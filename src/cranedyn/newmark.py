@@ -116,9 +116,17 @@ def initial_acceleration(model: CraneModel, u, vel, point) -> np.ndarray:
 
 
 def integrate(
-    model: CraneModel, drive: Drive, u0: np.ndarray, v0: np.ndarray, settings: NewmarkSettings
+    model: CraneModel,
+    drive: Drive,
+    u0: np.ndarray,
+    v0: np.ndarray,
+    settings: NewmarkSettings,
+    progress=None,
 ) -> Trajectory:
     """Integrate the model over the drive's grid from the state ``(u0, v0)``.
+
+    ``progress``, if given, is called as ``progress(done_steps, total_steps)`` about every
+    one percent of the run.
 
     Raises
     ------
@@ -135,7 +143,10 @@ def integrate(
     u, vel = np.array(u0, float), np.array(v0, float)
     acc = np.zeros(dof)
     u_all[0], v_all[0] = u, vel
+    stride = max(1, n // 100)
     for k in range(n):
+        if progress is not None and k % stride == 0:
+            progress(k, n)
         if drive.restart[k]:
             start = model.load_point(drive.x[k], drive.v[k], drive.a_start[k], drive.on_span[k])
             acc = initial_acceleration(model, u, vel, start)

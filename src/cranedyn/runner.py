@@ -5,6 +5,7 @@ This module only wires the stages together; each stage lives in its own module.
 
 from __future__ import annotations
 
+import inspect
 from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
@@ -66,13 +67,19 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
     }
 
 
-def simulate(scenario: Scenario | Mapping[str, Any] | str | Path) -> Result:
+def simulate(
+    scenario: Scenario | Mapping[str, Any] | str | Path,
+    progress: Callable[[int, int], None] | None = None,
+) -> Result:
     """Run one scenario.
 
     Parameters
     ----------
     scenario
         A :class:`Scenario`, or anything :func:`load_scenario` accepts.
+    progress
+        Optional ``progress(done_steps, total_steps)``, called from time to time while the
+        integrator runs (if it reports progress) and once at the end.
 
     Returns
     -------
@@ -89,7 +96,12 @@ def simulate(scenario: Scenario | Mapping[str, Any] | str | Path) -> Result:
     scenario = load_scenario(scenario)
     model, drive, u0, v0, settings, motion = prepare(scenario)
     integrator = INTEGRATORS[getattr(scenario.simulation, "integrator", "reference")]
-    traj = integrator(model, drive, u0, v0, settings)
+    # Integrators that report progress take a ``progress`` keyword; others run silently.
+    reports = progress is not None and "progress" in inspect.signature(integrator).parameters
+    extra = {"progress": progress} if reports else {}
+    traj = integrator(model, drive, u0, v0, settings, **extra)
+    if progress is not None:
+        progress(drive.n_steps, drive.n_steps)
     return Result(
         scenario=scenario,
         time=drive.t,
