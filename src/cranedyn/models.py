@@ -258,16 +258,170 @@ class Pendulum(CraneModel):
         }
 
 
-MODELS: dict[str, type[CraneModel]] = {cls.name: cls for cls in (MovingForce, MovingMass, Pendulum)}
+class ElasticPendulum(CraneModel):
+    """The payload on an elastic rope: an axial spring with radial stretch and swing.
+
+    Unknowns ``u = [q; s; θ]``: the girder's modal coordinates, the rope's stretch s (m) beyond
+    its unstretched length l, and the swing angle θ. With ``ρ = l + s``, the payload sits at
+    ``(x_c + ρ sinθ, W + ρ cosθ)``; the rope stores ``½ k s²`` and dissipates ``½ c ṡ²``.
+    Lagrange's equations (derived symbolically in the test suite) give::
+
+        girder:  m_b (q̈ + 2ζω q̇ + ω² q) = φ P
+        P = m (g − Ẅ) − m_p (s̈ cosθ − 2ṡθ̇ sinθ − ρθ̈ sinθ − ρθ̇² cosθ)   (= m_c (g − Ẅ) + T cosθ)
+        stretch: m_p (s̈ − ρθ̇² + a sinθ + (Ẅ − g) cosθ) + k s + c ṡ = 0
+        swing:   m_p ρ (ρθ̈ + 2ṡθ̇ + a cosθ + (g − Ẅ) sinθ) = 0      (row scaled by m_p ρ)
+
+    with the rope tension ``T = k s + c ṡ``. The rows are scaled so that ``∂R/∂ü`` is
+    symmetric. Without swing (θ ≡ 0) this is the classical moving oscillator: a sprung mass m_p
+    on a spring k, riding with the unsprung mass m_c.
+
+    Parameters
+    ----------
+    girder, trolley_mass, payload_mass, cable_length, gravity
+        As :class:`CraneModel`; ``cable_length`` is the unstretched length l (m).
+    rope_stiffness : float
+        Axial stiffness k (N/m).
+    rope_damping : float
+        Axial viscous damping c (N s/m).
+    """
+
+    name = "elastic_pendulum"
+    linear = False
+
+    def __init__(
+        self,
+        girder,
+        trolley_mass,
+        payload_mass,
+        cable_length,
+        gravity,
+        rope_stiffness: float = 1e12,
+        rope_damping: float = 0.0,
+    ):
+        super().__init__(girder, trolley_mass, payload_mass, cable_length, gravity)
+        self.k, self.c = rope_stiffness, rope_damping
+
+    @staticmethod
+    def scenario_options(scenario) -> dict[str, float]:
+        """The rope's ``rope_stiffness`` (k = EA / l unless given) and ``rope_damping``."""
+        p = scenario.payload
+        k = p.rope_stiffness if p.rope_stiffness is not None else p.rope_EA / p.cable_length
+        return {"rope_stiffness": k, "rope_damping": p.rope_damping}
+
+    @property
+    def n_dof(self) -> int:
+        return self.N + 2
+
+    def initial_state(self, x0, static, angle, rate):
+        """Static rope stretch for the initial angle and rate (radial balance
+        ``k s = m_p (g cosθ + (l + s) θ̇²)``); girder static under ``m_c g + T cosθ``."""
+        mp = self.m_p
+        stretch = mp * (self.g * np.cos(angle) + self.l * rate**2) / (self.k - mp * rate**2)
+        tension = self.k * stretch
+        q0 = np.zeros(self.N)
+        if static:
+            q0 = self.girder.static_coordinates(self.m_c * self.g + tension * np.cos(angle), x0)
+        return np.concatenate([q0, [stretch, angle]]), np.concatenate([np.zeros(self.N), [0, rate]])
+
+    def _split(self, acc, u, vel):
+        N = self.N
+        return (
+            u[..., :N], u[..., N], u[..., N + 1],
+            vel[..., :N], vel[..., N], vel[..., N + 1],
+            acc[..., :N], acc[..., N], acc[..., N + 1],
+        )  # fmt: skip
+
+    def _load(self, w_dd, rho, s, c, sd, sdd, thd, thdd):
+        """Wheel load P (N)."""
+        mp = self.m_p
+        return self.m * (self.g - w_dd) - mp * (
+            sdd * c - 2 * sd * thd * s - rho * thdd * s - rho * thd**2 * c
+        )
+
+    def residual(self, acc, u, vel, p):
+        N, mp, g = self.N, self.m_p, self.g
+        q, st, th, qd, std, thd, qdd, stdd, thdd = self._split(acc, u, vel)
+        s, c = np.sin(th), np.cos(th)
+        rho = self.l + st
+        w_dd = p.phi @ qdd + self._h(q, qd, p)
+        r = np.empty(N + 2)
+        r[:N] = self._girder_elastic(qdd, qd, q) - p.phi * self._load(
+            w_dd, rho, s, c, std, stdd, thd, thdd
+        )
+        r[N] = mp * (stdd - rho * thd**2 + p.a * s + (w_dd - g) * c) + self.k * st + self.c * std
+        r[N + 1] = mp * rho * (rho * thdd + 2 * std * thd + p.a * c + (g - w_dd) * s)
+        return r
+
+    def jacobians(self, acc, u, vel, p):
+        N, mp, g, m = self.N, self.m_p, self.g, self.m
+        q, st, th, qd, std, thd, qdd, stdd, thdd = self._split(acc, u, vel)
+        s, c = np.sin(th), np.cos(th)
+        rho = self.l + st
+        w_dd = p.phi @ qdd + self._h(q, qd, p)
+        dh_dqd = 2 * p.v * p.dphi
+        dh_dq = p.a * p.dphi + p.v**2 * p.ddphi
+        S, T = N, N + 1  # rows/columns of the stretch and the swing
+        n = N + 2
+        ma, cm, k = np.zeros((n, n)), np.zeros((n, n)), np.zeros((n, n))
+        # girder rows: R_q = m_b(...) − φ P
+        ma[:N, :N] = self.m_b * np.eye(N) + m * np.outer(p.phi, p.phi)
+        ma[:N, S] = p.phi * mp * c
+        ma[:N, T] = -p.phi * mp * rho * s
+        cm[:N, :N] = np.diag(self.m_b * 2 * self.zeta * self.omega) + m * np.outer(p.phi, dh_dqd)
+        cm[:N, S] = -p.phi * 2 * mp * thd * s
+        cm[:N, T] = -p.phi * mp * (2 * std * s + 2 * rho * thd * c)
+        k[:N, :N] = np.diag(self.m_b * self.omega**2) + m * np.outer(p.phi, dh_dq)
+        k[:N, S] = -p.phi * mp * (thdd * s + thd**2 * c)
+        k[:N, T] = -p.phi * mp * (stdd * s + 2 * std * thd * c + rho * thdd * c - rho * thd**2 * s)
+        # stretch row
+        ma[S, :N] = mp * c * p.phi
+        ma[S, S] = mp
+        cm[S, :N] = mp * c * dh_dqd
+        cm[S, S] = self.c
+        cm[S, T] = -2 * mp * rho * thd
+        k[S, :N] = mp * c * dh_dq
+        k[S, S] = self.k - mp * thd**2
+        k[S, T] = mp * (p.a * c - (w_dd - g) * s)
+        # swing row: m_p ρ F
+        force = rho * thdd + 2 * std * thd + p.a * c + (g - w_dd) * s
+        ma[T, :N] = -mp * rho * s * p.phi
+        ma[T, T] = mp * rho**2
+        cm[T, :N] = -mp * rho * s * dh_dqd
+        cm[T, S] = 2 * mp * rho * thd
+        cm[T, T] = 2 * mp * rho * std
+        k[T, :N] = -mp * rho * s * dh_dq
+        k[T, S] = mp * (force + rho * thdd)
+        k[T, T] = mp * rho * (-p.a * s + (g - w_dd) * c)
+        return ma, cm, k
+
+    def outputs(self, acc, u, vel, p):
+        q, st, th, qd, std, thd, qdd, stdd, thdd = self._split(acc, u, vel)
+        s, c = np.sin(th), np.cos(th)
+        w_dd = _dot(p.phi, qdd) + self._h(q, qd, p)
+        load = self._load(w_dd, self.l + st, s, c, std, stdd, thd, thdd)
+        return {
+            "swing_angle": th,
+            "swing_rate": thd,
+            "wheel_load": np.where(p.on_span, load, 0.0),
+            "rope_tension": self.k * st + self.c * std,
+        }
+
+
+MODELS: dict[str, type[CraneModel]] = {
+    cls.name: cls for cls in (MovingForce, MovingMass, Pendulum, ElasticPendulum)
+}
 
 
 def build_model(scenario) -> CraneModel:
     """The model a scenario asks for (``simulation.model``)."""
     cls = MODELS[scenario.simulation.model]
+    # Models with parameters of their own (the elastic rope's) read them from the scenario.
+    options = getattr(cls, "scenario_options", lambda _: {})(scenario)
     return cls(
         ModalGirder.from_scenario(scenario),
         scenario.trolley.mass,
         scenario.payload.mass,
         scenario.payload.cable_length,
         scenario.simulation.gravity,
+        **options,
     )

@@ -276,11 +276,22 @@ def check_table(times: np.ndarray, positions: np.ndarray, span: float, where: st
 
 
 def trolley_motion(scenario: Scenario) -> TrolleyMotion:
-    """Build the trolley motion a scenario describes.
+    """Build the trolley motion a scenario describes, input-shaped if ``motion.shaper`` asks.
 
     Raises ScenarioError if the motion would leave the span [0, L] (all profiles except
     ``uniform``) or if a time table is unusable.
     """
+    base = _base_motion(scenario)
+    kind = getattr(scenario.motion, "shaper", "none")
+    if kind == "none":
+        return base
+    from .shaping import design_frequency, shaped_motion
+
+    return shaped_motion(base, kind, design_frequency(scenario), scenario.motion.shaper_damping)
+
+
+def _base_motion(scenario: Scenario) -> TrolleyMotion:
+    """The profile's motion before any input shaping."""
     m, span = scenario.motion, scenario.girder.length
     start = m.start or 0.0
     if m.profile in ("constant", "ramp", "sine"):

@@ -1,0 +1,134 @@
+"""Anti-sway input shaping: ZV and ZVD shapers convolved with a trolley motion.
+
+A shaper is a short train of impulses ``A_j`` at times ``t_j`` (``Σ A_j = 1``). Convolving a
+motion with it gives ``x(t) = Σ A_j x_base(t − t_j)``: the same travel, the move lasting
+``t_n`` longer, and the residual swing at the design frequency cancelled. For a swing of
+frequency ``ω_n`` and damping ratio ``ζ``, with ``K = exp(−ζπ/√(1−ζ²))`` and the half period
+``Δ = π / (ω_n √(1−ζ²))`` (Singer & Seering, 1990; Singhose, 2009):
+
+- ZV:  ``A = [1, K] / (1 + K)``, ``t = [0, Δ]``;
+- ZVD: ``A = [1, 2K, K²] / (1 + K)²``, ``t = [0, Δ, 2Δ]``.
+
+For an undamped pendulum of actual frequency ω, a shaper designed for ω_n leaves the
+fraction ``|H(ω)| = |Σ A_j e^{iωt_j}|`` of the unshaped residual swing; with ζ = 0 this is
+``|cos(πω/(2ω_n))|`` for ZV and ``cos²(πω/(2ω_n))`` for ZVD, which is why ZVD tolerates
+errors in the cable length much better.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .motion import Kinematics, TrolleyMotion
+
+
+def shaper_impulses(kind: str, frequency: float, damping: float = 0.0):
+    """Impulse amplitudes (1) and times (s) of a shaper.
+
+    Parameters
+    ----------
+    kind : {"none", "zv", "zvd"}
+    frequency : float
+        Undamped natural frequency ω_n the shaper cancels (rad/s).
+    damping : float
+        Damping ratio ζ it is designed for, 0 <= ζ < 1.
+
+    Returns
+    -------
+    amplitudes, times : ndarray, shape (n,)
+    """
+    if kind == "none":
+        return np.array([1.0]), np.array([0.0])
+    root = math.sqrt(1.0 - damping**2)
+    k = math.exp(-damping * math.pi / root)
+    half_period = math.pi / (frequency * root)
+    if kind == "zv":
+        return np.array([1.0, k]) / (1 + k), np.array([0.0, half_period])
+    if kind == "zvd":
+        return (
+            np.array([1.0, 2 * k, k * k]) / (1 + k) ** 2,
+            np.array([0.0, half_period, 2 * half_period]),
+        )
+    raise ValueError(f"unknown shaper {kind!r}; allowed: none, zv, zvd")
+
+
+def shaper_gain(kind: str, omega, design_frequency: float, damping: float = 0.0) -> np.ndarray:
+    """``|H(ω)| = |Σ A_j e^{iωt_j}|``: the fraction of residual swing left at frequency ω
+    (rad/s, scalar or array) by a shaper designed for ``design_frequency`` (rad/s)."""
+    amplitudes, times = shaper_impulses(kind, design_frequency, damping)
+    omega = np.asarray(omega, dtype=float)
+    return np.abs(np.sum(amplitudes * np.exp(1j * np.multiply.outer(omega, times)), axis=-1))
+
+
+class ShapedMotion(TrolleyMotion):
+    """A motion convolved with a shaper: ``x(t) = Σ A_j x_base(t − t_j)``.
+
+    Before its own start each copy rests at the base motion's start, so the shaped motion
+    starts at rest and ends at rest at the same place. Its breakpoints are the union of the
+    base breakpoints shifted by every impulse time, so Newmark keeps its second order.
+
+    Parameters
+    ----------
+    base : TrolleyMotion
+        A motion that starts at t = 0 from rest and stops (``stop_time`` not None).
+    amplitudes, times : ndarray, shape (n,)
+        The shaper's impulses (see :func:`shaper_impulses`).
+    """
+
+    def __init__(self, base: TrolleyMotion, amplitudes, times):
+        if base.stop_time is None:
+            raise ValueError("a shaped motion needs a base motion that stops")
+        self.base = base
+        self.amplitudes = np.asarray(amplitudes, float)
+        self.delays = np.asarray(times, float)
+        shift = float(self.delays[-1])
+        self.end_time = base.end_time + shift
+        self.stop_time = base.stop_time + shift
+        self.breakpoints = np.unique(np.add.outer(self.delays, base.breakpoints).ravel())
+        self._rest = base.evaluate(np.array([0.0]), side=-1).x[0]
+        fine = np.linspace(0.0, self.stop_time, 4001)
+        probe = np.union1d(fine, self.breakpoints)
+        self.peak_acceleration = float(
+            max(np.abs(self.evaluate(probe, side=s).a).max() for s in (-1, 1))
+        )
+
+    def evaluate(self, t, side=-1):
+        t = np.asarray(t, dtype=float)
+        x, v, a = np.zeros_like(t), np.zeros_like(t), np.zeros_like(t)
+        scale = 1e-9 * max(1.0, self.stop_time)
+        for amp, delay in zip(self.amplitudes, self.delays, strict=True):
+            tau = t - delay
+            # Snap to the base breakpoints: t_j + b - t_j is not always b in floating point, and
+            # the one-sided limit at a jump must be taken on the right side of it.
+            near = np.abs(np.subtract.outer(tau, self.base.breakpoints))
+            hit = near.min(axis=-1) <= scale if near.size else np.zeros(t.shape, bool)
+            if np.any(hit):
+                tau = np.where(hit, self.base.breakpoints[near.argmin(axis=-1)], tau)
+            before = (tau < 0) | ((tau == 0) & (side < 0))
+            k = self.base.evaluate(np.where(before, 0.0, tau), side=side)
+            x += amp * np.where(before, self._rest, k.x)
+            v += amp * np.where(before, 0.0, k.v)
+            a += amp * np.where(before, 0.0, k.a)
+        return Kinematics(x, v, a)
+
+
+def shaped_motion(base: TrolleyMotion, kind: str, frequency: float, damping: float = 0.0):
+    """``base`` convolved with the shaper ``kind`` for ω_n = ``frequency`` (rad/s); ``base``
+    itself when ``kind`` is ``"none"``."""
+    if kind == "none":
+        return base
+    amplitudes, times = shaper_impulses(kind, frequency, damping)
+    return ShapedMotion(base, amplitudes, times)
+
+
+def design_frequency(scenario) -> float:
+    """The swing frequency (rad/s) a scenario's shaper is designed for:
+    ``motion.shaper_frequency``, or ``√(g/l)`` from the cable length."""
+    from .analysis import pendulum_frequency, swing_length
+
+    m = scenario.motion
+    if m.shaper_frequency is not None:
+        return m.shaper_frequency
+    return pendulum_frequency(scenario.simulation.gravity, swing_length(scenario))
