@@ -66,6 +66,70 @@ def run(
         typer.echo(f"time histories written to {out}")
 
 
+@app.command()
+def sweep(
+    sweep_file: Annotated[Path, typer.Argument(help="Sweep file (TOML): base scenario + axes.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Zarr store to create or resume.")],
+    scheduler: Annotated[
+        str | None,
+        typer.Option(help="Address of a running dask scheduler, e.g. tcp://host:8786."),
+    ] = None,
+    workers: Annotated[
+        int | None, typer.Option(help="Worker processes of the local cluster [one per core].")
+    ] = None,
+    save_histories: Annotated[
+        bool, typer.Option("--save-histories", help="Also store the decimated time histories.")
+    ] = False,
+    overwrite: Annotated[
+        bool, typer.Option("--overwrite", help="Discard a store that holds a different sweep.")
+    ] = False,
+    retry_failed: Annotated[
+        bool, typer.Option("--retry-failed", help="Compute failed cases again.")
+    ] = False,
+) -> None:
+    """Run a parameter study on dask.distributed into a resumable Zarr store."""
+    from .sweep import sweep_command
+
+    sweep_command(sweep_file, out, scheduler, workers, save_histories, overwrite, retry_failed)
+
+
+@app.command("sweep-export")
+def sweep_export(
+    store: Annotated[Path, typer.Argument(help="Sweep store (.zarr).")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="Output file: .csv or .parquet.")],
+    format_: Annotated[
+        str | None, typer.Option("--format", help="csv or parquet [from the suffix].")
+    ] = None,
+) -> None:
+    """Export the per-case summary metrics of a sweep to CSV or Parquet."""
+    from .sweepstore import export_summary
+
+    typer.echo(f"summary written to {export_summary(store, out, format_)}")
+
+
+@app.command("sweep-plot")
+def sweep_plot(
+    store: Annotated[Path, typer.Argument(help="Sweep store (.zarr).")],
+    metric: Annotated[str, typer.Option(help="Summary metric, e.g. max_midspan_deflection_m.")],
+    x: Annotated[str, typer.Option("--x", help="Axis on the horizontal axis.")],
+    hue: Annotated[str | None, typer.Option(help="Axis drawn as one line per value.")] = None,
+    y: Annotated[
+        str | None, typer.Option("--y", help="Second axis: draw a heatmap over x and y.")
+    ] = None,
+    select: Annotated[
+        list[str] | None,
+        typer.Option(help="Fix another axis, KEY=VALUE (repeatable)."),
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Figure file [METRIC.png].")
+    ] = None,
+) -> None:
+    """Plot a metric of a sweep: lines over one axis, or a heatmap over two."""
+    from .sweepplot import plot_command
+
+    typer.echo(f"figure written to {plot_command(store, metric, x, hue, y, select or [], out)}")
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning every cranedyn error into one line and exit code 2."""
     from .errors import CranedynError

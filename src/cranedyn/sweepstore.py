@@ -1,0 +1,466 @@
+"""The sweep store: an xarray Dataset in Zarr, written case by case, safe against crashes.
+
+Layout (dimension ``case``, and ``time`` with saved histories):
+
+* coordinates: ``case`` (0..n-1), one per axis named by its dotted key (``payload.mass``,
+  with ``units``, ``long_name`` and ``scale`` attributes), and ``time`` (s) with histories;
+* ``status`` (case): ``pending``, ``done`` or ``failed``; ``error`` (case): the message of a
+  failed case, else ``""``;
+* one float variable per numeric summary metric (``max_midspan_deflection_m``, ...; NaN where
+  not computed or undefined), created when a result first reports it;
+* with histories: one ``(case, time)`` variable per saved history (NaN past a case's end);
+* attributes: ``format``, ``title``, ``combine``, ``axes``, ``metrics`` (their order),
+  ``study`` (JSON: base scenario, combine, axis values) and its ``fingerprint``.
+
+Why it survives ``kill -9``: the store is created complete (every case ``pending``) in a
+temporary directory and renamed into place; afterwards only this process writes, and the
+chunk along ``case`` equals one task's batch, so each write replaces whole chunk files, which
+zarr's local store does atomically (temporary file + rename). Metrics and histories are
+written before the status, so ``done`` implies the numbers are there; a case killed in
+between is still ``pending`` and is simply computed again. Indices are fixed by the sweep,
+so a case can never be stored twice.
+"""
+
+from __future__ import annotations
+
+import difflib
+import fcntl
+import json
+import os
+import shutil
+import uuid
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import CranedynError
+from .result import VARIABLES, atomic_write
+
+FORMAT = "cranedyn-sweep"
+FORMAT_VERSION = 1
+PENDING, DONE, FAILED = "pending", "done", "failed"
+
+#: unit of a metric from the suffix of its name (longest suffix first)
+_UNIT_SUFFIXES = (
+    ("_m_s2", "m/s^2"),
+    ("_rad_s", "rad/s"),
+    ("_m_s", "m/s"),
+    ("_Nm", "N m"),
+    ("_Pa", "Pa"),
+    ("_rad", "rad"),
+    ("_N", "N"),
+    ("_m", "m"),
+    ("_s", "s"),
+)
+
+
+def metric_unit(name: str) -> str | None:
+    """The unit a summary key's suffix names (``max_wheel_load_N`` -> ``N``), or None."""
+    for suffix, unit in _UNIT_SUFFIXES:
+        if name.endswith(suffix):
+            return unit
+    return None
+
+
+def _field_info(key: str) -> tuple[str, str]:
+    """(unit, description) of a dotted scenario key, from the schema."""
+    from .sweep import field_info, field_unit
+
+    info = field_info(key)
+    return field_unit(key), (info.description or "") if info is not None else ""
+
+
+def _axis_array(values: Sequence[Any]) -> np.ndarray:
+    if all(isinstance(v, str) for v in values):
+        # Variable-length strings: zarr v3 has a specified data type for them.
+        return np.array(values, dtype=object)
+    if all(isinstance(v, bool) for v in values):
+        return np.array(values, dtype=bool)
+    if all(isinstance(v, int) and not isinstance(v, bool) for v in values):
+        return np.array(values, dtype=np.int64)
+    return np.array(values, dtype=np.float64)
+
+
+def is_sweep_store(path: str | Path) -> bool:
+    """Whether ``path`` is a directory holding a cranedyn sweep store."""
+    meta = Path(path) / "zarr.json"
+    if not meta.is_file():
+        return False
+    try:
+        attrs = json.loads(meta.read_text()).get("attributes", {})
+    except (OSError, ValueError):
+        return False
+    return attrs.get("format") == FORMAT
+
+
+def _study_differences(old: Mapping[str, Any], new: Mapping[str, Any]) -> list[str]:
+    """Human names of what differs between two :meth:`Sweep.study` dictionaries."""
+
+    def flat(d: Any, prefix: str = "") -> dict[str, Any]:
+        if isinstance(d, Mapping):
+            out: dict[str, Any] = {}
+            for k, v in d.items():
+                out.update(flat(v, f"{prefix}{k}."))
+            return out
+        return {prefix[:-1]: d}
+
+    parts = []
+    ob, nb = flat(old.get("base", {})), flat(new.get("base", {}))
+    changed = sorted(k for k in set(ob) | set(nb) if ob.get(k) != nb.get(k))
+    if changed:
+        more = f" and {len(changed) - 3} more" if len(changed) > 3 else ""
+        parts.append(f"base scenario ({', '.join(changed[:3])}{more})")
+    if old.get("combine") != new.get("combine"):
+        parts.append(f"combine ({old.get('combine')} -> {new.get('combine')})")
+    oa, na = old.get("axes", {}), new.get("axes", {})
+    if list(oa) != list(na):
+        parts.append(f"axes ({', '.join(oa)} -> {', '.join(na)})")
+    else:
+        moved = [k for k in oa if oa[k] != na[k]]
+        if moved:
+            parts.append(f"values of {', '.join(moved)}")
+    if old.get("histories") != new.get("histories"):
+        parts.append("histories settings")
+    return parts or ["the study"]
+
+
+class SweepStore:
+    """An open sweep store, locked for writing by this process.
+
+    Use :meth:`create_or_open`; close it (or use ``with``) to release the lock.
+    """
+
+    def __init__(self, path: Path, lock_fd: int):
+        import zarr
+
+        self.path = path
+        self._lock_fd = lock_fd
+        self.group = zarr.open_group(str(path), mode="r+", zarr_format=3)
+        attrs = dict(self.group.attrs)
+        self.attrs = attrs
+        self.n = int(self.group["status"].shape[0])
+        self.chunk = int(self.group["status"].chunks[0])
+        self.metrics: list[str] = list(attrs.get("metrics", []))
+        self.histories: list[str] = list(attrs.get("histories", []))
+        self.time = np.asarray(self.group["time"][:]) if "time" in self.group else None
+        self._status = np.asarray(self.group["status"][:]).astype(object)
+
+    # -- opening -------------------------------------------------------------------------
+    @staticmethod
+    def _lock(path: Path) -> int:
+        # flock on the store directory itself: no extra file in the store (zarr would warn
+        # about it), and the kernel releases it when the process dies, even by kill -9.
+        fd = os.open(path, os.O_RDONLY)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            os.close(fd)
+            raise CranedynError(
+                f"--out '{path}': another cranedyn sweep is writing this store right now; wait "
+                "for it to finish or stop it first"
+            ) from None
+        return fd
+
+    @classmethod
+    def create_or_open(
+        cls,
+        path: str | Path,
+        sweep: Any,
+        *,
+        save_histories: bool,
+        history_time: np.ndarray | None,
+        chunk: int,
+        overwrite: bool = False,
+    ) -> SweepStore:
+        """Open the store at ``path`` for ``sweep``, creating it if absent.
+
+        Raises
+        ------
+        CranedynError
+            ``path`` exists but is not a sweep store; or it holds a different sweep (or was
+            made with/without histories) and ``overwrite`` is False.
+        """
+        path = Path(path)
+        if path.exists() and not is_sweep_store(path):
+            raise CranedynError(
+                f"--out '{path}' exists and is not a cranedyn sweep store; choose another path "
+                "(it is never deleted, even with --overwrite)"
+            )
+        if path.exists():
+            fd = cls._lock(path)
+            try:
+                store = cls(path, fd)
+            except BaseException:
+                os.close(fd)
+                raise
+            problem = store._mismatch(sweep, save_histories)
+            if problem is None:
+                store._clean_partials()
+                return store
+            if not overwrite:
+                store.close()
+                raise CranedynError(
+                    f"--out '{path}' holds a different sweep ({problem}); rerun with "
+                    "--overwrite to discard it and start again, or choose another --out"
+                )
+            trash = path.with_name(f".{path.name}.old-{uuid.uuid4().hex[:8]}")
+            os.rename(path, trash)
+            store.close()
+            shutil.rmtree(trash, ignore_errors=True)
+        cls._build(path, sweep, save_histories, history_time, chunk)
+        return cls(path, cls._lock(path))
+
+    def _mismatch(self, sweep: Any, save_histories: bool) -> str | None:
+        if bool(self.attrs.get("save_histories")) != save_histories:
+            made = "with" if self.attrs.get("save_histories") else "without"
+            return f"it was made {made} --save-histories"
+        if self.attrs.get("fingerprint") == sweep.fingerprint(save_histories):
+            return None
+        old = json.loads(self.attrs.get("study", "{}"))
+        return "changed: " + "; ".join(_study_differences(old, sweep.study(save_histories)))
+
+    @staticmethod
+    def _build(
+        path: Path,
+        sweep: Any,
+        save_histories: bool,
+        history_time: np.ndarray | None,
+        chunk: int,
+    ) -> None:
+        """Write a complete, all-pending store beside ``path``, then rename it into place."""
+        import xarray as xr
+        import zarr
+
+        from . import __version__
+
+        n = len(sweep)
+        chunk = max(1, min(chunk, n))
+        coords: dict[str, Any] = {"case": ("case", np.arange(n), {"long_name": "case index"})}
+        for axis in sweep.axes:
+            unit, description = _field_info(axis.key)
+            attrs = {"long_name": description or axis.key, "scale": axis.scale}
+            if unit and unit not in ("-", "1"):
+                attrs["units"] = unit
+            coords[axis.key] = (
+                "case",
+                _axis_array([c.changes[axis.key] for c in sweep.cases]),
+                attrs,
+            )
+        variables = list(sweep.histories.variables) if save_histories else []
+        if save_histories:
+            coords["time"] = ("time", history_time, {"units": "s", "long_name": "time"})
+        ds = xr.Dataset(
+            {
+                "status": (
+                    "case",
+                    np.full(n, PENDING, dtype=object),
+                    {"long_name": "case status: pending, done or failed"},
+                ),
+                "error": (
+                    "case",
+                    np.full(n, "", dtype=object),
+                    {"long_name": "error message of a failed case"},
+                ),
+            },
+            coords=coords,
+            attrs={
+                "format": FORMAT,
+                "format_version": FORMAT_VERSION,
+                "title": sweep.title,
+                "combine": sweep.combine,
+                "axes": sweep.axis_keys,
+                "metrics": [],
+                "histories": variables,
+                "save_histories": save_histories,
+                "study": json.dumps(sweep.study(save_histories)),
+                "fingerprint": sweep.fingerprint(save_histories),
+                "source": "cranedyn " + __version__,
+            },
+        )
+        encoding = {name: {"chunks": (chunk,)} for name in ["status", "error", *sweep.axis_keys]}
+        for stale in path.parent.glob(f".{path.name}.tmp-*"):
+            shutil.rmtree(stale, ignore_errors=True)
+        tmp = path.with_name(f".{path.name}.tmp-{uuid.uuid4().hex[:8]}")
+        try:
+            ds.to_zarr(str(tmp), mode="w-", encoding=encoding, consolidated=False, zarr_format=3)
+            group = zarr.open_group(str(tmp), mode="r+", zarr_format=3)
+            for name in variables:
+                unit, long_name = VARIABLES[name]
+                # Created empty: chunks equal to the NaN fill value are never written.
+                group.create_array(
+                    name,
+                    shape=(n, len(history_time)),
+                    chunks=(chunk, len(history_time)),
+                    dtype="float64",
+                    fill_value=np.nan,
+                    dimension_names=("case", "time"),
+                    attributes={"units": unit, "long_name": long_name},
+                )
+            os.rename(tmp, path)
+        except BaseException:
+            shutil.rmtree(tmp, ignore_errors=True)
+            raise
+
+    def _clean_partials(self) -> None:
+        """Remove temporary chunk files a killed writer may have left (never read by zarr)."""
+        for leftover in self.path.rglob("*.partial"):
+            leftover.unlink(missing_ok=True)
+        for child in self.path.iterdir():
+            if child.is_dir() and not (child / "zarr.json").exists():
+                shutil.rmtree(child, ignore_errors=True)
+
+    def close(self) -> None:
+        """Release the lock."""
+        if self._lock_fd >= 0:
+            os.close(self._lock_fd)
+            self._lock_fd = -1
+
+    def __enter__(self) -> SweepStore:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    # -- reading -------------------------------------------------------------------------
+    def todo(self, retry_failed: bool = False) -> np.ndarray:
+        """Indices of the cases still to compute (pending, and failed with ``retry_failed``)."""
+        want = self._status == PENDING
+        if retry_failed:
+            want |= self._status == FAILED
+        return np.flatnonzero(want)
+
+    def status_of(self, indices: np.ndarray) -> np.ndarray:
+        return self._status[np.asarray(indices, dtype=int)]
+
+    def counts(self) -> dict[str, int]:
+        return {s: int(np.sum(self._status == s)) for s in (PENDING, DONE, FAILED)}
+
+    # -- writing -------------------------------------------------------------------------
+    def _ensure_metric(self, name: str) -> None:
+        if name in self.metrics:
+            return
+        unit = metric_unit(name)
+        attrs = {"long_name": name.replace("_", " ")}
+        if unit:
+            attrs["units"] = unit
+        if name not in self.group:
+            self.group.create_array(
+                name,
+                shape=(self.n,),
+                chunks=(self.chunk,),
+                dtype="float64",
+                fill_value=np.nan,
+                dimension_names=("case",),
+                attributes=attrs,
+            )
+        self.metrics.append(name)
+        self.group.attrs["metrics"] = self.metrics
+
+    def write(self, outcomes: Sequence[Mapping[str, Any]]) -> None:
+        """Store finished cases: metrics and histories first, then error and status."""
+        if not outcomes:
+            return
+        order = np.argsort([o["index"] for o in outcomes])
+        outcomes = [outcomes[k] for k in order]
+        idx = np.array([o["index"] for o in outcomes], dtype=np.int64)
+        if idx[-1] - idx[0] + 1 == len(idx):
+            where: Any = slice(int(idx[0]), int(idx[-1]) + 1)
+        else:
+            where = idx
+
+        def put(name: str, values: np.ndarray) -> None:
+            array = self.group[name]
+            if isinstance(where, slice):
+                array[where] = values
+            else:
+                array.oindex[where] = values
+
+        names = []
+        for o in outcomes:
+            names.extend(k for k in o["metrics"] if k not in names)
+        for name in names:
+            self._ensure_metric(name)
+        for name in self.metrics:
+            put(name, np.array([o["metrics"].get(name, np.nan) for o in outcomes], dtype=float))
+        if self.time is not None:
+            blank = np.full(len(self.time), np.nan)
+            for name in self.histories:
+                put(name, np.stack([o["histories"].get(name, blank) for o in outcomes]))
+        put("error", np.array([o["error"] for o in outcomes], dtype=object))
+        status = np.array([o["status"] for o in outcomes], dtype=object)
+        put("status", status)
+        self._status[idx] = status
+
+
+# -- reading stores -------------------------------------------------------------------------
+def open_sweep(path: str | Path):
+    """Open a sweep store as an :class:`xarray.Dataset` (lazily; call ``.load()`` to read).
+
+    Variables come in the order: status, error, metrics (in the order of the summaries),
+    histories. For a ``grid`` sweep, ``ds.set_index(case=ds.attrs["axes"]).unstack("case")``
+    gives one dimension per axis.
+    """
+    import xarray as xr
+
+    path = Path(path)
+    if not is_sweep_store(path):
+        raise CranedynError(f"sweep store '{path}' not found or not a cranedyn sweep store")
+    ds = xr.open_zarr(str(path), consolidated=False, zarr_format=3)
+    order = ["status", "error", *ds.attrs.get("metrics", []), *ds.attrs.get("histories", [])]
+    order += [v for v in ds.data_vars if v not in order]
+    return ds[[v for v in order if v in ds.data_vars]]
+
+
+def summary_table(ds):
+    """One row per case: ``case``, the axes, ``status``, ``error`` and every metric.
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
+    import pandas as pd
+
+    axes = list(ds.attrs.get("axes", []))
+    columns = {"case": ds["case"].values}
+    for name in [*axes, "status", "error"]:
+        values = ds[name].values
+        columns[name] = values.astype(object) if values.dtype.kind in "OTU" else values
+    for name in ds.attrs.get("metrics", []):
+        if name in ds.data_vars:
+            columns[name] = ds[name].values
+    return pd.DataFrame(columns)
+
+
+EXPORT_FORMATS = {".csv": "csv", ".parquet": "parquet", ".pq": "parquet"}
+
+
+def export_summary(store: str | Path, out: str | Path, fmt: str | None = None) -> Path:
+    """Write the summary table of a sweep store to CSV or Parquet, atomically.
+
+    Parameters
+    ----------
+    store
+        The sweep store.
+    out
+        Output file; the format follows its suffix (``.csv``, ``.parquet``) unless ``fmt``.
+    fmt
+        ``csv`` or ``parquet``.
+    """
+    out = Path(out)
+    if fmt is None:
+        fmt = EXPORT_FORMATS.get(out.suffix.lower())
+        if fmt is None:
+            raise CranedynError(
+                f"-o '{out}': unknown suffix '{out.suffix}'; use .csv or .parquet, or --format"
+            )
+    if fmt not in ("csv", "parquet"):
+        guess = difflib.get_close_matches(fmt, ["csv", "parquet"], n=1)
+        hint = f"; did you mean '{guess[0]}'?" if guess else ""
+        raise CranedynError(f"--format = {fmt!r} is not allowed: allowed: csv, parquet{hint}")
+    ds = open_sweep(store)
+    table = summary_table(ds[["status", "error", *ds.attrs.get("metrics", [])]].load())
+    if fmt == "csv":
+        return atomic_write(out, lambda tmp: table.to_csv(tmp, index=False))
+    return atomic_write(out, lambda tmp: table.to_parquet(tmp, index=False, engine="pyarrow"))
