@@ -1,0 +1,172 @@
+"""The work behind ``cranedyn modes`` and ``cranedyn design-motion``: text, JSON and figures.
+
+:mod:`cranedyn.cli` only declares the options and calls these functions.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import typer
+
+from .errors import CranedynError
+
+
+def _save_figure(fig, path: Path) -> Path:
+    from .result import atomic_write
+
+    suffix = path.suffix.lstrip(".").lower() or "png"
+    if suffix not in ("png", "pdf", "svg"):
+        raise CranedynError(
+            f"--plot: '{path}' has the suffix '.{suffix}'; allowed: .png, .pdf, .svg"
+        )
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, format=suffix, dpi=130))
+
+
+def modes_command(scenario_path: Path, position: float | None, plot: Path | None, json_: bool):
+    """Print the frequency table of a scenario's crane (trolley at ``position``, default
+    midspan), the pendulum frequency and the resonance cable lengths."""
+    from .analysis import frequency_table, resonance_band, swing_length
+    from .scenario import load_scenario
+
+    scenario = load_scenario(scenario_path)
+    span = scenario.girder.length
+    if position is not None and not 0 <= position <= span:
+        raise CranedynError(
+            f"--position = {position!r} is not allowed: must lie on the span [0, {span}] (unit: m)"
+        )
+    table = frequency_table(scenario, position)
+    band = resonance_band(scenario)
+    length = swing_length(scenario)
+    data = {
+        "position_m": table.position,
+        "modes": table.rows(),
+        "pendulum_rad_s": table.pendulum,
+        "pendulum_Hz": table.pendulum / (2 * math.pi),
+        "cable_length_m": length,
+        "resonance_cable_length_unloaded_m": table.resonance_length_unloaded,
+        "resonance_cable_length_loaded_m": table.resonance_length_loaded,
+        "resonance_band_m": [band.low, band.high],
+        "distance_from_resonance_band": band.distance(length),
+    }
+    if plot is not None:
+        from .analysis_plots import plot_frequencies
+
+        data["plot"] = str(_save_figure(plot_frequencies(scenario), plot))
+    if json_:
+        typer.echo(json.dumps(data))
+        return
+    typer.echo(
+        f"{scenario_path}: {scenario.title or 'scenario'} (model {scenario.simulation.model}, "
+        f"trolley + payload at x = {table.position:.4g} m)"
+    )
+    typer.echo(f"  {'mode':>4}  {'unloaded rad/s':>14} {'Hz':>9}  {'loaded rad/s':>14} {'Hz':>9}")
+    for row in data["modes"]:
+        typer.echo(
+            f"  {row['mode']:>4}  {row['unloaded_rad_s']:>14.6g} {row['unloaded_Hz']:>9.4g}  "
+            f"{row['loaded_rad_s']:>14.6g} {row['loaded_Hz']:>9.4g}"
+        )
+    typer.echo(
+        f"  pendulum frequency sqrt(g/l): {table.pendulum:.6g} rad/s = "
+        f"{data['pendulum_Hz']:.4g} Hz (l = {length:.4g} m)"
+    )
+    typer.echo(
+        "  resonance cable length 4 g / w1^2 (pendulum frequency = half the fundamental): "
+        f"{table.resonance_length_loaded:.4g} m loaded here, "
+        f"{table.resonance_length_unloaded:.4g} m unloaded"
+    )
+    typer.echo(
+        f"  resonance band along the move: {band.low:.4g}..{band.high:.4g} m; the cable "
+        + (
+            "lies inside it"
+            if band.distance(length) == 0
+            else f"is {100 * band.distance(length):.4g} % away from it"
+        )
+    )
+    if plot is not None:
+        typer.echo(f"  figure written to {data['plot']}")
+
+
+def design_motion_command(
+    scenario_path: Path, simulate: bool, plot_dir: Path | None, json_: bool
+) -> None:
+    """Print the profile × shaper comparison, the residual-swing minima, and write figures."""
+    from .motion_design import design_options, residual_swing_map, sensitivity_curve
+    from .scenario import load_scenario
+
+    scenario = load_scenario(scenario_path)
+    if scenario.motion.profile == "uniform":
+        raise CranedynError(
+            "motion.profile = 'uniform' is not allowed for design-motion: the trolley never "
+            "stops, so there is no residual swing; allowed: constant, ramp, sine, table"
+        )
+    options = design_options(scenario, simulate=simulate)
+    symmetric = scenario.motion.profile in ("constant", "ramp", "sine")
+    swing_map = residual_swing_map(scenario) if symmetric else None
+    curve = sensitivity_curve(scenario)
+    data = {
+        "options": [o.to_dict() for o in options],
+        "sensitivity_at_10_percent": {
+            shaper: {
+                f"{r:g}": float(np.interp(r, curve["length_ratio"], curve[shaper]["fraction"]))
+                for r in (0.9, 1.1)
+            }
+            for shaper in ("zv", "zvd")
+        },
+    }
+    if swing_map is not None:
+        data["period_s"] = swing_map["period"]
+        data["minima_s"] = {
+            p: {"map": swing_map[p]["minima"].tolist(), "theory": swing_map[p]["zeros"].tolist()}
+            for p in ("constant", "ramp", "sine")
+        }
+    if plot_dir is not None:
+        from .analysis_plots import plot_residual_swing_map, plot_shaper_sensitivity
+
+        files = []
+        if swing_map is not None:
+            fig = plot_residual_swing_map(scenario, swing_map)
+            files.append(_save_figure(fig, plot_dir / "residual_swing_map.png"))
+        fig = plot_shaper_sensitivity(scenario, curve)
+        files.append(_save_figure(fig, plot_dir / "shaper_sensitivity.png"))
+        data["plots"] = [str(f) for f in files]
+    if json_:
+        typer.echo(json.dumps(data))
+        return
+    typer.echo(f"{scenario_path}: {scenario.title or 'scenario'}")
+    header = (
+        f"  {'profile':<9} {'shaper':<6} {'residual swing (rad)':>21} {'simulated (rad)':>16} "
+        f"{'peak accel (m/s2)':>18} {'move time (s)':>14}"
+    )
+    typer.echo(header)
+    for o in options:
+        sim = (
+            "-"
+            if o.residual_swing_simulated_rad is None
+            else f"{o.residual_swing_simulated_rad:.4g}"
+        )
+        typer.echo(
+            f"  {o.profile:<9} {o.shaper:<6} {o.residual_swing_theory_rad:>21.4g} {sim:>16} "
+            f"{o.peak_acceleration_m_s2:>18.4g} {o.move_time_s:>14.5g}"
+        )
+    typer.echo("  (residual swing: small-angle theory on a rigid girder; simulated: the scenario's")
+    typer.echo("   own model, largest |theta| after the stop)")
+    if swing_map is not None:
+        typer.echo(
+            f"  zero residual swing at acceleration times (s), swing period "
+            f"{data['period_s']:.4g} s:"
+        )
+        for p, v in data["minima_s"].items():
+            found = ", ".join(f"{t:.4g}" for t in v["map"]) or "none in range"
+            theory = ", ".join(f"{t:.4g}" for t in v["theory"]) or "none in range"
+            typer.echo(f"    {p:<9} map minima {found}; theory {theory}")
+    s = data["sensitivity_at_10_percent"]
+    typer.echo(
+        "  residual left at -10 % / +10 % cable length: "
+        + "; ".join(f"{k} {100 * v['0.9']:.3g} % / {100 * v['1.1']:.3g} %" for k, v in s.items())
+    )
+    for f in data.get("plots", []):
+        typer.echo(f"  figure written to {f}")

@@ -1,0 +1,111 @@
+"""Figures of the engineering analyses. Each function returns a matplotlib Figure (Agg)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _figure(width: float = 7.0, height: float = 4.2, ncols: int = 1, nrows: int = 1, **kw):
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(width, height), layout="constrained")
+    axes = fig.subplots(nrows, ncols, **kw)
+    return fig, axes
+
+
+def plot_frequencies(scenario, modes: int = 3, samples: int = 61):
+    """Loaded girder frequencies (Hz) against the trolley position, with the unloaded ones,
+    the pendulum frequency and twice it (the resonance criterion)."""
+    from .analysis import frequencies_along_span, frequency_table
+
+    table = frequency_table(scenario)
+    span = scenario.girder.length
+    x = np.linspace(0.0, span, samples)
+    freq = frequencies_along_span(scenario, x) / (2 * np.pi)
+    fig, ax = _figure()
+    for i in range(min(modes, freq.shape[1])):
+        (line,) = ax.plot(x, freq[:, i], label=f"loaded mode {i + 1}")
+        if i < len(table.unloaded):
+            ax.axhline(
+                table.unloaded[i] / (2 * np.pi), color=line.get_color(), ls=":", lw=1,
+                label=f"unloaded mode {i + 1}",
+            )  # fmt: skip
+    fp = table.pendulum / (2 * np.pi)
+    ax.axhline(2 * fp, color="k", ls="--", lw=1, label=f"2 × pendulum frequency ({2 * fp:.3g} Hz)")
+    ax.set_yscale("log")
+    ax.set_xlabel("trolley position x (m)")
+    ax.set_ylabel("natural frequency (Hz)")
+    ax.set_title("Girder natural frequencies with the trolley + payload at x", fontsize=10)
+    ax.legend(fontsize=8, ncols=3, loc="upper center", bbox_to_anchor=(0.5, -0.15))
+    ax.grid(True, which="both", alpha=0.3)
+    return fig
+
+
+def plot_residual_swing_map(scenario, swing_map: dict | None = None):
+    """Residual swing (mrad) against the acceleration time (in swing periods) per profile,
+    with the theoretical zeros marked."""
+    from .motion_design import SYMMETRIC, residual_swing_map
+
+    data = residual_swing_map(scenario) if swing_map is None else swing_map
+    period = data["period"]
+    fig, ax = _figure()
+    for profile in SYMMETRIC:
+        (line,) = ax.plot(
+            data["accel_time"] / period, 1e3 * data[profile]["residual"], label=profile
+        )
+        zeros = data[profile]["zeros"] / period
+        ax.plot(zeros, np.zeros_like(zeros), "o", color=line.get_color(), mfc="none")
+    current = scenario.motion.accel_time / period
+    ax.axvline(
+        current, color="0.5", ls=":", label=f"scenario t_a = {scenario.motion.accel_time:g} s"
+    )
+    ax.set_xlabel(f"acceleration time t_a / swing period T  (T = {period:.3g} s)")
+    ax.set_ylabel("residual swing amplitude (mrad)")
+    ax.set_title("Residual swing after the move (small angles; circles: theoretical zeros)",
+                 fontsize=10)  # fmt: skip
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    ax.set_ylim(bottom=0)
+    return fig
+
+
+def plot_shaper_sensitivity(scenario, curve: dict | None = None, simulated: dict | None = None):
+    """Residual swing fraction |H| of ZV and ZVD shapers against the real / design cable
+    length, with optional simulated points ``{shaper: (ratios, fractions)}``."""
+    from .motion_design import sensitivity_curve
+
+    data = sensitivity_curve(scenario) if curve is None else curve
+    ratio = data["length_ratio"]
+    fig, ax = _figure()
+    for shaper in ("zv", "zvd"):
+        (line,) = ax.plot(ratio, 100 * data[shaper]["fraction"], label=f"{shaper} (theory)")
+        if simulated and shaper in simulated:
+            r, f = simulated[shaper]
+            ax.plot(r, 100 * np.asarray(f), "o", color=line.get_color(), mfc="none",
+                    label=f"{shaper} (simulation)")  # fmt: skip
+    ax.axvspan(0.9, 1.1, color="0.9", zorder=0, label="±10 % cable length")
+    ax.set_xlabel("real cable length / design cable length")
+    ax.set_ylabel("residual swing / unshaped residual swing (%)")
+    ax.set_title("Robustness of the input shapers to cable-length error", fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def plot_shaped_moves(results: dict):
+    """Trolley acceleration and swing angle against time for ``{label: Result}``."""
+    fig, (top, bottom) = _figure(7.0, 5.5, nrows=2, sharex=True)
+    for label, result in results.items():
+        top.plot(result.time, result.trolley_acceleration, label=label)
+        bottom.plot(result.time, 1e3 * result.swing_angle, label=label)
+    top.set_ylabel("trolley acceleration (m/s²)")
+    bottom.set_ylabel("swing angle (mrad)")
+    bottom.set_xlabel("time (s)")
+    top.set_title("Unshaped and shaped moves: acceleration and payload swing", fontsize=10)
+    for ax in (top, bottom):
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    return fig
