@@ -1,0 +1,373 @@
+"""Figures of runs and of the paper's studies.
+
+Every function builds a :class:`matplotlib.figure.Figure` directly (no pyplot, so no global
+state, no GUI backend and nothing is ever shown) and returns it; save it with
+``fig.savefig(path)`` or :func:`save_figure`. Matplotlib is imported inside the functions so
+``import cranedyn`` stays light. Deflections are drawn in mm (downward positive, as in the
+model), angles in rad.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+
+from .result import Result, atomic_write
+
+MM = 1e3  # m -> mm
+#: the paper's labels of the motion phases in its Fig. 6
+PHASE_MARKS = (("A", "acceleration begins"), ("B", "cruise begins"), ("C", "deceleration begins"))
+
+
+def _figure(rows: int = 1, cols: int = 1, size=(8.0, 4.5), **kwargs):
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=size, layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False, **kwargs)
+    return fig, axes
+
+
+def save_figure(fig, path: str | Path, dpi: int = 120) -> Path:
+    """Save a figure atomically; the format follows the extension of ``path``."""
+    path = Path(path)
+    fmt = path.suffix.lstrip(".") or "png"
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, format=fmt, dpi=dpi))
+
+
+def _title(result: Result) -> str:
+    s = result.scenario
+    return s.title or f"{s.simulation.model} model, L = {s.girder.length:g} m"
+
+
+def phase_times(scenario) -> dict[str, float]:
+    """Times (s) at which the motion phases begin: A (accelerate), B (cruise), C (decelerate).
+
+    Empty for motions without phases (``uniform``, ``table``).
+    """
+    m = scenario.motion
+    if m.profile not in ("constant", "ramp", "sine"):
+        return {}
+    from .motion import trolley_motion
+
+    motion = trolley_motion(scenario)
+    return {"A": 0.0, "B": motion.accel_time, "C": motion.accel_time + motion.cruise_time}
+
+
+def time_histories(result: Result):
+    """Eight panels of one run against time.
+
+    Midspan and under-trolley deflection (mm), swing angle (rad), trolley position (m), speed
+    (m/s) and acceleration (m/s²), wheel load and rope tension (kN), midspan moment (MN m).
+    """
+    t = result.time
+    h = result.histories
+    fig, axes = _figure(4, 2, size=(10.0, 9.0), sharex=True)
+    ax = axes.ravel()
+    ax[0].plot(t, h["midspan_deflection"] * MM, label="midspan")
+    ax[0].plot(t, h["trolley_deflection"] * MM, "--", label="under the trolley")
+    ax[0].set_ylabel("deflection (mm, downward +)")
+    ax[0].set_title("girder deflection")
+    ax[0].legend(loc="best", fontsize="small")
+    ax[1].plot(t, h["swing_angle"], color="C2", label="θ")
+    ax[1].set_ylabel("swing angle θ (rad)")
+    ax[1].set_title("payload swing")
+    ax[1].legend(loc="best", fontsize="small")
+    panels = [
+        (ax[2], h["trolley_position"], "position x_c (m)", "trolley position", 1.0),
+        (ax[3], h["trolley_velocity"], "speed v (m/s)", "trolley speed", 1.0),
+        (ax[4], h["trolley_acceleration"], "acceleration a (m/s²)", "trolley acceleration", 1.0),
+        (ax[5], h["wheel_load"], "wheel load P (kN)", "wheel load on the girder", 1e-3),
+        (ax[6], h["rope_tension"], "rope tension T (kN)", "rope tension", 1e-3),
+        (ax[7], h["midspan_moment"], "moment M (MN m)", "midspan bending moment", 1e-6),
+    ]
+    for i, (a, y, ylabel, title, scale) in enumerate(panels):
+        a.plot(t, y * scale, color=f"C{i + 3}", label=title)
+        a.set_ylabel(ylabel)
+        a.set_title(title)
+    for a in ax:
+        a.grid(True, alpha=0.3)
+    for a in axes[-1]:
+        a.set_xlabel("time t (s)")
+    fig.suptitle(_title(result))
+    return fig
+
+
+def phase_plane(result: Result, ax=None, title: str | None = None, legend: bool = True):
+    """The swing phase plane (θ, θ̇), with the points A/B/C where the motion phases begin.
+
+    Draws on ``ax`` if given (and returns its figure), else on a new figure.
+    """
+    if ax is None:
+        fig, axes = _figure(size=(6.0, 5.0))
+        ax = axes[0, 0]
+    else:
+        fig = ax.figure
+    theta, rate = result.histories["swing_angle"], result.histories["swing_rate"]
+    ax.plot(theta, rate, lw=1.0, label="trajectory")
+    for i, (name, when) in enumerate(phase_times(result.scenario).items()):
+        k = int(np.argmin(np.abs(result.time - when)))
+        ax.plot(theta[k], rate[k], "o", color=f"C{i + 1}", label=f"{name}: {PHASE_MARKS[i][1]}")
+        # the three points may coincide (a move that cancels its own swing): spread the labels
+        offset = ((-14, 6), (6, 6), (6, -14))[i]
+        ax.annotate(
+            name, (theta[k], rate[k]), textcoords="offset points", xytext=offset, fontweight="bold"
+        )
+    ax.plot(theta[-1], rate[-1], "s", color="k", label=f"end, t = {result.time[-1]:.4g} s")
+    ax.axhline(0, color="0.7", lw=0.5)
+    ax.axvline(0, color="0.7", lw=0.5)
+    ax.set_xlabel("swing angle θ (rad)")
+    ax.set_ylabel("swing rate dθ/dt (rad/s)")
+    ax.set_title(title or f"phase plane: {_title(result)}")
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(5))
+    if legend:
+        ax.legend(loc="best", fontsize="small")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def motion_profiles(scenarios: Mapping[str, object], duration: float | None = None):
+    """The paper's Fig. 2: acceleration, speed and position of several trolley moves.
+
+    ``scenarios`` maps a legend label to a scenario; the kinematics come from the motion
+    alone (no simulation).
+    """
+    from .motion import trolley_motion
+
+    fig, axes = _figure(3, 1, size=(8.0, 8.0), sharex=True)
+    for i, (label, scenario) in enumerate(scenarios.items()):
+        motion = trolley_motion(scenario)
+        end = duration or motion.end_time * 1.05
+        t = np.unique(np.r_[np.linspace(0.0, end, 2001), motion.breakpoints])
+        # both one-sided limits at the breakpoints draw the jumps of a(t) as vertical lines
+        left, right = motion.evaluate(t, side=-1), motion.evaluate(t, side=+1)
+        tt = np.repeat(t, 2)
+        aa = np.ravel(np.column_stack([left.a, right.a]))
+        peak = float(np.max(np.abs(aa)))
+        axes[0, 0].plot(tt, aa, color=f"C{i}", label=f"{label} (peak {peak:.4f} m/s²)")
+        axes[1, 0].plot(t, left.v, color=f"C{i}", label=label)
+        axes[2, 0].plot(t, left.x - left.x[0], color=f"C{i}", label=label)
+    for ax, ylabel, title in zip(
+        axes[:, 0],
+        ("acceleration a (m/s²)", "speed v (m/s)", "displacement x_c − x_c(0) (m)"),
+        ("trolley acceleration", "trolley speed", "trolley displacement"),
+        strict=True,
+    ):
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="best", fontsize="small")
+    axes[-1, 0].set_xlabel("time t (s)")
+    return fig
+
+
+def moving_mass_validation(mass: Result, force: Result, t_ref, w_ref, static: float | None = None):
+    """The paper's Fig. 3: midspan deflection under a moving mass, a moving force and the
+    closed-form moving-force series (``t_ref`` in s, ``w_ref`` in m)."""
+    fig, axes = _figure(size=(8.0, 4.8))
+    ax = axes[0, 0]
+    s = mass.scenario
+    m = s.trolley.mass + s.payload.mass
+    ax.plot(mass.time, mass.midspan_deflection * MM, label=f"moving mass {m:g} kg (simulated)")
+    ax.plot(force.time, force.midspan_deflection * MM, "--", label="moving force (simulated)")
+    ax.plot(
+        t_ref,
+        np.asarray(w_ref) * MM,
+        ":",
+        color="k",
+        lw=2,
+        label="moving force, Frýba's series (closed form)",
+    )
+    if static is not None:
+        ax.axhline(static * MM, color="0.5", lw=0.8, label="static deflection, load at midspan")
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("midspan deflection (mm, downward +)")
+    ax.set_title(
+        f"moving-mass validation: {m:g} kg at {s.motion.max_speed:g} m/s, L = {s.girder.length:g} m"
+    )
+    ax.legend(loc="best", fontsize="small")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def swing_validation(result: Result, theta_ref):
+    """The paper's Fig. 4: simulated swing angle against a reference on the same times."""
+    fig, axes = _figure(2, 1, size=(8.0, 6.0), sharex=True, height_ratios=[3, 1])
+    theta_ref = np.asarray(theta_ref)
+    ax = axes[0, 0]
+    ax.plot(result.time, result.swing_angle, label="simulated (flexible girder, nonlinear)")
+    ax.plot(
+        result.time, theta_ref, "--", color="k", label="closed form (rigid support, small angles)"
+    )
+    for name, when in phase_times(result.scenario).items():
+        ax.axvline(when, color="0.6", lw=0.8)
+        ax.annotate(
+            name,
+            (when, 1.0),
+            xycoords=("data", "axes fraction"),
+            xytext=(3, -12),
+            textcoords="offset points",
+        )
+    ax.set_ylabel("swing angle θ (rad)")
+    s = result.scenario
+    ax.set_title(
+        f"swing validation: L = {s.girder.length:g} m, l = {s.payload.cable_length:g} m, "
+        f"θ(0) = {s.payload.initial_angle:g} rad"
+    )
+    low, high = ax.get_ylim()
+    ax.set_ylim(low - 0.3 * (high - low), high)  # room for the legend below the curves
+    ax.legend(loc="lower center", fontsize="small", ncols=2)
+    ax.grid(True, alpha=0.3)
+    axes[1, 0].plot(result.time, result.swing_angle - theta_ref, color="C3")
+    axes[1, 0].set_ylabel("difference (rad)")
+    axes[1, 0].set_xlabel("time t (s)")
+    axes[1, 0].grid(True, alpha=0.3)
+    return fig
+
+
+def _zoom_on_peak(ax, curves) -> None:
+    """Limit ``ax`` to the neighbourhood of the maximum of ``curves`` [(t, y), ...].
+
+    The first curve sets the time of the peak; the window spans the times where it stays
+    within the spread of the curves' peaks, widened by half.
+    """
+    t0, y0 = curves[0]
+    tops = [float(np.max(y)) for _, y in curves]
+    top = max(tops)
+    bottom = top - max(3 * (top - min(tops)), 1e-3 * abs(top), 1e-9)
+    above = np.flatnonzero(y0 >= bottom)
+    lo, hi = (t0[above[0]], t0[above[-1]]) if above.size else (t0[0], t0[-1])
+    half = max(0.75 * (hi - lo), 0.01 * (t0[-1] - t0[0]))
+    mid = 0.5 * (lo + hi)
+    ax.set_xlim(mid - half, mid + half)
+    ax.set_ylim(bottom, top + 0.25 * (top - bottom))
+
+
+def deflection_comparison(results: Mapping[str, Result], title: str, paper_mm=None):
+    """Midspan deflection of several runs, one curve each (the paper's Fig. 5).
+
+    The lower panel zooms on the peaks. ``paper_mm`` optionally maps the same labels to a
+    published maximum (mm), drawn as a dotted horizontal line.
+    """
+    fig, axes = _figure(2, 1, size=(8.0, 7.0), height_ratios=[3, 2])
+    full, zoom = axes[0, 0], axes[1, 0]
+    peaks = []
+    for i, (label, r) in enumerate(results.items()):
+        peak = r.summary()["max_midspan_deflection_m"] * MM
+        peaks.append(peak)
+        for ax in (full, zoom):
+            ax.plot(
+                r.time,
+                r.midspan_deflection * MM,
+                color=f"C{i}",
+                label=f"{label}: max {peak:.2f} mm" if ax is full else None,
+            )
+        if paper_mm and label in paper_mm:
+            zoom.axhline(
+                paper_mm[label],
+                color=f"C{i}",
+                ls=":",
+                lw=1.2,
+                label=f"paper's max for {label}: {paper_mm[label]:.2f} mm",
+            )
+    for ax in (full, zoom):
+        ax.set_xlabel("time t (s)")
+        ax.set_ylabel("midspan deflection (mm, downward +)")
+        ax.grid(True, alpha=0.3)
+    full.set_title(title)
+    full.legend(loc="lower center", fontsize="small")
+    zoom.set_title("near the maximum")
+    top = max(peaks + list((paper_mm or {}).values()))
+    bottom = min(peaks) - max(0.1, 0.5 * (top - min(peaks)))
+    zoom.set_ylim(bottom, top + 1.0 * (top - bottom))
+    if paper_mm:
+        zoom.legend(loc="upper right", fontsize="x-small")
+    return fig
+
+
+def phase_planes(results: Mapping[str, Result], title: str):
+    """Several phase planes side by side (the paper's Fig. 6), with one shared legend."""
+    n = len(results)
+    fig, axes = _figure(1, n, size=(5.0 * n, 5.2))
+    for ax, (label, r) in zip(axes[0], results.items(), strict=True):
+        phase_plane(r, ax=ax, title=label, legend=False)
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    labels = [lb if not lb.startswith("end") else "end of the run" for lb in labels]
+    fig.legend(handles, labels, loc="outside lower center", ncols=len(labels), fontsize="small")
+    fig.suptitle(title)
+    return fig
+
+
+def with_without(with_swing: Mapping[str, Result], without: Result, title: str):
+    """Midspan deflection with swing (solid, one per label) and without (dashed): Figs. 7/9/10.
+
+    The lower panel zooms on the maximum, where the curves separate a little.
+    """
+    fig, axes = _figure(2, 1, size=(8.0, 7.0), height_ratios=[3, 2])
+    curves = []
+    for ax in axes[:, 0]:
+        for i, (label, r) in enumerate(with_swing.items()):
+            ax.plot(
+                r.time,
+                r.midspan_deflection * MM,
+                color=f"C{i}",
+                lw=1.0,
+                label=f"with swing, {label}",
+            )
+            curves.append((r.time, r.midspan_deflection * MM))
+        ax.plot(
+            without.time,
+            without.midspan_deflection * MM,
+            "--",
+            color="k",
+            lw=1.2,
+            label="without swing (payload fixed to the trolley)",
+        )
+        ax.set_xlabel("time t (s)")
+        ax.set_ylabel("midspan deflection (mm, downward +)")
+        ax.grid(True, alpha=0.3)
+    axes[0, 0].set_title(title)
+    axes[0, 0].legend(loc="lower center", fontsize="small")
+    axes[1, 0].set_title("near the maximum")
+    _zoom_on_peak(axes[1, 0], [(without.time, without.midspan_deflection * MM)] + curves)
+    return fig
+
+
+def differences(curves: Mapping[str, Sequence[np.ndarray]], title: str):
+    """With-minus-without midspan deflection (mm) per label: Figs. 8/11/12.
+
+    ``curves`` maps a label to ``(time (s), difference (m))``.
+    """
+    fig, axes = _figure(size=(8.0, 4.8))
+    ax = axes[0, 0]
+    for i, (label, (t, d)) in enumerate(curves.items()):
+        d = np.asarray(d)
+        ax.plot(
+            t,
+            d * MM,
+            color=f"C{i}",
+            lw=1.0,
+            label=f"{label} (max |Δ| {np.max(np.abs(d)) * MM:.3g} mm)",
+        )
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel("with − without swing (mm)")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize="small")
+    ax.grid(True, alpha=0.3)
+    return fig
+
+
+def run_figures(result: Result, out: str | Path, stem: str = "") -> list[Path]:
+    """Write the time histories and the phase plane of one run as PNG files into ``out``."""
+    out = Path(out)
+    prefix = f"{stem}_" if stem else ""
+    paths = []
+    for name, fig in (
+        ("time_histories", time_histories(result)),
+        ("phase_plane", phase_plane(result)),
+    ):
+        paths.append(save_figure(fig, out / f"{prefix}{name}.png"))
+    return paths
