@@ -1,0 +1,642 @@
+"""The compiled Newmark-Newton step loop: O(N) work per step, no allocation in the loop.
+
+This is the fast path of :func:`cranedyn.simulate` (``simulation.integrator = "kernel"``). It
+integrates exactly the equations and the step sequence of :mod:`cranedyn.newmark` (the same
+predictors, the same exact Newton tangent, the same stopping test, the same restarts at motion
+breakpoints) and is tested against it to round-off.
+
+Why O(N): with φ, φ', φ'' the mode shapes at the trolley, every moving-mass term in the girder
+block of the Newmark tangent is ``φ bᵀ`` with ``b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'')``, and the
+modal mass, damping and stiffness are diagonal, so the girder block is ``D + m φ bᵀ`` (a rank-one
+update of a diagonal matrix; not symmetric). The payload adds one bordering row ``f bᵀ`` and
+column ``e φ``. Sherman–Morrison solves the girder block in O(N), and the Schur complement of
+the border is a scalar. The shapes ``sin(iπx/L)``, ``cos(iπx/L)`` come from the angle-addition
+recurrence (a rotation, stable), so each step costs two transcendental calls instead of 2N.
+
+numba is imported here and nowhere else; the rest of the package imports this module only
+when a kernel run is requested, so ``import cranedyn`` stays light.
+
+Adding a model
+--------------
+A model is a small set of ``@njit`` functions and one integer id:
+
+1. ``_<name>_residual(acc, u, vel, phi, dphi, ddphi, v, a, par, tz, w2, r)``: write ``R`` into
+   ``r`` exactly as ``models.<Model>.residual`` does (girder rows first, then the extra rows).
+2. ``_<name>_solve(acc, u, vel, phi, dphi, ddphi, v, a, par, tz, w2, gdt, bdt2, rhs, out, z, w,
+   b)``: solve ``S out = rhs`` with the tangent ``S = ∂R/∂ü + gdt ∂R/∂u̇ + bdt2 ∂R/∂u`` (with
+   ``gdt = bdt2 = 0`` this is the mass matrix, used for the restarts). ``z, w, b`` are length-N
+   work arrays. Extra degrees of freedom are a border of k rows and columns: eliminate them
+   with a k × k Schur complement built from Sherman–Morrison solves of the girder block.
+3. ``_<name>_outputs(acc, u, vel, phi, dphi, ddphi, v, a, par, out)``: write swing angle,
+   swing rate, wheel load (before the on-span mask) and rope tension into ``out[0:4]``, as
+   ``models.<Model>.outputs`` does.
+4. Give it the next id in :data:`MODEL_IDS`, add one branch to each of ``_residual``, ``_solve``
+   and ``_outputs``, and extend :func:`_parameters` if it needs more constants in ``par``.
+5. Add it to the model list of ``tests/test_kernel.py``: the equivalence tests then cover it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from .errors import CranedynError, SimulationError
+from .newmark import Drive, NewmarkSettings, Trajectory
+
+#: model name -> integer id used by the compiled dispatchers
+MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2}
+
+# Layout of the parameter vector ``par``.
+P_MB, P_M, P_MC, P_MP, P_L, P_G, P_EI = range(7)
+
+#: columns of the history rows, in the order of :data:`cranedyn.result.VARIABLES`
+HISTORY_COLUMNS = (
+    "trolley_position",
+    "trolley_velocity",
+    "trolley_acceleration",
+    "midspan_deflection",
+    "trolley_deflection",
+    "swing_angle",
+    "swing_rate",
+    "wheel_load",
+    "rope_tension",
+    "midspan_moment",
+)
+
+# Layout of the running-extremes vector (every step, not only the kept rows).
+E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
+E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
+
+#: summary key of each entry of the running-extremes vector
+EXTREME_KEYS = (
+    "max_midspan_deflection_m",
+    "time_of_max_midspan_deflection_s",
+    "max_abs_swing_angle_rad",
+    "residual_swing_amplitude_rad",
+    "max_abs_trolley_acceleration_m_s2",
+    "max_wheel_load_N",
+    "min_wheel_load_N",
+    "max_rope_tension_N",
+    "max_trolley_deflection_m",
+    "max_midspan_moment_Nm",
+)
+
+# Kernel status codes.
+OK, DIVERGED, NO_CONVERGENCE = 0, 1, 2
+
+#: steps per chunk: the motion is sampled one chunk at a time, so memory does not grow with
+#: the duration (a chunk's Drive and its temporaries are a few MB)
+CHUNK_STEPS = 1 << 15
+
+
+# -- the models: scalar functions only ------------------------------------------------------
+# Every model in this family couples to the girder only through the girder acceleration under
+# the trolley, Ẅ = φᵀq̈ + h. Its girder rows are m_b(q̈ + 2ζωq̇ + ω²q) − φ P, with P the wheel
+# load, and it may add up to two border unknowns y (θ for the pendulum). A model therefore is
+# one scalar function returning, for given Ẅ, a and border state (y, ẏ, ÿ):
+#
+#   P        the wheel load (N)
+#   alpha    −∂P/∂Ẅ (kg)
+#   r1, r2   the border residuals
+#   e1, e2   −∂P/∂y_j, combined with the Newmark weights (∂/∂ÿ + γΔt ∂/∂ẏ + βΔt² ∂/∂y)
+#   f1, f2   ∂r_j/∂Ẅ
+#   dij      ∂r_i/∂y_j, combined with the Newmark weights
+#
+# and a second one returning the outputs (swing angle, swing rate, wheel load, rope tension).
+# Scalars in, scalars out: numba inlines these, so the model costs nothing per call.
+
+
+@njit(cache=True)
+def _force_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
+    mg = par[P_M] * par[P_G]
+    return mg, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def _force_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
+    return 0.0, 0.0, par[P_M] * par[P_G], par[P_MP] * par[P_G]
+
+
+@njit(cache=True)
+def _mass_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
+    m = par[P_M]
+    return m * (par[P_G] - w_dd), m, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def _mass_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
+    g = par[P_G]
+    return 0.0, 0.0, par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
+
+
+@njit(cache=True)
+def _pendulum_terms(w_dd, a, th, y2, thd, yd2, thdd, ydd2, gdt, bdt2, par):
+    # models.Pendulum.residual and .jacobians, written for the single border unknown θ.
+    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
+    s, c = np.sin(th), np.cos(th)
+    load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
+    r1 = mp * l * (l * thdd + a * c + (g - w_dd) * s)
+    e1 = -mp * l * (s + gdt * (2 * thd * c) + bdt2 * (thdd * c - thd**2 * s))
+    f1 = -mp * l * s
+    d11 = mp * l**2 + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
+    return load, m, r1, 0.0, e1, 0.0, f1, 0.0, d11, 0.0, 0.0, 0.0
+
+
+@njit(cache=True)
+def _pendulum_outputs(w_dd, a, th, y2, thd, yd2, thdd, ydd2, par):
+    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
+    s, c = np.sin(th), np.cos(th)
+    load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
+    return th, thd, load, mp * (g * c - a * s - w_dd * c + l * thd**2)
+
+
+@njit(cache=True)
+def _terms(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
+    """Dispatch :data:`MODEL_IDS` -> the model's coupling terms."""
+    if model == 0:
+        return _force_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+    if model == 1:
+        return _mass_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+    return _pendulum_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+
+
+@njit(cache=True)
+def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
+    """Dispatch :data:`MODEL_IDS` -> (swing angle, swing rate, wheel load, rope tension)."""
+    if model == 0:
+        return _force_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
+    if model == 1:
+        return _mass_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
+    return _pendulum_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
+
+
+# -- the girder: O(N) pieces shared by every model -------------------------------------------
+@njit(cache=True)
+def _shapes(x, on_span, k, phi, dphi, ddphi):
+    """φ, φ', φ'' at ``x`` (m) by the angle-addition recurrence; zero off the span."""
+    n = k.size
+    if not on_span:
+        for i in range(n):
+            phi[i] = 0.0
+            dphi[i] = 0.0
+            ddphi[i] = 0.0
+        return
+    s1 = np.sin(k[0] * x)
+    c1 = np.cos(k[0] * x)
+    s, c = s1, c1
+    for i in range(n):
+        phi[i] = s
+        dphi[i] = k[i] * c
+        ddphi[i] = -(k[i] * k[i]) * s
+        s, c = s * c1 + c * s1, c * c1 - s * s1
+
+
+@njit(cache=True)
+def _w_dd(acc, u, vel, phi, dphi, ddphi, v, a):
+    """Girder acceleration under the trolley, Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (aφ' + v²φ'')ᵀq (m/s²)."""
+    direct = 0.0
+    first = 0.0
+    second = 0.0
+    for i in range(phi.size):
+        direct += phi[i] * acc[i]
+        first += 2 * v * dphi[i] * vel[i]
+        second += (a * dphi[i] + v * v * ddphi[i]) * u[i]
+    return direct + (first + second)
+
+
+@njit(cache=True)
+def _prepare(phi, dphi, ddphi, v, a, mb, tz, w2, gdt, bdt2, dinv, z, b):
+    """The step-constant parts of the tangent: D⁻¹, z = D⁻¹φ, b, and returns σ = bᵀz.
+
+    D = m_b(1 + γΔt 2ζω + βΔt² ω²) is the diagonal of the girder block and
+    b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'') = ∂Ẅ/∂q̈ along the Newmark update.
+    """
+    sigma = 0.0
+    for i in range(phi.size):
+        dinv[i] = 1.0 / (mb + gdt * (mb * tz[i]) + bdt2 * (mb * w2[i]))
+        z[i] = phi[i] * dinv[i]
+        b[i] = phi[i] + gdt * (2 * v * dphi[i]) + bdt2 * (a * dphi[i] + v * v * ddphi[i])
+        sigma += b[i] * z[i]
+    return sigma
+
+
+@njit(cache=True)
+def _newton_update(
+    model, nb, acc, u, vel, phi, dphi, ddphi, v, a, par, tz, w2, gdt, bdt2, dinv, z, b, sigma,
+    delta,
+):  # fmt: skip
+    """Solve ``S δ = −R`` at the state ``(acc, u, vel)`` in O(N); ``δ`` goes into ``delta``.
+
+    S = [[D + α φ bᵀ, φ eᵀ], [f bᵀ, d]]. With w = D⁻¹(−R_q), ρ = bᵀw and s = 1 + ασ,
+    Sherman–Morrison gives (D + αφbᵀ)⁻¹φ = z/s and bᵀ(D + αφbᵀ)⁻¹(−R_q) = ρ/s, so the border
+    solves the Schur complement (d − f eᵀ σ/s) y = −R_y − f ρ/s (1 × 1 or 2 × 2), and
+    δ_q = w − z (αρ + eᵀy)/s.
+    """
+    n = phi.size
+    mb = par[P_MB]
+    w_dd = _w_dd(acc, u, vel, phi, dphi, ddphi, v, a)
+    y1 = u[n] if nb > 0 else 0.0
+    yd1 = vel[n] if nb > 0 else 0.0
+    ydd1 = acc[n] if nb > 0 else 0.0
+    y2 = u[n + 1] if nb > 1 else 0.0
+    yd2 = vel[n + 1] if nb > 1 else 0.0
+    ydd2 = acc[n + 1] if nb > 1 else 0.0
+    load, alpha, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22 = _terms(
+        model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par
+    )
+    rho = 0.0
+    for i in range(n):
+        # −R_q, then w = D⁻¹(−R_q): the same residual as models.*.residual.
+        r = mb * (acc[i] + tz[i] * vel[i] + w2[i] * u[i]) - phi[i] * load
+        delta[i] = -r * dinv[i]
+        rho += b[i] * delta[i]
+    s = 1.0 + alpha * sigma
+    ey = 0.0
+    if nb == 1:
+        y = (-r1 - f1 * rho / s) / (d11 - f1 * e1 * sigma / s)
+        delta[n] = y
+        ey = e1 * y
+    elif nb == 2:
+        a11 = d11 - f1 * e1 * sigma / s
+        a12 = d12 - f1 * e2 * sigma / s
+        a21 = d21 - f2 * e1 * sigma / s
+        a22 = d22 - f2 * e2 * sigma / s
+        g1 = -r1 - f1 * rho / s
+        g2 = -r2 - f2 * rho / s
+        det = a11 * a22 - a12 * a21
+        ya = (g1 * a22 - a12 * g2) / det
+        yb = (a11 * g2 - a21 * g1) / det
+        delta[n] = ya
+        delta[n + 1] = yb
+        ey = e1 * ya + e2 * yb
+    factor = (alpha * rho + ey) / s
+    for i in range(n):
+        delta[i] -= z[i] * factor
+
+
+# -- the step loop ----------------------------------------------------------------------------
+@njit(cache=True)
+def _record(
+    row, t, x, v, a, model, nb, acc, u, vel, phi, dphi, ddphi, par, s_mid, c_mid, stop_row,
+    every, last_row, extremes, rows_h, rows_state, counters,
+):  # fmt: skip
+    """Outputs at grid point ``row``: update the running extremes (every step), and keep the
+    row if it is every ``every``-th or the last."""
+    n = phi.size
+    w_dd = _w_dd(acc, u, vel, phi, dphi, ddphi, v, a)
+    y1 = u[n] if nb > 0 else 0.0
+    yd1 = vel[n] if nb > 0 else 0.0
+    ydd1 = acc[n] if nb > 0 else 0.0
+    y2 = u[n + 1] if nb > 1 else 0.0
+    yd2 = vel[n + 1] if nb > 1 else 0.0
+    ydd2 = acc[n + 1] if nb > 1 else 0.0
+    angle, rate, wheel, rope = _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
+    on = False
+    mid = 0.0
+    under = 0.0
+    curvature = 0.0
+    for i in range(n):
+        on = on or phi[i] != 0.0  # as models.LoadPoint.on_span
+        mid += u[i] * s_mid[i]
+        under += phi[i] * u[i]
+        curvature += u[i] * c_mid[i]
+    if not on:
+        wheel = 0.0
+    moment = par[P_EI] * curvature
+    theta = abs(angle)
+    # Strict comparison keeps the first occurrence, as numpy's argmax does.
+    if mid > extremes[E_MAX_MID]:
+        extremes[E_MAX_MID] = mid
+        extremes[E_T_MAX_MID] = t
+    extremes[E_MAX_THETA] = max(extremes[E_MAX_THETA], theta)
+    if stop_row >= 0 and row >= stop_row:
+        extremes[E_RESIDUAL] = max(extremes[E_RESIDUAL], theta)
+    extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(a))
+    extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
+    extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
+    extremes[E_MAX_ROPE] = max(extremes[E_MAX_ROPE], rope)
+    extremes[E_MAX_TROLLEY] = max(extremes[E_MAX_TROLLEY], under)
+    extremes[E_MAX_MOMENT] = max(extremes[E_MAX_MOMENT], moment)
+    if row % every == 0 or row == last_row:
+        j = counters[0]
+        rows_h[j, 0] = t
+        rows_h[j, 1] = x
+        rows_h[j, 2] = v
+        rows_h[j, 3] = a
+        rows_h[j, 4] = mid
+        rows_h[j, 5] = under
+        rows_h[j, 6] = angle
+        rows_h[j, 7] = rate
+        rows_h[j, 8] = wheel
+        rows_h[j, 9] = rope
+        rows_h[j, 10] = moment
+        kept = rows_state.shape[1]
+        for i in range(u.size):
+            rows_state[j, 0, i] = u[i]
+            if kept == 3:
+                rows_state[j, 1, i] = vel[i]
+                rows_state[j, 2, i] = acc[i]
+        counters[0] = j + 1
+
+
+@njit(cache=True)
+def _run(
+    model, nb, linear, par, tz, w2, k, s_mid, c_mid,
+    t, x, v, a_start, a_end, on_span, restart,
+    first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
+    u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
+):  # fmt: skip
+    """Integrate the steps of one chunk of the grid, carrying ``(u, vel, acc)`` in place.
+
+    ``first_row`` is the global index of ``t[0]``; ``last_row`` that of the run's final grid
+    point. On failure ``counters[1]`` holds the status code, ``counters[2]`` the local step
+    and ``info[0]`` the last ``|Δü|``.
+    """
+    n = k.size
+    dof = u.size
+    mb = par[P_MB]
+    # Work arrays: allocated once per chunk, never inside the step loop.
+    phi = np.empty(n)
+    dphi = np.empty(n)
+    ddphi = np.empty(n)
+    dinv = np.empty(n)
+    z = np.empty(n)
+    b = np.empty(n)
+    zeros = np.zeros(dof)
+    delta = np.empty(dof)
+    new = np.empty(dof)
+    u_pred = np.empty(dof)
+    v_pred = np.empty(dof)
+    u_new = np.empty(dof)
+    v_new = np.empty(dof)
+    for step in range(t.size - 1):
+        row = first_row + step
+        if restart[step]:
+            # A breakpoint: ü from the equations of motion with the step's right limits
+            # (R is affine in ü, so one solve with the mass matrix from ü = 0 is exact).
+            xs, vs, as_ = x[step], v[step], a_start[step]
+            _shapes(xs, on_span[step], k, phi, dphi, ddphi)
+            sigma = _prepare(phi, dphi, ddphi, vs, as_, mb, tz, w2, 0.0, 0.0, dinv, z, b)
+            _newton_update(model, nb, zeros, u, vel, phi, dphi, ddphi, vs, as_, par, tz, w2,
+                           0.0, 0.0, dinv, z, b, sigma, acc)  # fmt: skip
+            if row == 0:
+                _record(0, t[0], xs, vs, as_, model, nb, acc, u, vel, phi, dphi, ddphi, par,
+                        s_mid, c_mid, stop_row, every, last_row, extremes, rows_h, rows_state,
+                        counters)  # fmt: skip
+        dt = t[step + 1] - t[step]
+        gdt = gamma * dt
+        bdt2 = beta * dt**2
+        half = (0.5 - beta) * dt**2
+        for i in range(dof):
+            u_pred[i] = u[i] + dt * vel[i] + half * acc[i]
+            v_pred[i] = vel[i] + (1 - gamma) * dt * acc[i]
+            new[i] = acc[i]
+        xe, ve, ae = x[step + 1], v[step + 1], a_end[step]
+        _shapes(xe, on_span[step], k, phi, dphi, ddphi)
+        sigma = _prepare(phi, dphi, ddphi, ve, ae, mb, tz, w2, gdt, bdt2, dinv, z, b)
+        converged = False
+        for it in range(1, max_iter + 1):
+            for i in range(dof):
+                u_new[i] = u_pred[i] + bdt2 * new[i]
+                v_new[i] = v_pred[i] + gdt * new[i]
+            _newton_update(model, nb, new, u_new, v_new, phi, dphi, ddphi, ve, ae, par, tz, w2,
+                           gdt, bdt2, dinv, z, b, sigma, delta)  # fmt: skip
+            finite = True
+            big_delta = 0.0
+            big_new = 0.0
+            for i in range(dof):
+                new[i] += delta[i]
+                finite = finite and np.isfinite(new[i])
+                big_delta = max(big_delta, abs(delta[i]))
+                big_new = max(big_new, abs(new[i]))
+            iterations[step] = it
+            info[0] = big_delta
+            if not finite:
+                counters[1] = DIVERGED
+                counters[2] = step
+                return
+            if linear or big_delta <= tol * (1 + big_new):
+                converged = True
+                break
+        if not converged:
+            counters[1] = NO_CONVERGENCE
+            counters[2] = step
+            return
+        for i in range(dof):
+            acc[i] = new[i]
+            u[i] = u_pred[i] + bdt2 * acc[i]
+            vel[i] = v_pred[i] + gdt * acc[i]
+        _record(row + 1, t[step + 1], xe, ve, ae, model, nb, acc, u, vel, phi, dphi, ddphi, par,
+                s_mid, c_mid, stop_row, every, last_row, extremes, rows_h, rows_state,
+                counters)  # fmt: skip
+    counters[1] = OK
+
+
+# -- Python side --------------------------------------------------------------------------------
+#: number of border unknowns (beyond the N girder coordinates) of each model id
+BORDER = {0: 0, 1: 0, 2: 1}
+
+
+def _parameters(model):
+    """Id, border size, linearity and constant arrays of a :class:`~cranedyn.models.CraneModel`."""
+    if model.name not in MODEL_IDS:
+        raise CranedynError(
+            f"simulation.model = {model.name!r} has no compiled kernel yet (kernels exist for "
+            f"{', '.join(MODEL_IDS)}); set simulation.integrator = 'reference'"
+        )
+    model_id = MODEL_IDS[model.name]
+    girder = model.girder
+    par = np.zeros(7)
+    par[P_MB], par[P_M], par[P_MC], par[P_MP] = model.m_b, model.m, model.m_c, model.m_p
+    par[P_L], par[P_G], par[P_EI] = model.l, model.g, girder.flexural_rigidity
+    k = np.ascontiguousarray(girder.wavenumbers)
+    kx = np.multiply.outer(girder.length / 2, k)  # as girder.deflection and girder.moment do
+    return (
+        model_id,
+        BORDER[model_id],
+        bool(model.linear),
+        par,
+        2 * model.zeta * model.omega,
+        model.omega**2,
+        k,
+        np.sin(kx),
+        k**2 * np.sin(kx),
+    )
+
+
+def output_rows(n_steps: int, every: int) -> np.ndarray:
+    """Grid indices kept in the output: 0, every, 2 every, ..., and always the last, n_steps."""
+    rows = np.arange(0, n_steps + 1, every)
+    return rows if rows[-1] == n_steps else np.append(rows, n_steps)
+
+
+@dataclass
+class KernelRun:
+    """What :func:`run` returns: the kept rows, and extremes over every step.
+
+    Attributes
+    ----------
+    rows : ndarray of int, shape (m,)
+        Grid indices of the kept rows (see :func:`output_rows`).
+    time : ndarray, shape (m,)
+        Their times (s).
+    histories : dict of str to ndarray, shape (m,)
+        The physical time histories (:data:`HISTORY_COLUMNS`) at the kept rows.
+    u : ndarray, shape (m, n_dof)
+        The state at the kept rows (modal coordinates first).
+    extremes : dict
+        Summary values over every step, keyed by summary key (:data:`EXTREME_KEYS`).
+    newton_iterations : int
+        Newton iterations of the whole run.
+    """
+
+    rows: np.ndarray
+    time: np.ndarray
+    histories: dict[str, np.ndarray]
+    u: np.ndarray
+    extremes: dict
+    newton_iterations: int
+
+
+def _fail(code: int, time: float, delta: float, settings: NewmarkSettings):
+    """Raise the same SimulationError as the reference integrator."""
+    if code == DIVERGED:
+        raise SimulationError(
+            f"the solution diverged at t = {time:.6g} s (non-finite acceleration); reduce "
+            "simulation.dt",
+            time,
+        )
+    raise SimulationError(
+        f"Newton did not converge at t = {time:.6g} s: |Δü| = {delta:.3g} after "
+        f"{settings.max_iter} iterations; reduce simulation.dt or raise "
+        "simulation.max_newton_iter",
+        time,
+    )
+
+
+def _new_extremes() -> np.ndarray:
+    e = np.full(len(EXTREME_KEYS), -np.inf)
+    e[E_T_MAX_MID] = 0.0
+    e[E_MIN_WHEEL] = np.inf
+    return e
+
+
+def run(
+    model,
+    motion,
+    t: np.ndarray,
+    span: float,
+    u0: np.ndarray,
+    v0: np.ndarray,
+    settings: NewmarkSettings,
+    output_every: int = 1,
+    stop_time: float | None = None,
+    progress=None,
+    chunk_steps: int = CHUNK_STEPS,
+) -> KernelRun:
+    """Integrate over the grid ``t`` (s), sampling the motion one chunk at a time.
+
+    Memory is the kept rows plus one chunk, whatever the duration.
+
+    Parameters
+    ----------
+    model : CraneModel
+    motion : TrolleyMotion
+    t : ndarray, shape (n + 1,)
+        The time grid (:func:`cranedyn.motion.time_grid`).
+    span : float
+        Girder length L (m).
+    u0, v0 : ndarray, shape (n_dof,)
+        Initial state.
+    settings : NewmarkSettings
+    output_every : int
+        Keep every k-th grid point (and the last) in the output.
+    stop_time : float or None
+        The trolley's stop time (s); the residual swing is the largest |θ| from there on.
+        None (or later than the run) makes ``residual_swing_amplitude_rad`` None.
+    progress : callable, optional
+        ``progress(done_steps, total_steps)``, called after each chunk.
+    chunk_steps : int
+        Steps per chunk of sampled motion.
+
+    Raises
+    ------
+    SimulationError
+        As :func:`cranedyn.newmark.integrate`, with the same message.
+    """
+    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid = _parameters(model)
+    n = len(t) - 1
+    every = int(output_every)
+    rows = output_rows(n, every)
+    duration = float(t[-1])
+    if stop_time is None or stop_time > duration:
+        stop_row = -1
+    else:
+        # The same "after the stop" test as Result.summary.
+        stop_row = int(np.searchsorted(t, stop_time - 1e-9 * max(1.0, duration), side="left"))
+    rows_h = np.empty((len(rows), 1 + len(HISTORY_COLUMNS)))
+    rows_state = np.empty((len(rows), 1, model.n_dof))
+    extremes = _new_extremes()
+    counters = np.zeros(3, dtype=np.int64)
+    info = np.zeros(1)
+    u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(model.n_dof)
+    iterations = np.zeros(min(chunk_steps, n), dtype=np.int64)
+    total_iterations = 0
+    for lo in range(0, n, chunk_steps):
+        hi = min(lo + chunk_steps, n)
+        drive = Drive.sample(motion, t[lo : hi + 1], span)
+        # Drive.sample marks its first step as a restart; only a real breakpoint is one.
+        drive.restart[0] = lo == 0 or bool(np.isin(t[lo], motion.breakpoints))
+        _run(
+            model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
+            drive.t, drive.x, drive.v, drive.a_start, drive.a_end, drive.on_span, drive.restart,
+            lo, n, every, stop_row, settings.gamma, settings.beta, settings.tol, settings.max_iter,
+            u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
+        )  # fmt: skip
+        if counters[1] != OK:
+            step = int(counters[2])
+            _fail(int(counters[1]), float(drive.t[step + 1]), float(info[0]), settings)
+        total_iterations += int(iterations[: hi - lo].sum())
+        if progress is not None:
+            progress(hi, n)
+    summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes), strict=True))
+    if stop_row < 0:
+        summary["residual_swing_amplitude_rad"] = None
+    return KernelRun(
+        rows=rows,
+        time=rows_h[:, 0],
+        histories={name: rows_h[:, j + 1] for j, name in enumerate(HISTORY_COLUMNS)},
+        u=rows_state[:, 0, :],
+        extremes=summary,
+        newton_iterations=total_iterations,
+    )
+
+
+def integrate(
+    model, drive: Drive, u0: np.ndarray, v0: np.ndarray, settings: NewmarkSettings
+) -> Trajectory:
+    """Drop-in replacement of :func:`cranedyn.newmark.integrate` on a pre-sampled drive.
+
+    Returns every step, like the reference; :func:`run` is the memory-lean path.
+    """
+    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid = _parameters(model)
+    n, dof = drive.n_steps, model.n_dof
+    rows_h = np.empty((n + 1, 1 + len(HISTORY_COLUMNS)))
+    rows_state = np.empty((n + 1, 3, dof))
+    counters = np.zeros(3, dtype=np.int64)
+    info = np.zeros(1)
+    iterations = np.zeros(n, dtype=np.int64)
+    u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(dof)
+    _run(
+        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
+        drive.t, drive.x, drive.v, drive.a_start, drive.a_end, drive.on_span,
+        np.asarray(drive.restart, dtype=bool),
+        0, n, 1, -1, settings.gamma, settings.beta, settings.tol, settings.max_iter,
+        u, vel, acc, _new_extremes(), iterations, rows_h, rows_state, counters, info,
+    )  # fmt: skip
+    if counters[1] != OK:
+        step = int(counters[2])
+        _fail(int(counters[1]), float(drive.t[step + 1]), float(info[0]), settings)
+    return Trajectory(rows_state[:, 0], rows_state[:, 1], rows_state[:, 2], iterations)
