@@ -46,7 +46,9 @@ def fryba_midspan(t: np.ndarray, alpha: float, modes: int) -> np.ndarray:
     return out
 
 
-def simulate_force(alpha: float, modes: int, steps_per_period: int, exits: float = 1.5):
+def simulate_force(
+    alpha: float, modes: int, steps_per_period: int, exits: float = 1.5, integrator="kernel"
+):
     """The code's moving-force run: load enters at t = 0, duration ``exits`` crossing times."""
     v = alpha * OMEGA_1 * L / np.pi
     half = P / G / 2  # the force model carries (m_c + m_p) g
@@ -68,6 +70,7 @@ def simulate_force(alpha: float, modes: int, steps_per_period: int, exits: float
             "duration": exits * L / v,
             "gravity": G,
             "initial_girder": "rest",
+            "integrator": integrator,
         },
     }
     return cranedyn.simulate(scenario)
@@ -83,15 +86,16 @@ def test_series_reproduces_frybas_amplification(alpha, published):
     assert many.max() / STATIC == pytest.approx(published, abs=5e-4)
 
 
+@pytest.mark.parametrize("integrator", ["kernel", "reference"])
 @pytest.mark.parametrize(("alpha", "published"), [(0.25, 1.258), (0.5, 1.705)])
-def test_midspan_history_and_amplification(alpha, published):
+def test_midspan_history_and_amplification(alpha, published, integrator):
     """The code's midspan history (9 modes) against the 9-mode series, and its DAF.
 
     9 modes leave a truncation error of Σ_{odd j > 9} 1/j⁴ / (π⁴/96) ≈ 2e-4 of the static
     deflection; 800 steps per fundamental period keep the Newmark phase error of the modes that
     matter at midspan (1, 3, 5) near 1e-4.
     """
-    result = simulate_force(alpha, modes=9, steps_per_period=800)
+    result = simulate_force(alpha, modes=9, steps_per_period=800, integrator=integrator)
     series = fryba_midspan(result.time, alpha, 9)
     assert np.max(np.abs(result.midspan_deflection - series)) < 5e-4 * STATIC
     daf = result.summary()["max_midspan_deflection_m"] / STATIC

@@ -16,6 +16,7 @@ from __future__ import annotations
 import functools
 
 import numpy as np
+import pytest
 from scipy.integrate import solve_ivp
 
 import cranedyn
@@ -58,7 +59,7 @@ def reference_modal_coordinates(t: np.ndarray) -> np.ndarray:
     return reference_solution().sol(t)[:MODES].T
 
 
-def simulate_mass(dt: float):
+def simulate_mass(dt: float, integrator: str = "kernel"):
     half = MASS / 2  # the mass model moves m_c + m_p as one body
     return cranedyn.simulate(
         {
@@ -79,17 +80,19 @@ def simulate_mass(dt: float):
                 "duration": L / SPEED,  # the whole crossing
                 "gravity": G,
                 "initial_girder": "rest",
+                "integrator": integrator,
             },
         }
     )
 
 
-def test_moving_mass_matches_solve_ivp():
+@pytest.mark.parametrize("integrator", ["kernel", "reference"])
+def test_moving_mass_matches_solve_ivp(integrator):
     """Midspan and under-the-mass deflection agree with the DOP853 solution, and the error
     of the Newmark run falls as dt² (the mass is as heavy as the beam, so the time-varying
     mass matrix matters: m = 70 kg, ρAL = 70.2 kg). dt = 1 ms resolves the third mode
     (ω₃ ≈ 155 rad/s) well enough for the asymptotic rate."""
-    coarse, fine = simulate_mass(1e-3), simulate_mass(5e-4)
+    coarse, fine = simulate_mass(1e-3, integrator), simulate_mass(5e-4, integrator)
     errors = []
     for result in (coarse, fine):
         q = reference_modal_coordinates(result.time)

@@ -35,7 +35,7 @@ PERIOD = 2 * np.pi / OMEGA
 V_MAX = 0.05  # m/s
 
 
-def run(accel_time: float, cruise_time: float, dt: float = 0.02):
+def run(accel_time: float, cruise_time: float, dt: float = 0.02, integrator: str = "kernel"):
     """The QD-300t/31m crane made rigid, on a constant-acceleration move, one swing period
     beyond the stop."""
     base = cranedyn.load_scenario(
@@ -62,6 +62,7 @@ def run(accel_time: float, cruise_time: float, dt: float = 0.02):
                 "dt": dt,
                 "duration": 2 * accel_time + cruise_time + PERIOD,
                 "gravity": G,
+                "integrator": integrator,
             },
         }
     )
@@ -79,11 +80,12 @@ def test_swing_after_the_acceleration_phase():
     np.testing.assert_allclose(amplitude, expected, rtol=1e-3)
 
 
-def test_residual_swing_after_the_whole_move():
+@pytest.mark.parametrize("integrator", ["kernel", "reference"])
+def test_residual_swing_after_the_whole_move(integrator):
     """``residual_swing_amplitude_rad`` against the two-pulse superposition."""
     t_a, t_c = 5.0, 7.0
     a0 = V_MAX / t_a
-    summary = run(t_a, t_c).summary()
+    summary = run(t_a, t_c, integrator=integrator).summary()
     expected = 4 * a0 / G * abs(np.sin(OMEGA * t_a / 2) * np.sin(OMEGA * (t_a + t_c) / 2))
     assert expected > 0.5 * a0 / G  # a case with a clearly non-zero residual swing
     assert summary["residual_swing_amplitude_rad"] == pytest.approx(expected, rel=2e-3)

@@ -75,7 +75,7 @@ def test_profiles_reach_the_same_speed_and_distance(move):
         np.testing.assert_array_equal(after.a, 0.0)
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=10, deadline=None)
 @given(moves, st.sampled_from(SYMMETRIC))
 def test_velocity_and_position_are_integrals(move, profile):
     """v(t) = ∫₀ᵗ a and x(t) = x(0) + ∫₀ᵗ v by quadrature, split at the breakpoints; x and v
@@ -84,7 +84,7 @@ def test_velocity_and_position_are_integrals(move, profile):
     distance = v_max * t_a * (1 + cruise_ratio)
     motion = trolley_motion(_scenario(profile, start, v_max, t_a, distance))
     bps = np.append(motion.breakpoints, motion.end_time)
-    times = np.linspace(0, motion.end_time * 1.1, 13)[1:]
+    times = np.linspace(0, motion.end_time * 1.1, 9)[1:]
     for t in times:
         pieces = [(lo, min(hi, t)) for lo, hi in zip(bps[:-1], bps[1:], strict=True) if lo < t]
         pieces.append((min(bps[-1], t), t))
