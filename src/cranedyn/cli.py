@@ -48,22 +48,115 @@ def run(
     out: Annotated[
         Path | None, typer.Option("--out", "-o", help="Write the time histories to netCDF.")
     ] = None,
+    csv: Annotated[
+        Path | None, typer.Option("--csv", help="Write the time histories to CSV.")
+    ] = None,
+    quiet: Annotated[
+        bool, typer.Option("--quiet", "-q", help="No progress bar (it only shows on terminals).")
+    ] = False,
 ) -> None:
     """Simulate one scenario and print its summary."""
+    from .progress import ProgressBar
     from .runner import simulate
     from .scenario import load_scenario
+    from .study_cli import output_file
 
-    result = simulate(load_scenario(scenario))
+    loaded = load_scenario(scenario)
+    for path, option in ((out, "--out"), (csv, "--csv")):
+        if path is not None:
+            output_file(path, option, ())
+    _warn_resonance(loaded)
+    with ProgressBar("simulating", enabled=False if quiet else None) as bar:
+        result = simulate(loaded, progress=bar.steps)
     if out is not None:
         result.to_netcdf(out)
+    if csv is not None:
+        result.to_csv(csv)
     summary = result.summary()
     if json_:
         typer.echo(json.dumps(summary))
         return
     typer.echo(f"{scenario}: {result.scenario.title or 'scenario'}")
     _print_summary(summary)
-    if out is not None:
-        typer.echo(f"time histories written to {out}")
+    for path in (out, csv):
+        if path is not None:
+            typer.echo(f"time histories written to {path}")
+
+
+@app.command()
+def demo(
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Folder for the figures and the summary.")
+    ] = Path("cranedyn-demo"),
+    scenario: Annotated[
+        Path | None,
+        typer.Option("--scenario", help="Run this scenario instead of the QD-300t/31m crane."),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Run the representative QD-300t/31m crane move; write its figures and summary."""
+    from .study_cli import demo_command
+
+    demo_command(out, scenario, quiet)
+
+
+@app.command()
+def reproduce(
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="Folder for the figures, table and index.html.")
+    ] = Path("cranedyn-reproduce"),
+    quick: Annotated[
+        bool,
+        typer.Option("--quick", help="Coarse time step, few modes and cable lengths: a preview."),
+    ] = False,
+    crane: Annotated[
+        Path | None,
+        typer.Option(
+            "--crane",
+            help="Scenario whose girder, trolley and payload mass replace the QD-300t/31m crane.",
+        ),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Rerun every numerical study of the source paper; write figures, table and report."""
+    from .study_cli import reproduce_command
+
+    reproduce_command(out, quick, crane, quiet)
+
+
+@app.command()
+def plot(
+    results: Annotated[Path, typer.Argument(help="Results file (netCDF) from run --out.")],
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Folder for the PNG files [beside it].")
+    ] = None,
+) -> None:
+    """Time histories and the swing phase plane of a saved run."""
+    from .study_cli import plot_command
+
+    plot_command(results, out)
+
+
+@app.command()
+def animate(
+    results: Annotated[Path, typer.Argument(help="Results file (netCDF) from run --out.")],
+    output: Annotated[Path, typer.Option("--output", "-o", help="Animated GIF to write.")] = Path(
+        "crane.gif"
+    ),
+    frames: Annotated[int, typer.Option(help="Number of frames, evenly spaced in time.")] = 120,
+    fps: Annotated[int, typer.Option(help="Frames per second.")] = 15,
+    scale: Annotated[
+        float | None, typer.Option(help="Deflection exaggeration factor [automatic].")
+    ] = None,
+    swing_scale: Annotated[
+        float | None, typer.Option(help="Swing-angle exaggeration factor [automatic].")
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Animate a saved run: deflected girder (exaggerated), trolley and swinging payload."""
+    from .study_cli import animate_command
+
+    animate_command(results, output, frames, fps, scale, swing_scale, quiet)
 
 
 @app.command()
@@ -128,6 +221,51 @@ def sweep_plot(
     from .sweepplot import plot_command
 
     typer.echo(f"figure written to {plot_command(store, metric, x, hue, y, select or [], out)}")
+
+
+def _warn_resonance(scenario) -> None:
+    """One line on stderr when the cable length is near the swing-girder resonance."""
+    from .analysis import resonance_warning
+
+    message = resonance_warning(scenario)
+    if message:
+        typer.echo(f"warning: {message}", err=True)
+
+
+@app.command()
+def modes(
+    scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML).")],
+    position: Annotated[
+        float | None, typer.Option(help="Trolley position x (m) for the table [midspan].")
+    ] = None,
+    plot: Annotated[
+        Path | None,
+        typer.Option("--plot", help="Write the frequencies against trolley position (.png)."),
+    ] = None,
+    json_: Annotated[bool, typer.Option("--json", help="Print the table as JSON.")] = False,
+) -> None:
+    """Girder frequencies (unloaded and loaded), pendulum frequency and resonance lengths."""
+    from .analysis_cli import modes_command
+
+    modes_command(scenario, position, plot, json_)
+
+
+@app.command("design-motion")
+def design_motion(
+    scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML).")],
+    simulate: Annotated[
+        bool, typer.Option("--simulate/--no-simulate", help="Check every option by simulation.")
+    ] = True,
+    plot: Annotated[
+        Path | None,
+        typer.Option("--plot", help="Folder for the residual-swing map and sensitivity figures."),
+    ] = None,
+    json_: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+) -> None:
+    """Compare acceleration profiles and ZV/ZVD input shapers for residual swing."""
+    from .analysis_cli import design_motion_command
+
+    design_motion_command(scenario, simulate, plot, json_)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -6,6 +6,10 @@ the bad value, what is allowed and the unit, so the CLI can print it verbatim.
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
+from typing import Any
+
 
 class CranedynError(Exception):
     """Base class of every error cranedyn raises on purpose."""
@@ -13,6 +17,10 @@ class CranedynError(Exception):
 
 class ScenarioError(CranedynError, ValueError):
     """The scenario (file, dictionary or table) is invalid."""
+
+
+class OutputError(CranedynError, OSError):
+    """A result file cannot be written (bad path, no permission, disk full)."""
 
 
 class SimulationError(CranedynError, RuntimeError):
@@ -27,3 +35,61 @@ class SimulationError(CranedynError, RuntimeError):
     def __init__(self, message: str, time: float):
         super().__init__(message)
         self.time = time
+
+
+_MAGNITUDES = "check the scenario for values far outside physical ranges"
+
+
+def numerical_failures_as_errors(run: Callable[..., Any]) -> Callable[..., Any]:
+    """Decorate a function that returns a Result so that numerical breakdown is a SimulationError.
+
+    Inside ``run``, numpy's overflow, invalid and divide warnings are silenced: a value that
+    leaves double precision becomes inf or nan, which the integrators' finiteness checks
+    report with the time it happened, and the returned Result is checked to be finite
+    everywhere. Singular systems and Python-level overflow also become a SimulationError, so a
+    user never sees a traceback for an absurd but well-formed scenario.
+    """
+
+    @functools.wraps(run)
+    def guarded(*args: Any, **kwargs: Any) -> Any:
+        import numpy as np
+
+        try:
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                result = run(*args, **kwargs)
+        except (ArithmeticError, np.linalg.LinAlgError) as exc:
+            text = exc.args[-1] if exc.args and isinstance(exc.args[-1], str) else str(exc)
+            message = " ".join(text.split()) or type(exc).__name__
+            raise SimulationError(
+                f"the run broke down numerically ({message}); {_MAGNITUDES}", float("nan")
+            ) from None
+        histories = dict(getattr(result, "histories", {}))
+        if getattr(result, "modal_coordinates", None) is not None:
+            histories["modal_coordinates"] = result.modal_coordinates
+        first, worst = None, None
+        for name, values in histories.items():
+            values = np.asarray(values, dtype=float).reshape(len(values), -1)
+            bad = ~np.isfinite(values).all(axis=1)
+            if bad.any() and (first is None or int(np.argmax(bad)) < first):
+                first, worst = int(np.argmax(bad)), name
+        if first is not None:
+            t = float(result.time[first])
+            raise SimulationError(
+                f"the solution is not finite from t = {t:.6g} s on ({worst}); {_MAGNITUDES}, "
+                "or reduce simulation.dt",
+                t,
+            )
+        # Finite histories can still overflow in derived numbers (moments, stresses); find
+        # out now rather than when the summary is printed.
+        if hasattr(result, "summary"):
+            with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+                summary = result.summary()
+            for key, value in summary.items():
+                if isinstance(value, float) and not np.isfinite(value):
+                    raise SimulationError(
+                        f"the summary value {key} = {value} is not finite; {_MAGNITUDES}",
+                        float("nan"),
+                    )
+        return result
+
+    return guarded

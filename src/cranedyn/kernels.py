@@ -43,13 +43,15 @@ import numpy as np
 from numba import njit
 
 from .errors import CranedynError, SimulationError
-from .newmark import Drive, NewmarkSettings, Trajectory
+from .newmark import Drive, NewmarkSettings, Trajectory, output_rows
+from .result import STEP_EXTREMES
 
 #: model name -> integer id used by the compiled dispatchers
-MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2}
+MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2, "elastic_pendulum": 3}
 
 # Layout of the parameter vector ``par``.
 P_MB, P_M, P_MC, P_MP, P_L, P_G, P_EI = range(7)
+P_K, P_CR = 7, 8  # elastic rope: axial stiffness k (N/m) and damping c (N s/m)
 
 #: columns of the history rows, in the order of :data:`cranedyn.result.VARIABLES`
 HISTORY_COLUMNS = (
@@ -70,18 +72,7 @@ E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
 E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 
 #: summary key of each entry of the running-extremes vector
-EXTREME_KEYS = (
-    "max_midspan_deflection_m",
-    "time_of_max_midspan_deflection_s",
-    "max_abs_swing_angle_rad",
-    "residual_swing_amplitude_rad",
-    "max_abs_trolley_acceleration_m_s2",
-    "max_wheel_load_N",
-    "min_wheel_load_N",
-    "max_rope_tension_N",
-    "max_trolley_deflection_m",
-    "max_midspan_moment_Nm",
-)
+EXTREME_KEYS = STEP_EXTREMES
 
 # Kernel status codes.
 OK, DIVERGED, NO_CONVERGENCE = 0, 1, 2
@@ -153,13 +144,49 @@ def _pendulum_outputs(w_dd, a, th, y2, thd, yd2, thdd, ydd2, par):
 
 
 @njit(cache=True)
+def _elastic_terms(w_dd, a, st, th, std, thd, stdd, thdd, gdt, bdt2, par):
+    # models.ElasticPendulum.residual and .jacobians for the border unknowns (s, θ).
+    m, mp, g, kr, cr = par[P_M], par[P_MP], par[P_G], par[P_K], par[P_CR]
+    rho = par[P_L] + st
+    s, c = np.sin(th), np.cos(th)
+    load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
+    e1 = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
+    e2 = -(
+        mp * rho * s
+        + gdt * (mp * (2 * std * s + 2 * rho * thd * c))
+        + bdt2 * (mp * (stdd * s + 2 * std * thd * c + rho * thdd * c - rho * thd**2 * s))
+    )
+    r1 = mp * (stdd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
+    force = rho * thdd + 2 * std * thd + a * c + (g - w_dd) * s
+    r2 = mp * rho * force
+    f1 = mp * c
+    f2 = -mp * rho * s
+    d11 = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
+    d12 = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
+    d21 = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
+    d22 = mp * rho**2 + gdt * (2 * mp * rho * std) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+    return load, m, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22
+
+
+@njit(cache=True)
+def _elastic_outputs(w_dd, a, st, th, std, thd, stdd, thdd, par):
+    m, mp, g = par[P_M], par[P_MP], par[P_G]
+    rho = par[P_L] + st
+    s, c = np.sin(th), np.cos(th)
+    load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
+    return th, thd, load, par[P_K] * st + par[P_CR] * std
+
+
+@njit(cache=True)
 def _terms(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     """Dispatch :data:`MODEL_IDS` -> the model's coupling terms."""
     if model == 0:
         return _force_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
     if model == 1:
         return _mass_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
-    return _pendulum_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+    if model == 2:
+        return _pendulum_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+    return _elastic_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
 
 
 @njit(cache=True)
@@ -169,7 +196,9 @@ def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
         return _force_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
     if model == 1:
         return _mass_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
-    return _pendulum_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
+    if model == 2:
+        return _pendulum_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
+    return _elastic_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
 
 
 # -- the girder: O(N) pieces shared by every model -------------------------------------------
@@ -436,7 +465,7 @@ def _run(
 
 # -- Python side --------------------------------------------------------------------------------
 #: number of border unknowns (beyond the N girder coordinates) of each model id
-BORDER = {0: 0, 1: 0, 2: 1}
+BORDER = {0: 0, 1: 0, 2: 1, 3: 2}
 
 
 def _parameters(model):
@@ -448,9 +477,10 @@ def _parameters(model):
         )
     model_id = MODEL_IDS[model.name]
     girder = model.girder
-    par = np.zeros(7)
+    par = np.zeros(9)
     par[P_MB], par[P_M], par[P_MC], par[P_MP] = model.m_b, model.m, model.m_c, model.m_p
     par[P_L], par[P_G], par[P_EI] = model.l, model.g, girder.flexural_rigidity
+    par[P_K], par[P_CR] = getattr(model, "k", 0.0), getattr(model, "c", 0.0)
     k = np.ascontiguousarray(girder.wavenumbers)
     kx = np.multiply.outer(girder.length / 2, k)  # as girder.deflection and girder.moment do
     return (
@@ -464,12 +494,6 @@ def _parameters(model):
         np.sin(kx),
         k**2 * np.sin(kx),
     )
-
-
-def output_rows(n_steps: int, every: int) -> np.ndarray:
-    """Grid indices kept in the output: 0, every, 2 every, ..., and always the last, n_steps."""
-    rows = np.arange(0, n_steps + 1, every)
-    return rows if rows[-1] == n_steps else np.append(rows, n_steps)
 
 
 @dataclass

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -195,14 +196,16 @@ class TableMotion(TrolleyMotion):
 
         self.times = np.asarray(times, dtype=float)
         self.positions = np.asarray(positions, dtype=float)
+        self.spline = spline
         self._x = CubicSpline(self.times, self.positions, bc_type=spline)
         self._v = self._x.derivative(1)
         self._a = self._x.derivative(2)
         self.end_time = float(self.times[-1])
         self.stop_time = self.end_time
         self.breakpoints = np.unique([0.0, float(self.times[0]), self.end_time])
-        fine = np.linspace(self.times[0], self.times[-1], 20 * len(self.times) + 1)
-        self.peak_acceleration = float(np.max(np.abs(self._a(fine))))
+        # A cubic's acceleration is linear on each interval, so its extremes sit on the rows.
+        self.peak_acceleration = float(np.max(np.abs(self._a(self.times))))
+
 
     def evaluate(self, t, side=-1):
         t = np.asarray(t, dtype=float)
@@ -215,64 +218,164 @@ class TableMotion(TrolleyMotion):
         return Kinematics(x, v, a)
 
 
-def read_table(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
-    """Read a CSV time table with a header row naming the columns ``time`` and ``position``.
+_TABLE_FORMAT = "a CSV file with a header row naming the columns time (s) and position (m)"
 
-    Returns times (s) and positions (m) as float arrays.
+
+def _column_name(header: str) -> str:
+    """``" Time (s)"`` -> ``time``: case, spaces and a unit in brackets do not matter."""
+    return re.sub(r"\s*[\(\[].*$", "", header.strip().lower())
+
+
+def read_table(path: str | Path) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """Read a CSV time table.
+
+    The first row that is not blank and not a ``#`` comment is the header; it names the
+    columns ``time`` (s) and ``position`` (m), in any order and case, optionally with a unit in
+    brackets (``time (s)``). Other columns are ignored.
+
+    Returns
+    -------
+    times, positions : ndarray, shape (n,)
+        Times (s) and positions (m).
+    lines : list of str, length n
+        Where each row came from (``"line 3"``), for error messages.
     """
     path = Path(path)
+    field = f"motion.file = '{path}'"
+    if path.is_dir():
+        raise ScenarioError(f"{field} is a directory; expected {_TABLE_FORMAT}")
     if not path.is_file():
-        raise ScenarioError(f"motion.file: file '{path}' not found")
-    try:
-        with path.open(newline="") as fh:
-            rows = [row for row in csv.reader(fh) if row and not row[0].lstrip().startswith("#")]
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"motion.file: cannot read '{path}': {exc}") from None
-    if not rows:
-        raise ScenarioError(f"motion.file: '{path}' is empty; expected columns time, position")
-    header = [h.strip().lower() for h in rows[0]]
-    if "time" not in header or "position" not in header:
         raise ScenarioError(
-            f"motion.file: header {rows[0]!r} of '{path}' must name the columns 'time' (s) and "
-            "'position' (m)"
+            f"{field}: file not found; expected {_TABLE_FORMAT} (a relative path is taken "
+            "from the scenario file's folder)"
         )
-    it, ix = header.index("time"), header.index("position")
-    times, positions = [], []
-    for number, row in enumerate(rows[1:], start=2):
+    rows: list[tuple[int, list[str]]] = []
+    try:
+        # utf-8-sig: spreadsheet programs often start a CSV file with a byte-order mark.
+        with path.open(newline="", encoding="utf-8-sig") as fh:
+            reader = csv.reader(fh)
+            for row in reader:
+                if any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#"):
+                    rows.append((reader.line_num, row))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise ScenarioError(f"{field} cannot be read ({exc}); expected {_TABLE_FORMAT}") from None
+    if not rows:
+        raise ScenarioError(f"{field} is empty; expected {_TABLE_FORMAT}")
+    line, header = rows[0]
+    names = [_column_name(h) for h in header]
+    if "time" not in names or "position" not in names:
+        raise ScenarioError(
+            f"{field}: header {_short(','.join(header))!r} on line {line} is not allowed: must "
+            "name the columns 'time' (s) and 'position' (m), e.g. 'time,position'"
+        )
+    it, ix = names.index("time"), names.index("position")
+    times, positions, lines = [], [], []
+    for line, row in rows[1:]:
         try:
             times.append(float(row[it]))
             positions.append(float(row[ix]))
         except (ValueError, IndexError):
             raise ScenarioError(
-                f"motion.file: line {number} of '{path}' ({','.join(row)!r}) is not two numbers "
-                "time (s), position (m)"
+                f"{field}: line {line} {_short(','.join(row))!r} is not allowed: must hold two "
+                "numbers, time (s) and position (m)"
             ) from None
-    return np.array(times), np.array(positions)
+        lines.append(f"line {line}")
+    return np.array(times), np.array(positions), lines
 
 
-def check_table(times: np.ndarray, positions: np.ndarray, span: float, where: str) -> None:
-    """Raise ScenarioError unless the table is usable on a girder of length ``span`` (m)."""
-    if len(times) < 2 or len(times) != len(positions):
+def _short(text: str, limit: int = 40) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def check_table(
+    times: np.ndarray,
+    positions: np.ndarray,
+    span: float,
+    where: str,
+    rows: list[str] | None = None,
+) -> None:
+    """Raise ScenarioError unless the time table is usable.
+
+    Parameters
+    ----------
+    times, positions : ndarray, shape (n,)
+        Times (s) and positions (m).
+    span : float
+        Girder length L (m). Only the table's own positions are checked here; the spline
+        between the rows is checked by :func:`trolley_motion`.
+    where : str
+        The table's name in messages, e.g. ``motion.file = 'path'``.
+    rows : list of str, optional
+        Each row's name in messages (default ``row 1``, ``row 2``, ...).
+    """
+    times, positions = np.asarray(times, float), np.asarray(positions, float)
+    if len(times) != len(positions):
         raise ScenarioError(
-            f"{where}: needs at least 2 rows of equal length (got {len(times)} times and "
-            f"{len(positions)} positions)"
+            f"{where}: {len(times)} times and {len(positions)} positions is not allowed: must "
+            "have one position (m) for every time (s)"
         )
+    if len(times) < 2:
+        raise ScenarioError(
+            f"{where}: {len(times)} row(s) is not allowed: must have at least 2 rows of time (s) "
+            "and position (m)"
+        )
+    name = rows if rows is not None else [f"row {k + 1}" for k in range(len(times))]
     bad = ~np.isfinite(times) | ~np.isfinite(positions)
     if bad.any():
         k = int(np.argmax(bad))
         raise ScenarioError(
-            f"{where}: row {k + 1} (time {times[k]!r} s, position {positions[k]!r} m) is not "
-            "finite; every value must be a finite number"
+            f"{where}: {name[k]} (time {float(times[k])!r} s, position {float(positions[k])!r} m) "
+            "is not allowed: must be finite numbers"
         )
     if times[0] < 0:
-        raise ScenarioError(f"{where}: time = {times[0]!r} is not allowed: must be >= 0 (unit: s)")
+        raise ScenarioError(
+            f"{where}: time {float(times[0])!r} on {name[0]} is not allowed: must be >= 0 (unit: s)"
+        )
     steps = np.diff(times)
     if (steps <= 0).any():
         k = int(np.argmax(steps <= 0))
         raise ScenarioError(
-            f"{where}: time must be strictly increasing, but row {k + 2} has time "
-            f"{times[k + 1]!r} after {times[k]!r} (unit: s)"
+            f"{where}: time {float(times[k + 1])!r} on {name[k + 1]} after "
+            f"{float(times[k])!r} on {name[k]} is not allowed: times must be strictly "
+            "increasing (unit: s)"
         )
+    outside = (positions < 0) | (positions > span)
+    if outside.any():
+        k = int(np.argmax(outside))
+        raise ScenarioError(
+            f"{where}: position {float(positions[k])!r} on {name[k]} is not allowed: must lie "
+            f"on the span [0, {span:g}] (unit: m)"
+        )
+
+
+def _check_table_path(motion: TableMotion, span: float, where: str, duration: float | None):
+    """The spline between the rows must stay on the span, and must not jump at rest."""
+    # Between rows the position's extremes are where the spline's speed is zero.
+    turns = motion._v.roots(extrapolate=False)
+    t = np.concatenate([motion.times, turns[np.isfinite(turns)]])
+    x = motion._x(t)
+    k = int(np.argmin(x)) if x.min() < 0 else int(np.argmax(x))
+    if x[k] < 0 or x[k] > span:
+        raise ScenarioError(
+            f"{where}: the spline through the rows reaches x = {x[k]:.6g} m at t = {t[k]:.6g} s, "
+            f"which is not allowed: the path must stay on the span [0, {span:g}] (unit: m); add "
+            "rows where it overshoots"
+        )
+    # The trolley rests before the first and after the last row; arriving there with speed
+    # would stop it dead (an unbounded acceleration).
+    t0, t1 = float(motion.times[0]), float(motion.times[-1])
+    edges = [t0] if t0 > 0 else []
+    if duration is not None and duration > t1:
+        edges.append(t1)
+    scale = max(float(np.ptp(motion.positions)) / (t1 - t0), 1e-300)
+    for edge in edges:
+        speed = float(motion._v(edge))
+        if abs(speed) > 1e-9 * scale:
+            raise ScenarioError(
+                f"motion.spline = '{motion.spline}' is not allowed for this table: the spline's "
+                f"speed at t = {edge:.6g} s is {speed:.3g} m/s, but the trolley rests before the "
+                "first and after the last row; use spline = 'clamped' (unit: m/s)"
+            )
 
 
 def trolley_motion(scenario: Scenario) -> TrolleyMotion:
@@ -299,22 +402,31 @@ def _base_motion(scenario: Scenario) -> TrolleyMotion:
     if m.profile == "uniform":
         return UniformMotion(start, m.max_speed, m.distance, span)
     if m.file is not None:
-        times, positions = read_table(m.file)
-        where = f"motion.file '{m.file}'"
+        times, positions, rows = read_table(m.file)
+        where = f"motion.file = '{m.file}'"
     else:
         times, positions = np.array(m.times, float), np.array(m.positions, float)
+        rows = [f"row {k + 1}" for k in range(len(times))]
         where = "motion.times/positions"
-    check_table(times, positions, span, where)
+    check_table(times, positions, span, where, rows)
     motion = TableMotion(times, positions, m.spline)
-    fine = np.linspace(times[0], times[-1], 20 * len(times) + 1)
-    x = motion.evaluate(np.concatenate([times, fine])).x
-    if x.min() < 0 or x.max() > span:
-        worst = x.min() if x.min() < 0 else x.max()
-        raise ScenarioError(
-            f"{where}: the interpolated position reaches {worst:.6g}, outside the span "
-            f"[0, {span}]; every position must stay on the girder (unit: m)"
-        )
+    _check_table_path(motion, span, where, scenario.simulation.duration)
     return motion
+
+
+#: the most steps one run may take: beyond this the time histories alone need gigabytes
+MAX_STEPS = 20_000_000
+
+
+def check_step_count(breakpoints: np.ndarray, duration: float, dt: float) -> None:
+    """Raise ScenarioError if a ``duration`` (s) at step ``dt`` (s) needs over MAX_STEPS steps."""
+    count = duration / dt + len(breakpoints)
+    if not count <= MAX_STEPS:
+        raise ScenarioError(
+            f"simulation.dt = {dt!r} is not allowed for a duration of {duration:.6g} s: it needs "
+            f"{count:.3g} steps, more than {MAX_STEPS}; must be >= {duration / MAX_STEPS:.3g} "
+            "(unit: s), or shorten simulation.duration"
+        )
 
 
 def time_grid(breakpoints: np.ndarray, duration: float, dt: float) -> np.ndarray:
@@ -326,7 +438,13 @@ def time_grid(breakpoints: np.ndarray, duration: float, dt: float) -> np.ndarray
     Returns
     -------
     ndarray, shape (n_steps + 1,)
+
+    Raises
+    ------
+    ScenarioError
+        If the run would take more than :data:`MAX_STEPS` steps.
     """
+    check_step_count(breakpoints, duration, dt)
     edges = np.unique(
         np.concatenate([[0.0, duration], breakpoints[(breakpoints > 0) & (breakpoints < duration)]])
     )

@@ -30,22 +30,48 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "midspan_moment": ("N m", "bending moment at midspan (sagging positive)"),
 }
 
+#: summary keys that the integrators take over every step (``Result.extremes``), so that they
+#: stay exact when the stored time histories are decimated (``simulation.output_every``)
+STEP_EXTREMES = (
+    "max_midspan_deflection_m",
+    "time_of_max_midspan_deflection_s",
+    "max_abs_swing_angle_rad",
+    "residual_swing_amplitude_rad",
+    "max_abs_trolley_acceleration_m_s2",
+    "max_wheel_load_N",
+    "min_wheel_load_N",
+    "max_rope_tension_N",
+    "max_trolley_deflection_m",
+    "max_midspan_moment_Nm",
+)
+
 
 def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
     """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it into place.
 
-    A crash or an exception never leaves a half-written ``path`` behind.
+    A crash or an exception never leaves a half-written ``path`` behind. A path that cannot
+    be written raises :class:`~cranedyn.errors.OutputError` with a one-line message.
     """
+    from .errors import OutputError
+
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    if path.is_dir():
+        raise OutputError(f"cannot write '{path}': it is a directory; give a file name")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    except OSError as exc:
+        where = f" ('{exc.filename}')" if exc.filename and str(exc.filename) != str(path) else ""
+        raise OutputError(f"cannot write '{path}': {exc.strerror or exc}{where}") from None
     os.close(fd)
     tmp_path = Path(tmp)
     try:
         write(tmp_path)
         os.replace(tmp_path, path)
-    except BaseException:
+    except BaseException as exc:
         tmp_path.unlink(missing_ok=True)
+        if isinstance(exc, OSError) and not isinstance(exc, OutputError):
+            raise OutputError(f"cannot write '{path}': {exc.strerror or exc}") from None
         raise
     return path
 
@@ -124,6 +150,9 @@ class Result:
             "trolley_stop_time_s": self.stop_time,
         }
         out.update(self.extremes)
+        from .design import design_summary  # DAF, stress, deflection limit (needs the scenario)
+
+        out.update(design_summary(self, out))
         out["steps"] = int(self.stats.get("steps", len(t) - 1))
         return out
 
@@ -198,6 +227,8 @@ class Result:
             histories={name: ds[name].values for name in VARIABLES},
             stop_time=None if stop < 0 else stop,
             stats={"steps": summary.get("steps")},
+            # Extremes over every step survive a decimated file.
+            extremes={key: summary[key] for key in STEP_EXTREMES if key in summary},
         )
 
 

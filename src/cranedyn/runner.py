@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from .errors import numerical_failures_as_errors
 from .girder import ModalGirder
 from .models import build_model
 from .motion import time_grid, trolley_motion
@@ -67,6 +68,7 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
     }
 
 
+@numerical_failures_as_errors
 def simulate(
     scenario: Scenario | Mapping[str, Any] | str | Path,
     progress: Callable[[int, int], None] | None = None,

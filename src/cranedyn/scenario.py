@@ -13,14 +13,24 @@ import tomllib
 import typing
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    ValidationError,
+    ValidationInfo,
+    field_validator,
+)
+from pydantic_core import PydanticCustomError
 
 from .errors import ScenarioError
 
 PROFILES = ("constant", "ramp", "sine", "uniform", "table")
-MODELS = ("force", "mass", "pendulum")
+MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
+SHAPERS = ("none", "zv", "zvd")
 
 
 def _field(default: Any, unit: str, description: str, **constraints: Any) -> Any:
@@ -33,6 +43,32 @@ class _Section(BaseModel):
     # rejected because no physical input here is meaningfully infinite.
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
 
+    @field_validator("*", mode="before")
+    @classmethod
+    def _numbers_are_numbers(cls, value: Any, info: ValidationInfo) -> Any:
+        if _expects_number(cls.model_fields[info.field_name].annotation):
+            return _no_text(value)
+        return value
+
+
+def _no_text(value: Any) -> Any:
+    """Refuse text and booleans where a number is expected."""
+    # TOML tells 5 from "5" and 1 from true; pydantic's lax mode would quietly turn the text
+    # "80000" into a number and true into 1, hiding a slip in the file.
+    if isinstance(value, (str, bool)):
+        raise PydanticCustomError("number_type", "Input should be a number")
+    return value
+
+
+def _expects_number(annotation: Any) -> bool:
+    """Whether a field holds a number (possibly optional); booleans are not numbers."""
+    args = typing.get_args(annotation) or (annotation,)
+    return any(a in (int, float) for a in args) and not any(a in (str, bool) for a in args)
+
+
+#: a number inside a list (table times and positions)
+_Number = Annotated[float, BeforeValidator(_no_text)]
+
 
 class Girder(_Section):
     """Simply supported Euler–Bernoulli girder (both girders of a double-girder crane)."""
@@ -43,6 +79,15 @@ class Girder(_Section):
     area: float = _field(..., "m^2", "cross-section area A", gt=0)
     second_moment: float = _field(..., "m^4", "second moment of area I", gt=0)
     damping_ratio: float = _field(0.0, "1", "modal damping ratio, same for every mode", ge=0, lt=1)
+    section_modulus: float | None = _field(
+        None, "m^3", "elastic section modulus W = I / z_max, for the midspan bending stress", gt=0
+    )
+    deflection_limit_ratio: float | None = _field(
+        None, "1", "allowed span-to-deflection ratio L / delta_max (e.g. 700)", gt=0
+    )
+    include_self_weight: bool = _field(
+        False, "-", "add the girder's self-weight as a static offset to the design quantities"
+    )
 
 
 class Trolley(_Section):
@@ -64,6 +109,13 @@ class Payload(_Section):
         lt=3.14159,
     )
     initial_rate: float = _field(0.0, "rad/s", "swing rate at t = 0")
+    rope_EA: float | None = _field(
+        None, "N", "axial rigidity EA of the rope (elastic_pendulum: k = EA / cable_length)", gt=0
+    )
+    rope_stiffness: float | None = _field(
+        None, "N/m", "axial stiffness k of the rope (elastic_pendulum), instead of rope_EA", gt=0
+    )
+    rope_damping: float = _field(0.0, "N s/m", "axial viscous damping of the rope", ge=0)
 
 
 class Motion(_Section):
@@ -77,17 +129,26 @@ class Motion(_Section):
     accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
     distance: float | None = _field(None, "m", "distance travelled", gt=0)
     file: str | None = _field(None, "-", "CSV time table with columns time (s), position (m)")
-    times: tuple[float, ...] | None = _field(None, "s", "inline time table: times")
-    positions: tuple[float, ...] | None = _field(None, "m", "inline time table: positions")
+    times: tuple[_Number, ...] | None = _field(None, "s", "inline time table: times")
+    positions: tuple[_Number, ...] | None = _field(None, "m", "inline time table: positions")
     spline: Literal["clamped", "natural", "not-a-knot"] = _field(
         "clamped", "-", "end conditions of the table's cubic spline (clamped: at rest at both ends)"
+    )
+    shaper: Literal["none", "zv", "zvd"] = _field(
+        "none", "-", "anti-sway input shaper convolved with the profile"
+    )
+    shaper_damping: float = _field(0.0, "1", "damping ratio the shaper is designed for", ge=0, lt=1)
+    shaper_frequency: float | None = _field(
+        None, "rad/s", "swing frequency the shaper cancels (default sqrt(g / cable_length))", gt=0
     )
 
 
 class Simulation(_Section):
     """Model choice, discretisation and solver settings."""
 
-    model: Literal["force", "mass", "pendulum"] = _field("pendulum", "-", "physical model")
+    model: Literal["force", "mass", "pendulum", "elastic_pendulum"] = _field(
+        "pendulum", "-", "physical model"
+    )
     modes: int = _field(10, "1", "number of girder sine modes N", ge=1, le=500)
     dt: float = _field(0.001, "s", "time step", gt=0)
     duration: float | None = _field(
@@ -103,6 +164,24 @@ class Simulation(_Section):
         1e-10, "1", "Newton tolerance on the acceleration update", gt=0, lt=1
     )
     max_newton_iter: int = _field(25, "1", "Newton iteration cap per step", ge=1, le=1000)
+    integrator: Literal["kernel", "reference"] = _field(
+        "kernel",
+        "-",
+        "time integrator: the compiled O(N) kernel, or the readable reference implementation",
+    )
+    output_every: int = _field(
+        1,
+        "1",
+        "keep every k-th step in the time histories (the last step always; the summary still "
+        "covers every step)",
+        ge=1,
+    )
+    resonance_margin: float = _field(
+        0.1,
+        "1",
+        "cranedyn run warns when the cable length is within this relative margin of a resonance",
+        ge=0,
+    )
 
 
 class Scenario(_Section):
@@ -143,8 +222,12 @@ def _drop_none(value: Any) -> Any:
     return value
 
 
-def _unit_of(model: type[BaseModel], loc: tuple[Any, ...]) -> str | None:
-    """Walk a pydantic error location down the nested models and return the field's unit."""
+def _info_at(model: type[BaseModel], loc: tuple[Any, ...]) -> Any:
+    """The pydantic FieldInfo of the field an error location points into (None if unknown).
+
+    The walk stops at the first part that is not a section, so ``("motion", "times", 3)``
+    gives the field ``motion.times``.
+    """
     current: Any = model
     info = None
     for part in loc:
@@ -154,17 +237,19 @@ def _unit_of(model: type[BaseModel], loc: tuple[Any, ...]) -> str | None:
         if info is None:
             return None
         current = info.annotation
+    return info
+
+
+def _unit_of(model: type[BaseModel], loc: tuple[Any, ...]) -> str | None:
+    """The unit recorded on the field at ``loc``."""
+    info = _info_at(model, loc)
     extra = info.json_schema_extra if info is not None else None
     return extra.get("unit") if isinstance(extra, dict) else None
 
 
 def _literal_choices(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
     """The allowed values of a ``Literal`` field."""
-    current: Any = model
-    info = None
-    for part in loc:
-        info = current.model_fields[str(part)]
-        current = info.annotation
+    info = _info_at(model, loc)
     return [str(c) for c in typing.get_args(info.annotation)] if info is not None else []
 
 
@@ -181,46 +266,103 @@ def _fields_at(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
     return list(current.model_fields)
 
 
+def _dotted(loc: tuple[Any, ...]) -> str:
+    """``("motion", "times", 3)`` -> ``motion.times[3]``."""
+    text = ""
+    for part in loc:
+        text += f"[{part}]" if isinstance(part, int) else (f".{part}" if text else str(part))
+    return text
+
+
+def _show(value: Any, limit: int = 40) -> str:
+    """A short, single-line repr of a bad value."""
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _number_rule(info: Any) -> str:
+    """What a numeric field accepts, e.g. ``a whole number >= 1 and <= 500``."""
+    symbols = (("gt", ">"), ("ge", ">="), ("lt", "<"), ("le", "<="))
+    bounds = [
+        f"{symbol} {getattr(m, attr):g}"
+        for m in (info.metadata if info is not None else [])
+        for attr, symbol in symbols
+        if getattr(m, attr, None) is not None
+    ]
+    args = typing.get_args(info.annotation) if info is not None else ()
+    whole = info is not None and (info.annotation is int or int in args)
+    kind = "a whole number" if whole else "a finite number"
+    return " ".join([kind, " and ".join(bounds)]).strip()
+
+
+def _unit_text(unit: str | None) -> str:
+    if unit == "1":
+        return " (dimensionless)"
+    return f" (unit: {unit})" if unit and unit != "-" else ""
+
+
+#: pydantic error types that mean "this should have been a number in range"
+_NUMBER_ERRORS = {
+    "greater_than",
+    "greater_than_equal",
+    "less_than",
+    "less_than_equal",
+    "finite_number",
+    "float_parsing",
+    "float_type",
+    "int_parsing",
+    "int_type",
+    "int_from_float",
+    "number_type",
+}
+
+#: what other pydantic error types ask for
+_EXPECTED = {
+    "string_type": "must be text in quotes",
+    "bool_type": "must be true or false",
+    "bool_parsing": "must be true or false",
+    "tuple_type": "must be a list of numbers",
+    "list_type": "must be a list of numbers",
+}
+
+
 def _describe(error: Mapping[str, Any]) -> str:
-    """One pydantic error as one human sentence."""
+    """One pydantic error as one human sentence: field, bad value, what is allowed, unit."""
     loc = tuple(error["loc"])
-    name = ".".join(str(p) for p in loc)
+    name = _dotted(loc)
     kind = error["type"]
     value = error.get("input")
     if kind == "extra_forbidden":
         allowed = _fields_at(Scenario, loc)
         guess = difflib.get_close_matches(str(loc[-1]), allowed, n=1, cutoff=0.6)
-        hint = f"; did you mean '{'.'.join([*map(str, loc[:-1]), guess[0]])}'?" if guess else ""
-        return f"unknown key '{name}'{hint} (allowed here: {', '.join(allowed)})"
-    if kind == "missing":
-        unit = _unit_of(Scenario, loc)
-        return f"{name}: missing required value" + (f" (unit: {unit})" if unit else "")
-    unit = _unit_of(Scenario, loc)
-    ctx = error.get("ctx") or {}
-    bounds = {
-        "greater_than": "> {gt}",
-        "greater_than_equal": ">= {ge}",
-        "less_than": "< {lt}",
-        "less_than_equal": "<= {le}",
-    }
-    if kind in bounds:
-        allowed = "must be " + bounds[kind].format(**ctx)
+        hint = f"; did you mean '{_dotted((*loc[:-1], guess[0]))}'?" if guess else ""
+        return f"unknown key {name!r}{hint} (allowed here: {', '.join(allowed)})"
+    info = _info_at(Scenario, loc)
+    unit = _unit_text(_unit_of(Scenario, loc))
+    if kind in ("model_type", "dict_type"):
+        keys = _fields_at(Scenario, (*loc, ""))
+        return f"{name} = {_show(value)} is not allowed: must be a table of keys ({', '.join(keys)})"
+    if kind in _NUMBER_ERRORS:
+        allowed = "must be " + _number_rule(info)
     elif kind == "literal_error":
         choices = _literal_choices(Scenario, loc)
         allowed = "allowed: " + ", ".join(choices)
         guess = difflib.get_close_matches(str(value), choices, n=1, cutoff=0.5)
         if guess:
             allowed += f"; did you mean '{guess[0]}'?"
-    elif kind == "finite_number":
-        allowed = "must be a finite number"
-    elif kind in ("float_parsing", "float_type", "int_parsing", "int_type", "int_from_float"):
-        allowed = "must be a number" if kind.startswith("float") else "must be a whole number"
-    elif kind == "model_type" or kind == "dict_type":
-        allowed = "must be a table of keys"
+    elif kind in _EXPECTED:
+        allowed = _EXPECTED[kind]
     else:
         allowed = str(error.get("msg", "invalid"))
-    unit_text = f" (unit: {unit})" if unit and unit not in ("-", "1") else ""
-    return f"{name} = {value!r} is not allowed: {allowed}{unit_text}"
+    if kind == "missing":
+        numeric = info is not None and _expects_number(info.annotation)
+        rule = "; must be " + _number_rule(info) if numeric else ""
+        if info is not None and isinstance(info.annotation, type):
+            if issubclass(info.annotation, BaseModel):
+                keys = ", ".join(info.annotation.model_fields)
+                rule = f"; must be a table [{name}] with keys {keys}"
+        return f"{name}: missing required value{rule}{unit}"
+    return f"{name} = {_show(value)} is not allowed: {allowed}{unit}"
 
 
 def _check_consistency(s: Scenario) -> None:
@@ -231,7 +373,8 @@ def _check_consistency(s: Scenario) -> None:
             if getattr(m, key) is None:
                 unit = _unit_of(Scenario, ("motion", key))
                 raise ScenarioError(
-                    f"motion.{key}: missing required value for profile '{m.profile}' (unit: {unit})"
+                    f"motion.{key}: missing required value for profile '{m.profile}'; must be a "
+                    f"finite number > 0 (unit: {unit})"
                 )
     start = m.start or 0.0
     if start > L:
@@ -259,6 +402,12 @@ def _check_consistency(s: Scenario) -> None:
                 "motion.file: profile 'table' needs either motion.file (a CSV path) or both "
                 "motion.times and motion.positions, not both or neither"
             )
+        if has_inline and (m.times is None or m.positions is None):
+            given, absent = ("times", "positions") if m.positions is None else ("positions", "times")
+            raise ScenarioError(
+                f"motion.{absent}: missing required value; motion.{given} needs motion.{absent}, "
+                "a list of the same length (times in s, positions in m)"
+            )
         for key in ("start", "max_speed", "accel_time", "distance"):
             if getattr(m, key) is not None:
                 raise ScenarioError(
@@ -269,6 +418,22 @@ def _check_consistency(s: Scenario) -> None:
         raise ScenarioError(
             f"motion.file/times/positions are only used by profile 'table', not '{m.profile}'"
         )
+    if m.shaper != "none" and m.profile == "uniform":
+        raise ScenarioError(
+            f"motion.shaper = {m.shaper!r} is not allowed with profile 'uniform' (it never stops, "
+            "so there is no swing to cancel); allowed: constant, ramp, sine, table"
+        )
+    p = s.payload
+    if p.rope_EA is not None and p.rope_stiffness is not None:
+        raise ScenarioError(
+            f"payload.rope_stiffness = {p.rope_stiffness!r} conflicts with payload.rope_EA = "
+            f"{p.rope_EA!r}: give one of them (k = EA / cable_length), not both"
+        )
+    if s.simulation.model == "elastic_pendulum" and p.rope_EA is None and p.rope_stiffness is None:
+        raise ScenarioError(
+            "payload.rope_EA: missing required value for model 'elastic_pendulum' (unit: N); "
+            "or give payload.rope_stiffness (unit: N/m)"
+        )
     if s.simulation.newmark_beta < s.simulation.newmark_gamma / 2 - 1e-15:
         # Conditionally stable Newmark variants are legal but worth knowing about; the
         # nonlinear pendulum makes them easy to blow up, so we refuse them outright.
@@ -276,6 +441,13 @@ def _check_consistency(s: Scenario) -> None:
             f"simulation.newmark_beta = {s.simulation.newmark_beta!r} is not allowed: must be >= "
             f"newmark_gamma / 2 = {s.simulation.newmark_gamma / 2:.6g} for unconditional stability"
         )
+    # Building the motion reads and checks a table file and the number of steps, so every
+    # input error surfaces here, when the scenario is loaded, not in the middle of a run.
+    from .motion import check_step_count, trolley_motion
+
+    motion = trolley_motion(s)
+    duration = s.simulation.duration if s.simulation.duration is not None else motion.end_time
+    check_step_count(motion.breakpoints, duration, s.simulation.dt)
 
 
 def _read_toml(path: Path) -> dict[str, Any]:
@@ -331,8 +503,11 @@ def load_scenario(source: str | Path | Mapping[str, Any] | Scenario) -> Scenario
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
-        errors = exc.errors()
+        # An unknown key first: a misspelt key or section also makes the real one "missing",
+        # and the did-you-mean explains both.
+        errors = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")
         more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
-        raise ScenarioError(_describe(errors[0]) + more) from None
+        # One line, whatever a key or value holds: the CLI prints the message verbatim.
+        raise ScenarioError(" ".join((_describe(errors[0]) + more).splitlines())) from None
     _check_consistency(scenario)
     return scenario
