@@ -403,6 +403,12 @@ def _check_consistency(s: Scenario) -> None:
                 "motion.times and motion.positions, not both or neither"
             )
         if has_inline and (m.times is None or m.positions is None):
+            given, absent = ("positions", "times") if m.times is None else ("times", "positions")
+            raise ScenarioError(
+                f"motion.{absent}: missing required value; motion.{given} needs motion.{absent}, "
+                "a list of the same length (times in s, positions in m)"
+            )
+        if has_inline and (m.times is None or m.positions is None):
             given, absent = ("times", "positions") if m.positions is None else ("positions", "times")
             raise ScenarioError(
                 f"motion.{absent}: missing required value; motion.{given} needs motion.{absent}, "
