@@ -91,7 +91,7 @@ def test_series_reproduces_frybas_amplification(alpha, published):
 def test_midspan_history_and_amplification(alpha, published, integrator):
     """The code's midspan history (9 modes) against the 9-mode series, and its DAF.
 
-    9 modes leave a truncation error of Σ_{odd j > 9} 1/j⁴ / (π⁴/96) ≈ 2e-4 of the static
+    9 modes leave a truncation error of Σ_{odd j > 9} 1/j⁴ / (π⁴/96) ≈ 1.6e-4 of the static
     deflection; 800 steps per fundamental period keep the Newmark phase error of the modes that
     matter at midspan (1, 3, 5) near 1e-4.
     """
