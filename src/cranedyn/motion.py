@@ -206,7 +206,6 @@ class TableMotion(TrolleyMotion):
         # A cubic's acceleration is linear on each interval, so its extremes sit on the rows.
         self.peak_acceleration = float(np.max(np.abs(self._a(self.times))))
 
-
     def evaluate(self, t, side=-1):
         t = np.asarray(t, dtype=float)
         t0, t1 = self.times[0], self.times[-1]

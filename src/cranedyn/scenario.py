@@ -340,8 +340,8 @@ def _describe(error: Mapping[str, Any]) -> str:
     info = _info_at(Scenario, loc)
     unit = _unit_text(_unit_of(Scenario, loc))
     if kind in ("model_type", "dict_type"):
-        keys = _fields_at(Scenario, (*loc, ""))
-        return f"{name} = {_show(value)} is not allowed: must be a table of keys ({', '.join(keys)})"
+        keys = ", ".join(_fields_at(Scenario, (*loc, "")))
+        return f"{name} = {_show(value)} is not allowed: must be a table of keys ({keys})"
     if kind in _NUMBER_ERRORS:
         allowed = "must be " + _number_rule(info)
     elif kind == "literal_error":
@@ -404,12 +404,6 @@ def _check_consistency(s: Scenario) -> None:
             )
         if has_inline and (m.times is None or m.positions is None):
             given, absent = ("positions", "times") if m.times is None else ("times", "positions")
-            raise ScenarioError(
-                f"motion.{absent}: missing required value; motion.{given} needs motion.{absent}, "
-                "a list of the same length (times in s, positions in m)"
-            )
-        if has_inline and (m.times is None or m.positions is None):
-            given, absent = ("times", "positions") if m.positions is None else ("positions", "times")
             raise ScenarioError(
                 f"motion.{absent}: missing required value; motion.{given} needs motion.{absent}, "
                 "a list of the same length (times in s, positions in m)"
