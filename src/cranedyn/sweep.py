@@ -302,9 +302,6 @@ def _parse_axis(key: str, spec: Any) -> Axis:
         raise ScenarioError(f"{where}: mixes strings, numbers and booleans: {spec!r}")
     if "num" in kinds and not all(math.isfinite(v) for v in spec):
         raise ScenarioError(f"{where}: values must be finite numbers, got {spec!r}")
-    if len(set(spec)) != len(spec):
-        dup = next(v for v in spec if spec.count(v) > 1)
-        raise ScenarioError(f"{where}: value {dup!r} is listed twice (each case once)")
     return Axis(key, tuple(spec), "list")
 
 
@@ -458,6 +455,14 @@ def load_sweep(source: str | Path | Mapping[str, Any], base_dir: str | Path | No
             "or 'payload.cable_length' = { start = 6, stop = 22, num = 9 }"
         )
     axes = tuple(_parse_axis(k, v) for k, v in _flatten_axes(axes_spec).items())
+    if combine == "grid":
+        for axis in axes:
+            if len(set(axis.values)) != len(axis.values):
+                dup = next(v for v in axis.values if axis.values.count(v) > 1)
+                raise ScenarioError(
+                    f"sweep axis '{axis.key}': value {dup!r} is listed twice, which would run the "
+                    "same cases twice in a grid"
+                )
     both = [a.key for a in axes if a.key in overrides]
     if both:
         raise ScenarioError(f"sweep: '{both[0]}' is both an axis and an override; keep one")
@@ -674,7 +679,8 @@ def _connect(scheduler: str | None, workers: int | None, stack):
 
     if scheduler is not None:
         try:
-            client = Client(scheduler, timeout="20s")
+            # The connect timeout is dask's own setting (distributed.comm.timeouts.connect).
+            client = Client(scheduler)
         except (OSError, TimeoutError, ValueError) as exc:
             raise CranedynError(
                 f"--scheduler = {scheduler!r}: cannot reach a dask scheduler there ({exc}); "
@@ -754,88 +760,97 @@ def run_sweep(
         n_t = int(math.floor(longest / sweep.histories.dt + 1e-9)) + 1
         history_time = np.arange(n_t) * sweep.histories.dt
 
-    batch = sweep.batch_size or default_batch_size(len(sweep))
-    store = SweepStore.create_or_open(
-        out,
-        sweep,
-        save_histories=save_histories,
-        history_time=history_time,
-        chunk=batch,
-        overwrite=overwrite,
-    )
-    with store:
-        if save_histories:
-            history_time = store.time
-        todo = store.todo(retry_failed=retry_failed)
-        counts = store.counts()
-        report = SweepReport(
-            total=len(sweep),
-            done=counts["done"],
-            failed=counts["failed"],
-            skipped=len(sweep) - len(todo),
-            store=store.path,
+    with contextlib.ExitStack() as stack:
+        # An existing store is checked before any cluster starts (a refused or complete sweep
+        # costs nothing); a new one is created only once the cluster is reachable.
+        store = SweepStore.open_existing(
+            out, sweep, save_histories=save_histories, overwrite=overwrite
         )
-        if len(todo) == 0:
-            return report
+        if store is not None:
+            stack.callback(store.close)
+            todo = store.todo(retry_failed=retry_failed)
+            if len(todo) == 0:
+                return _report(sweep, store, todo)
+        start = time.perf_counter()
+        if client is None:
+            client = _connect(scheduler, workers, stack)
+        if store is None:
+            store = SweepStore.create(
+                out,
+                sweep,
+                save_histories=save_histories,
+                history_time=history_time,
+                chunk=sweep.batch_size or default_batch_size(len(sweep)),
+            )
+            stack.callback(store.close)
+            todo = store.todo()
+        report = _report(sweep, store, todo)
         if retry_failed:
             report.failed -= int(np.sum(store.status_of(todo) == "failed"))
+        if save_histories:
+            history_time = store.time
 
         # A task is the pending cases of one store chunk: writes of different tasks never
         # touch the same chunk, and a chunk's cases are written by one atomic file replace.
-        chunk = store.chunk
         groups: dict[int, list[int]] = {}
         for i in todo:
-            groups.setdefault(int(i) // chunk, []).append(int(i))
+            groups.setdefault(int(i) // store.chunk, []).append(int(i))
         variables = sweep.histories.variables if save_histories else ()
 
-        start = time.perf_counter()
-        with contextlib.ExitStack() as stack:
-            if client is None:
-                client = _connect(scheduler, workers, stack)
-            from distributed import as_completed
+        from distributed import as_completed
 
-            futures = {}
-            for members in groups.values():
-                payload = [(i, sweep.cases[i].scenario.to_dict()) for i in members]
-                future = client.submit(
-                    run_batch,
-                    payload,
-                    history_time,
-                    variables,
-                    pure=False,
-                    key=f"cranedyn-cases-{members[0]}-{members[-1]}-{os.urandom(4).hex()}",
-                )
-                futures[future] = members
-            with _Progress(len(sweep), report.done, report.failed, progress) as bar:
-                for future in as_completed(futures):
-                    members = futures.pop(future)
-                    try:
-                        outcomes = future.result()
-                    except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after retries
-                        message = f"the task running this case failed: {type(exc).__name__}: {exc}"
-                        outcomes = [
-                            {
-                                "index": i,
-                                "status": "failed",
-                                "error": message,
-                                "metrics": {},
-                                "histories": {},
-                            }
-                            for i in members
-                        ]
-                    future.release()
-                    store.write(outcomes)
-                    n_done = sum(o["status"] == "done" for o in outcomes)
-                    n_failed = len(outcomes) - n_done
-                    report.done += n_done
-                    report.failed += n_failed
-                    report.computed += len(outcomes)
-                    report.elapsed = time.perf_counter() - start
-                    bar.advance(n_done, n_failed)
-                    if on_batch is not None:
-                        on_batch(report)
+        futures = {}
+        for members in groups.values():
+            payload = [(i, sweep.cases[i].scenario.to_dict()) for i in members]
+            future = client.submit(
+                run_batch,
+                payload,
+                history_time,
+                variables,
+                pure=False,
+                key=f"cranedyn-cases-{members[0]}-{members[-1]}-{os.urandom(4).hex()}",
+            )
+            futures[future] = members
+        with _Progress(len(sweep), report.done, report.failed, progress) as bar:
+            for future in as_completed(futures):
+                members = futures.pop(future)
+                try:
+                    outcomes = future.result()
+                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after retries
+                    message = f"the task running this case failed: {type(exc).__name__}: {exc}"
+                    outcomes = [
+                        {
+                            "index": i,
+                            "status": "failed",
+                            "error": message,
+                            "metrics": {},
+                            "histories": {},
+                        }
+                        for i in members
+                    ]
+                future.release()
+                store.write(outcomes)
+                n_done = sum(o["status"] == "done" for o in outcomes)
+                report.done += n_done
+                report.failed += len(outcomes) - n_done
+                report.computed += len(outcomes)
+                report.elapsed = time.perf_counter() - start
+                bar.advance(n_done, len(outcomes) - n_done)
+                if on_batch is not None:
+                    on_batch(report)
         report.elapsed = time.perf_counter() - start
     return report
+
+
+def _report(sweep: Sweep, store: Any, todo: np.ndarray) -> SweepReport:
+    counts = store.counts()
+    return SweepReport(
+        total=len(sweep),
+        done=counts["done"],
+        failed=counts["failed"],
+        skipped=len(sweep) - len(todo),
+        store=store.path,
+    )
 
 
 def sweep_command(

@@ -164,7 +164,50 @@ class SweepStore:
         return fd
 
     @classmethod
-    def create_or_open(
+    def open_existing(
+        cls, path: str | Path, sweep: Any, *, save_histories: bool, overwrite: bool = False
+    ) -> SweepStore | None:
+        """Open the store at ``path`` to resume ``sweep``; None if there is none (any more).
+
+        Raises
+        ------
+        CranedynError
+            ``path`` exists but is not a sweep store; or it holds a different sweep (or was
+            made with/without histories) and ``overwrite`` is False. With ``overwrite`` such
+            a store is deleted and None returned.
+        """
+        path = Path(path)
+        if not path.exists():
+            return None
+        if not is_sweep_store(path):
+            raise CranedynError(
+                f"--out '{path}' exists and is not a cranedyn sweep store; choose another path "
+                "(it is never deleted, even with --overwrite)"
+            )
+        fd = cls._lock(path)
+        try:
+            store = cls(path, fd)
+        except BaseException:
+            os.close(fd)
+            raise
+        problem = store._mismatch(sweep, save_histories)
+        if problem is None:
+            store._clean_partials()
+            return store
+        if not overwrite:
+            store.close()
+            raise CranedynError(
+                f"--out '{path}' holds a different sweep ({problem}); rerun with "
+                "--overwrite to discard it and start again, or choose another --out"
+            )
+        trash = path.with_name(f".{path.name}.old-{uuid.uuid4().hex[:8]}")
+        os.rename(path, trash)
+        store.close()
+        shutil.rmtree(trash, ignore_errors=True)
+        return None
+
+    @classmethod
+    def create(
         cls,
         path: str | Path,
         sweep: Any,
@@ -172,43 +215,9 @@ class SweepStore:
         save_histories: bool,
         history_time: np.ndarray | None,
         chunk: int,
-        overwrite: bool = False,
     ) -> SweepStore:
-        """Open the store at ``path`` for ``sweep``, creating it if absent.
-
-        Raises
-        ------
-        CranedynError
-            ``path`` exists but is not a sweep store; or it holds a different sweep (or was
-            made with/without histories) and ``overwrite`` is False.
-        """
+        """Create a new all-pending store at ``path`` (which must not exist) and open it."""
         path = Path(path)
-        if path.exists() and not is_sweep_store(path):
-            raise CranedynError(
-                f"--out '{path}' exists and is not a cranedyn sweep store; choose another path "
-                "(it is never deleted, even with --overwrite)"
-            )
-        if path.exists():
-            fd = cls._lock(path)
-            try:
-                store = cls(path, fd)
-            except BaseException:
-                os.close(fd)
-                raise
-            problem = store._mismatch(sweep, save_histories)
-            if problem is None:
-                store._clean_partials()
-                return store
-            if not overwrite:
-                store.close()
-                raise CranedynError(
-                    f"--out '{path}' holds a different sweep ({problem}); rerun with "
-                    "--overwrite to discard it and start again, or choose another --out"
-                )
-            trash = path.with_name(f".{path.name}.old-{uuid.uuid4().hex[:8]}")
-            os.rename(path, trash)
-            store.close()
-            shutil.rmtree(trash, ignore_errors=True)
         cls._build(path, sweep, save_histories, history_time, chunk)
         return cls(path, cls._lock(path))
 

@@ -1,0 +1,235 @@
+"""Sweeps on a 2-worker LocalCluster, checked case by case against simulate() run directly."""
+
+from __future__ import annotations
+
+import logging
+import os
+import signal
+
+import numpy as np
+import pandas as pd
+import pytest
+from sweep_helpers import (
+    assert_case_matches,
+    direct_metrics,
+    direct_result,
+    dt_for_case_seconds,
+    sweep_dict,
+)
+
+import cranedyn
+from cranedyn import CranedynError
+from cranedyn.sweep import load_sweep, run_sweep
+from cranedyn.sweepplot import plot_sweep
+from cranedyn.sweepstore import export_summary, open_sweep
+
+
+@pytest.fixture(scope="module")
+def client():
+    """One 2-process LocalCluster shared by the tests of this module (workers start slowly)."""
+    from distributed import Client, LocalCluster
+
+    with (
+        LocalCluster(
+            n_workers=2,
+            threads_per_worker=1,
+            processes=True,
+            dashboard_address=None,
+            silence_logs=logging.CRITICAL,
+        ) as cluster,
+        Client(cluster) as c,
+    ):
+        yield c
+
+
+@pytest.fixture(scope="module")
+def small(client, tmp_path_factory):
+    """A 2 x 2 grid with histories, run once: (sweep, store path, report)."""
+    sweep = load_sweep(
+        sweep_dict(
+            {"motion.accel_time": [1.0, 2.0], "motion.profile": ["constant", "sine"]},
+            histories={"dt": 0.1, "variables": ["midspan_deflection", "swing_angle"]},
+        )
+    )
+    path = tmp_path_factory.mktemp("sweep") / "small.zarr"
+    report = run_sweep(sweep, path, client=client, save_histories=True, progress=False)
+    return sweep, path, report
+
+
+def test_every_case_equals_simulate_run_directly(small):
+    sweep, path, report = small
+    assert (report.total, report.done, report.failed, report.computed) == (4, 4, 0, 4)
+    ds = open_sweep(path).load()
+    assert ds.sizes["case"] == 4
+    assert list(ds["status"].values) == ["done"] * 4
+    assert list(ds["error"].values) == [""] * 4
+    np.testing.assert_array_equal(ds["motion.accel_time"].values, [1.0, 1.0, 2.0, 2.0])
+    assert list(ds["motion.profile"].values) == ["constant", "sine", "constant", "sine"]
+    assert ds["motion.accel_time"].attrs["units"] == "s"
+    assert ds["max_midspan_deflection_m"].attrs["units"] == "m"
+    for case in sweep.cases:
+        assert_case_matches(ds, case.index, direct_metrics(case.scenario))
+
+
+def test_histories_on_the_shared_time_grid(small):
+    sweep, path, _ = small
+    ds = open_sweep(path).load()
+    time = ds["time"].values
+    assert time[0] == 0.0
+    np.testing.assert_allclose(np.diff(time), 0.1, rtol=1e-12)
+    for case in sweep.cases:
+        direct = direct_result(case.scenario)
+        for name in ("midspan_deflection", "swing_angle"):
+            expected = np.interp(time, direct.time, direct[name], right=np.nan)
+            np.testing.assert_allclose(ds[name].values[case.index], expected, rtol=1e-12)
+    # The grid runs to the longest case's end (accel_time 2 s: 3 m / 0.4167 m/s + 2 s); the
+    # shorter moves (accel_time 1 s) have NaN after their own end.
+    longest = max(float(direct_result(c.scenario).time[-1]) for c in sweep.cases)
+    assert time[-1] <= longest < time[-1] + 0.1
+    short = ds["midspan_deflection"].values[0]
+    assert np.isnan(short[-1]) and np.isfinite(short[0])
+
+
+def test_rerun_computes_nothing_and_changed_sweep_is_refused(small, client):
+    sweep, path, _ = small
+    again = run_sweep(sweep, path, client=client, save_histories=True, progress=False)
+    assert (again.computed, again.skipped, again.done) == (0, 4, 4)
+    changed = load_sweep(
+        sweep_dict(
+            {"motion.accel_time": [1.0, 1.5], "motion.profile": ["constant", "sine"]},
+            histories={"dt": 0.1, "variables": ["midspan_deflection", "swing_angle"]},
+        )
+    )
+    with pytest.raises(CranedynError) as err:
+        run_sweep(changed, path, client=client, save_histories=True, progress=False)
+    message = str(err.value)
+    assert "holds a different sweep" in message and "values of motion.accel_time" in message
+    assert "--overwrite" in message and "\n" not in message
+    with pytest.raises(CranedynError, match="made with --save-histories"):
+        run_sweep(sweep, path, client=client, save_histories=False, progress=False)
+
+
+def test_overwrite_replaces_the_store(client, tmp_path):
+    path = tmp_path / "o.zarr"
+    first = load_sweep(sweep_dict({"payload.mass": [1e5]}))
+    run_sweep(first, path, client=client, progress=False)
+    second = load_sweep(sweep_dict({"payload.mass": [2e5, 3e5]}))
+    report = run_sweep(second, path, client=client, overwrite=True, progress=False)
+    assert report.done == 2
+    ds = open_sweep(path).load()
+    np.testing.assert_array_equal(ds["payload.mass"].values, [2e5, 3e5])
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+def test_not_a_store_is_never_deleted(client, tmp_path):
+    precious = tmp_path / "data"
+    precious.mkdir()
+    (precious / "keep.txt").write_text("x")
+    sweep = load_sweep(sweep_dict({"payload.mass": [1e5]}))
+    with pytest.raises(CranedynError, match="is not a cranedyn sweep store"):
+        run_sweep(sweep, precious, client=client, overwrite=True, progress=False)
+    assert (precious / "keep.txt").read_text() == "x"
+
+
+def test_a_failed_case_is_recorded_and_the_rest_go_on(client, tmp_path):
+    # One Newton iteration per step cannot meet the tolerance: that case fails at its first
+    # step with a SimulationError; its neighbours must still be computed.
+    sweep = load_sweep(
+        sweep_dict(
+            {"simulation.max_newton_iter": [25, 1, 25], "payload.mass": [1e5, 2e5, 3e5]},
+            combine="zip",
+            batch_size=3,
+        )
+    )
+    path = tmp_path / "f.zarr"
+    report = run_sweep(sweep, path, client=client, progress=False)
+    assert (report.done, report.failed) == (2, 1)
+    ds = open_sweep(path).load()
+    assert list(ds["status"].values) == ["done", "failed", "done"]
+    assert "Newton did not converge" in ds["error"].values[1]
+    with pytest.raises(cranedyn.SimulationError) as direct:
+        cranedyn.simulate(sweep.cases[1].scenario)
+    assert ds["error"].values[1] == str(direct.value)
+    assert np.isnan(ds["max_midspan_deflection_m"].values[1])
+    for i in (0, 2):
+        assert_case_matches(ds, i, direct_metrics(sweep.cases[i].scenario))
+    # Failed cases are kept on a rerun, unless asked to try them again.
+    assert run_sweep(sweep, path, client=client, progress=False).computed == 0
+    retry = run_sweep(sweep, path, client=client, retry_failed=True, progress=False)
+    assert (retry.computed, retry.done, retry.failed) == (1, 2, 1)
+
+
+def test_export_csv_and_parquet(small, tmp_path):
+    sweep, path, _ = small
+    csv = pd.read_csv(export_summary(path, tmp_path / "summary.csv"))
+    parquet = pd.read_parquet(export_summary(path, tmp_path / "summary.parquet"))
+    for table in (csv, parquet):
+        assert list(table.columns[:5]) == [
+            "case",
+            "motion.accel_time",
+            "motion.profile",
+            "status",
+            "error",
+        ]
+        assert len(table) == 4 and (table["status"] == "done").all()
+        for case in sweep.cases:
+            expected = direct_metrics(case.scenario)["max_midspan_deflection_m"]
+            np.testing.assert_allclose(
+                table["max_midspan_deflection_m"][case.index], expected, rtol=1e-12
+            )
+    with pytest.raises(CranedynError, match="unknown suffix"):
+        export_summary(path, tmp_path / "summary.xlsx")
+
+
+def test_plots_lines_and_heatmap(small):
+    _, path, _ = small
+    ds = open_sweep(path)
+    fig = plot_sweep(ds, "max_midspan_deflection_m", "motion.accel_time", hue="motion.profile")
+    lines = fig.axes[0].get_lines()
+    assert len(lines) == 2
+    table = ds[["max_midspan_deflection_m"]].load()
+    sine = table.where(ds["motion.profile"] == "sine", drop=True)
+    np.testing.assert_allclose(lines[1].get_ydata(), sine["max_midspan_deflection_m"].values)
+    heat = plot_sweep(ds, "max_abs_swing_angle_rad", "motion.accel_time", y="motion.profile")
+    assert heat.axes[0].collections[0].get_array().shape == (2, 2)
+    with pytest.raises(CranedynError, match="did you mean 'max_midspan_deflection_m'"):
+        plot_sweep(ds, "max_midspan_deflection", "motion.accel_time", hue="motion.profile")
+    with pytest.raises(CranedynError, match="also varies"):
+        plot_sweep(ds, "max_midspan_deflection_m", "motion.accel_time")
+    one = plot_sweep(
+        ds, "max_midspan_deflection_m", "motion.accel_time", select={"motion.profile": "sine"}
+    )
+    np.testing.assert_allclose(one.axes[0].get_lines()[0].get_ydata(), lines[1].get_ydata())
+
+
+def test_a_worker_killed_mid_sweep_has_its_cases_retried(client, tmp_path):
+    dt = dt_for_case_seconds(0.2)
+    sweep = load_sweep(
+        sweep_dict(
+            {"payload.mass": [1e5, 1.5e5, 2e5, 2.5e5, 3e5, 3.5e5, 4e5, 4.5e5]},
+            overrides={"simulation.dt": dt},
+            batch_size=1,
+        )
+    )
+    killed = {}
+
+    def kill_a_busy_worker(report):
+        if killed:
+            return
+        busy = [w for w, keys in client.processing().items() if keys]
+        if not busy:
+            return
+        pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+        os.kill(pid, signal.SIGKILL)
+        killed["pid"] = pid
+
+    path = tmp_path / "k.zarr"
+    report = run_sweep(sweep, path, client=client, progress=False, on_batch=kill_a_busy_worker)
+    assert killed, "no worker was busy when the first case finished"
+    assert (report.done, report.failed) == (8, 0)
+    ds = open_sweep(path).load()
+    assert list(ds["status"].values) == ["done"] * 8
+    for case in sweep.cases:
+        assert_case_matches(ds, case.index, direct_metrics(case.scenario))
+    client.wait_for_workers(2, timeout=60)
+    assert killed["pid"] not in client.run(os.getpid).values()
