@@ -21,7 +21,7 @@ import pytest
 import sympy as sp
 
 from cranedyn.girder import ModalGirder
-from cranedyn.models import MovingForce, MovingMass, Pendulum
+from cranedyn.models import ElasticPendulum, MovingForce, MovingMass, Pendulum
 
 N = 2
 # A small crane with unequal magnitudes, so that a misplaced factor cannot hide.
@@ -45,9 +45,21 @@ def _girder(modes: int = N) -> ModalGirder:
 
 
 def _model(name: str, modes: int = N):
-    cls = {"force": MovingForce, "mass": MovingMass, "pendulum": Pendulum}[name]
     p = PARAMS
+    if name == "elastic_pendulum":
+        return ElasticPendulum(
+            _girder(modes), p["m_c"], p["m_p"], p["l"], p["g"], rope_stiffness=4e6, rope_damping=2e3
+        )
+    cls = {"force": MovingForce, "mass": MovingMass, "pendulum": Pendulum}[name]
     return cls(_girder(modes), p["m_c"], p["m_p"], p["l"], p["g"])
+
+
+def _random_extra_dofs(rng, model, u, vel, acc):
+    """Set the payload unknowns after the girder's: θ of order 1 rad, a rope stretch of mm."""
+    if model.n_dof == model.N + 2:  # [q; s; θ]
+        u[-2], vel[-2], acc[-2] = rng.uniform(0, 2e-3), rng.normal() * 1e-2, rng.normal() * 1e-1
+    if model.n_dof > model.N:
+        u[-1], vel[-1], acc[-1] = rng.uniform(-1, 1), rng.normal(), rng.normal()
 
 
 T_, X_ = sp.symbols("t x", real=True)
@@ -189,24 +201,27 @@ def test_jacobians_match_symbolic_derivatives(name):
             np.testing.assert_allclose(g_, e_, rtol=0, atol=1e-12 * scale, err_msg=label)
 
 
-@pytest.mark.parametrize("name", MODELS)
+ALL_MODELS = [*MODELS, "elastic_pendulum"]
+
+
+@pytest.mark.parametrize("name", ALL_MODELS)
 def test_mass_matrix_is_symmetric(name):
     model = _model(name, modes=6)
     rng = np.random.default_rng(3)
     for _ in range(5):
         n = model.n_dof
-        u = rng.normal(size=n) * 1e-3
-        u[-1] = rng.uniform(-1, 1)
+        u, vel, acc = rng.normal(size=n) * 1e-3, rng.normal(size=n), rng.normal(size=n)
+        _random_extra_dofs(rng, model, u, vel, acc)
         point = model.load_point(rng.uniform(0, PARAMS["L"]), 0.7, -0.3, True)
-        m_acc, _, _ = model.jacobians(rng.normal(size=n), u, rng.normal(size=n), point)
-        np.testing.assert_array_equal(m_acc, m_acc.T)
+        m_acc, _, _ = model.jacobians(acc, u, vel, point)
+        np.testing.assert_allclose(m_acc, m_acc.T, rtol=0, atol=1e-14 * np.max(np.abs(m_acc)))
         # and positive definite: the kinetic energy is a positive quadratic form
         assert np.all(np.linalg.eigvalsh(m_acc) > 0)
 
 
-@pytest.mark.parametrize("name", MODELS)
+@pytest.mark.parametrize("name", ALL_MODELS)
 def test_jacobians_match_finite_differences(name):
-    """Central differences of ``residual`` for N = 6 (beyond the symbolic N = 2)."""
+    """Central differences of ``residual`` for N = 6 (beyond the symbolic N = 2), every model."""
     model = _model(name, modes=6)
     rng = np.random.default_rng(11)
     n = model.n_dof
@@ -214,8 +229,7 @@ def test_jacobians_match_finite_differences(name):
         u = rng.normal(size=n) * 1e-3
         vel = rng.normal(size=n) * 1e-2
         acc = rng.normal(size=n) * 1e-1
-        if name == "pendulum":
-            u[-1], vel[-1], acc[-1] = rng.uniform(-1, 1), rng.normal(), rng.normal()
+        _random_extra_dofs(rng, model, u, vel, acc)
         point = model.load_point(rng.uniform(0, PARAMS["L"]), 1.3, 0.4, True)
         got = model.jacobians(acc, u, vel, point)
         args = [acc, u, vel]
