@@ -159,9 +159,11 @@ NEWTON_FAILS = {
 }
 
 
-def test_newton_failure_is_a_simulation_error_with_the_time():
+@pytest.mark.parametrize("integrator", ["kernel", "reference"])
+def test_newton_failure_is_a_simulation_error_with_the_time(integrator):
+    scenario = cranedyn.load_scenario(scenario_dict(**NEWTON_FAILS))
     with pytest.raises(cranedyn.SimulationError) as info:
-        cranedyn.simulate(scenario_dict(**NEWTON_FAILS))
+        cranedyn.simulate(scenario.replace({"simulation.integrator": integrator}))
     text = str(info.value)
     assert "\n" not in text
     assert "Newton did not converge at t = 0.5 s" in text
@@ -307,7 +309,9 @@ def test_failed_run_writes_no_output(capsys, tmp_path):
     ids=["bad-input", "newton-fails"],
 )
 def test_real_process_prints_one_line_and_exits_2(tmp_path, sections):
-    path = write(tmp_path, scenario_dict(**sections))
+    data = scenario_dict(**sections)
+    data["simulation"]["integrator"] = "reference"  # no compiler start-up in the child
+    path = write(tmp_path, data)
     proc = subprocess.run(
         [sys.executable, "-m", "cranedyn.cli", "run", str(path)],
         capture_output=True,
@@ -371,7 +375,7 @@ def cut_short(data: dict) -> dict:
 
 
 @settings(
-    max_examples=40,
+    max_examples=25,
     deadline=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture],
 )

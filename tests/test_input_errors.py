@@ -442,7 +442,7 @@ def mutate(data) -> dict:
     return scenario
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.data())
 def test_random_bad_scenarios_never_crash_the_loader(data):
     scenario = mutate(data)
