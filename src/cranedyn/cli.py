@@ -225,9 +225,20 @@ def sweep_plot(
 
 def _warn_resonance(scenario) -> None:
     """One line on stderr when the cable length is near the swing-girder resonance."""
-    from .analysis import resonance_warning
+    import numpy as np
 
-    message = resonance_warning(scenario)
+    from .analysis import resonance_warning
+    from .errors import CranedynError
+
+    try:
+        with np.errstate(all="ignore"):
+            message = resonance_warning(scenario)
+    except CranedynError:
+        raise
+    except (ArithmeticError, ValueError):
+        # Advisory only: a crane too far outside physics for the eigenvalue analysis (e.g.
+        # 1e300 kg) is left to the run itself, which reports what breaks in one line.
+        return
     if message:
         typer.echo(f"warning: {message}", err=True)
 
