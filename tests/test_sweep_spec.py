@@ -209,3 +209,23 @@ def test_cli_bad_axis_is_one_line_exit_2(tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "did you mean 'payload.mass'" in lines[0]
     assert not (tmp_path / "o").exists()
+
+
+def test_progress_bar_shows_done_failed_rate_and_eta_on_a_terminal_only():
+    import io
+
+    from rich.console import Console
+
+    from cranedyn.sweep import SweepProgress
+
+    screen = io.StringIO()
+    terminal = Console(file=screen, force_terminal=True, width=120)
+    with SweepProgress(10, done=2, failed=0, console=terminal) as bar:
+        bar.advance(3, 1)
+        bar.progress.refresh()
+    text = screen.getvalue()
+    assert "6/10" in text and "done 5, failed 1" in text and "ETA" in text
+    piped = io.StringIO()
+    with SweepProgress(10, 0, 0, console=Console(file=piped, force_terminal=False)) as bar:
+        bar.advance(1, 0)
+    assert piped.getvalue() == ""

@@ -623,40 +623,47 @@ def local_worker_count() -> int:
         return os.cpu_count() or 1
 
 
-class _Progress:
-    """A rich progress bar with done, failed, rate and ETA; silent when not on a terminal."""
+class SweepProgress:
+    """A rich progress bar: cases done and failed, rate and ETA. Silent when not on a terminal.
 
-    def __init__(self, total: int, done: int, failed: int, enabled: bool):
+    Parameters
+    ----------
+    total, done, failed
+        Cases in the sweep, and those already done / failed when the run starts.
+    enabled
+        False: never draw.
+    console
+        A ``rich.console.Console`` (default: stderr); nothing is drawn unless it is a terminal.
+    """
+
+    def __init__(self, total: int, done: int, failed: int, enabled: bool = True, console=None):
         from rich.console import Console
         from rich.progress import (
             BarColumn,
+            MofNCompleteColumn,
             Progress,
-            TaskProgressColumn,
             TextColumn,
-            TimeElapsedColumn,
             TimeRemainingColumn,
         )
 
-        console = Console(stderr=True)
+        console = console if console is not None else Console(stderr=True)
         self.progress = Progress(
             TextColumn("sweep"),
             BarColumn(),
-            TaskProgressColumn(),
-            TextColumn("{task.completed}/{task.total} done·failed: {task.fields[failed]}"),
+            MofNCompleteColumn(),
+            TextColumn("done {task.fields[done]}, failed {task.fields[failed]}"),
             TextColumn("{task.fields[rate]}"),
-            TimeElapsedColumn(),
             TextColumn("ETA"),
             TimeRemainingColumn(),
             console=console,
             disable=not (enabled and console.is_terminal),
-            transient=False,
         )
-        self.failed = failed
+        self.done, self.failed = done, failed
         self.task = self.progress.add_task(
-            "sweep", total=total, completed=done + failed, failed=failed, rate="- cases/s"
+            "sweep", total=total, completed=done + failed, done=done, failed=failed, rate=""
         )
 
-    def __enter__(self) -> _Progress:
+    def __enter__(self) -> SweepProgress:
         self.progress.start()
         return self
 
@@ -664,11 +671,15 @@ class _Progress:
         self.progress.stop()
 
     def advance(self, n_done: int, n_failed: int) -> None:
+        """Count newly finished cases."""
+        self.done += n_done
         self.failed += n_failed
-        task = self.progress.tasks[0]
-        speed = task.speed
-        rate = f"{speed:.3g} cases/s" if speed else "- cases/s"
-        self.progress.update(self.task, advance=n_done + n_failed, failed=self.failed, rate=rate)
+        self.progress.update(
+            self.task, advance=n_done + n_failed, done=self.done, failed=self.failed
+        )
+        speed = self.progress.tasks[0].speed
+        rate = f"{speed:.3g} cases/s" if speed else ""
+        self.progress.update(self.task, rate=rate)
 
 
 def _connect(scheduler: str | None, workers: int | None, stack):
@@ -811,7 +822,7 @@ def run_sweep(
                 key=f"cranedyn-cases-{members[0]}-{members[-1]}-{os.urandom(4).hex()}",
             )
             futures[future] = members
-        with _Progress(len(sweep), report.done, report.failed, progress) as bar:
+        with SweepProgress(len(sweep), report.done, report.failed, progress) as bar:
             for future in as_completed(futures):
                 members = futures.pop(future)
                 try:

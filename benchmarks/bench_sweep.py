@@ -1,0 +1,142 @@
+"""Sweep throughput: cases per second on a LocalCluster against the same cases in a plain loop.
+
+Target (docs/performance.md): 1,000 QD-300t/31m cases (dt = 1 ms, N = 10) in <= 60 s on a
+2-core machine, with scheduling and store overhead <= 20 % of the kernel time.
+
+    python benchmarks/bench_sweep.py                    # 1,000 cases, 2 workers
+    python benchmarks/bench_sweep.py --cases 100 --json
+
+The cases are the representative crane (examples/qd300t31m.toml, assumed parameters) with
+payload mass, cable length and maximum speed varied together (``zip``), so their cost varies
+like a real study's. The plain loop runs an evenly spaced sample of the same cases (all of
+them with ``--loop-sample 0``) in this process, after a warm-up; its mean cost per case is
+the kernel time. Overhead = (sweep wall time x workers) / (cases x kernel time) - 1: the share
+of the workers' time not spent simulating (scheduling, transfer, store writes, idling at the
+end).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import cranedyn
+from cranedyn.sweep import default_batch_size, load_sweep, run_sweep
+
+EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
+
+
+def make_sweep(n: int, dt: float, modes: int, batch_size: int | None):
+    spec = {
+        "title": f"bench: {n} QD-300t/31m cases",
+        "base": str(EXAMPLES / "qd300t31m.toml"),
+        "combine": "zip",
+        "overrides": {"simulation.dt": dt, "simulation.modes": modes},
+        "axes": {
+            "payload.mass": {"start": 100e3, "stop": 300e3, "num": n},
+            "payload.cable_length": {"start": 6.0, "stop": 22.0, "num": n},
+            "motion.max_speed": {"start": 0.25, "stop": 0.4167, "num": n},
+        },
+    }
+    if batch_size is not None:
+        spec["batch_size"] = batch_size
+    return load_sweep(spec)
+
+
+def _warm_up() -> None:
+    """Compile (or load) the kernel in this process, outside any timing."""
+    base = cranedyn.load_scenario(EXAMPLES / "qd300t31m.toml")
+    cranedyn.simulate(
+        base.replace({"simulation.dt": 0.05, "motion.distance": 3.0, "motion.accel_time": 2.0})
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cases", type=int, default=1000)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--dt", type=float, default=0.001)
+    parser.add_argument("--modes", type=int, default=10)
+    parser.add_argument("--batch-size", type=int, default=None)
+    parser.add_argument(
+        "--loop-sample", type=int, default=40, help="cases timed in the plain loop (0: all)"
+    )
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args()
+
+    sweep = make_sweep(args.cases, args.dt, args.modes, args.batch_size)
+    n = len(sweep)
+
+    _warm_up()
+    sample = n if args.loop_sample <= 0 else min(n, args.loop_sample)
+    picks = np.unique(np.linspace(0, n - 1, sample).round().astype(int))
+    start = time.perf_counter()
+    steps = 0
+    for i in picks:
+        steps += cranedyn.simulate(sweep.cases[i].scenario).summary()["steps"]
+    loop_time = time.perf_counter() - start
+    per_case = loop_time / len(picks)
+
+    from distributed import Client, LocalCluster
+
+    folder = Path(tempfile.mkdtemp(prefix="bench-sweep-"))
+    try:
+        t0 = time.perf_counter()
+        with (
+            LocalCluster(
+                n_workers=args.workers,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            ) as cluster,
+            Client(cluster) as client,
+        ):
+            client.run(_warm_up)
+            startup = time.perf_counter() - t0
+            t1 = time.perf_counter()
+            report = run_sweep(sweep, folder / "bench.zarr", client=client, progress=False)
+            wall = time.perf_counter() - t1
+        store_bytes = sum(
+            p.stat().st_size for p in (folder / "bench.zarr").rglob("*") if p.is_file()
+        )
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
+
+    kernel_total = per_case * n
+    out = {
+        "cases": n,
+        "workers": args.workers,
+        "dt_s": args.dt,
+        "modes": args.modes,
+        "batch_size": args.batch_size or default_batch_size(n),
+        "integrator": sweep.base.simulation.model_dump().get("integrator", "reference"),
+        "loop_cases_timed": int(len(picks)),
+        "loop_s_per_case": per_case,
+        "loop_us_per_step": loop_time / steps * 1e6,
+        "loop_cases_per_s": 1.0 / per_case,
+        "cluster_startup_s": startup,
+        "sweep_wall_s": wall,
+        "sweep_cases_per_s": n / wall,
+        "speedup_vs_loop": (n / wall) * per_case,
+        "overhead_fraction": wall * args.workers / kernel_total - 1.0,
+        "done": report.done,
+        "failed": report.failed,
+        "store_MB": store_bytes / 1e6,
+    }
+    if args.json:
+        print(json.dumps(out))
+        return
+    for key, value in out.items():
+        print(f"  {key:<22} {value:.4g}" if isinstance(value, float) else f"  {key:<22} {value}")
+
+
+if __name__ == "__main__":
+    main()
