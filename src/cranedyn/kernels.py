@@ -79,7 +79,7 @@ OK, DIVERGED, NO_CONVERGENCE = 0, 1, 2
 
 #: steps per chunk: the motion is sampled one chunk at a time, so memory does not grow with
 #: the duration (a chunk's Drive and its temporaries are a few MB)
-CHUNK_STEPS = 1 << 15
+CHUNK_STEPS = 1 << 14
 
 
 # -- the models: scalar functions only ------------------------------------------------------
@@ -340,7 +340,7 @@ def _record(
         extremes[E_MAX_MID] = mid
         extremes[E_T_MAX_MID] = t
     extremes[E_MAX_THETA] = max(extremes[E_MAX_THETA], theta)
-    if stop_row >= 0 and row >= stop_row:
+    if row >= stop_row:
         extremes[E_RESIDUAL] = max(extremes[E_RESIDUAL], theta)
     extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(a))
     extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
@@ -550,7 +550,7 @@ def _new_extremes() -> np.ndarray:
 def run(
     model,
     motion,
-    t: np.ndarray,
+    grid,
     span: float,
     u0: np.ndarray,
     v0: np.ndarray,
@@ -560,16 +560,15 @@ def run(
     progress=None,
     chunk_steps: int = CHUNK_STEPS,
 ) -> KernelRun:
-    """Integrate over the grid ``t`` (s), sampling the motion one chunk at a time.
-
-    Memory is the kept rows plus one chunk, whatever the duration.
+    """Integrate over a time grid, building its points and sampling the motion one chunk at
+    a time: memory is the kept rows plus one chunk, whatever the duration.
 
     Parameters
     ----------
     model : CraneModel
     motion : TrolleyMotion
-    t : ndarray, shape (n + 1,)
-        The time grid (:func:`cranedyn.motion.time_grid`).
+    grid : TimeGrid
+        The time grid (:class:`cranedyn.motion.TimeGrid`).
     span : float
         Girder length L (m).
     u0, v0 : ndarray, shape (n_dof,)
@@ -591,15 +590,14 @@ def run(
         As :func:`cranedyn.newmark.integrate`, with the same message.
     """
     model_id, nb, linear, par, tz, w2, k, s_mid, c_mid = _parameters(model)
-    n = len(t) - 1
+    n = grid.n_steps
     every = int(output_every)
     rows = output_rows(n, every)
-    duration = float(t[-1])
-    if stop_time is None or stop_time > duration:
-        stop_row = -1
-    else:
-        # The same "after the stop" test as Result.summary.
-        stop_row = int(np.searchsorted(t, stop_time - 1e-9 * max(1.0, duration), side="left"))
+    duration = grid.duration
+    stops = stop_time is not None and stop_time <= duration
+    # The same "after the stop" test as Result.summary; the row is found chunk by chunk.
+    threshold = stop_time - 1e-9 * max(1.0, duration) if stops else np.inf
+    stop_row = n + 1
     rows_h = np.empty((len(rows), 1 + len(HISTORY_COLUMNS)))
     rows_state = np.empty((len(rows), 1, model.n_dof))
     extremes = _new_extremes()
@@ -610,9 +608,12 @@ def run(
     total_iterations = 0
     for lo in range(0, n, chunk_steps):
         hi = min(lo + chunk_steps, n)
-        drive = Drive.sample(motion, t[lo : hi + 1], span)
+        t = grid.points(lo, hi + 1)
+        drive = Drive.sample(motion, t, span)
         # Drive.sample marks its first step as a restart; only a real breakpoint is one.
-        drive.restart[0] = lo == 0 or bool(np.isin(t[lo], motion.breakpoints))
+        drive.restart[0] = lo == 0 or bool(np.isin(t[0], motion.breakpoints))
+        if stop_row > n and t[-1] >= threshold:
+            stop_row = lo + int(np.searchsorted(t, threshold, side="left"))
         _run(
             model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
             drive.t, drive.x, drive.v, drive.a_start, drive.a_end, drive.on_span, drive.restart,
@@ -626,7 +627,7 @@ def run(
         if progress is not None:
             progress(hi, n)
     summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes), strict=True))
-    if stop_row < 0:
+    if not stops:
         summary["residual_swing_amplitude_rad"] = None
     return KernelRun(
         rows=rows,
@@ -657,7 +658,7 @@ def integrate(
         model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
         drive.t, drive.x, drive.v, drive.a_start, drive.a_end, drive.on_span,
         np.asarray(drive.restart, dtype=bool),
-        0, n, 1, -1, settings.gamma, settings.beta, settings.tol, settings.max_iter,
+        0, n, 1, n + 1, settings.gamma, settings.beta, settings.tol, settings.max_iter,
         u, vel, acc, _new_extremes(), iterations, rows_h, rows_state, counters, info,
     )  # fmt: skip
     if counters[1] != OK:

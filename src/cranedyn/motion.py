@@ -443,13 +443,61 @@ def time_grid(breakpoints: np.ndarray, duration: float, dt: float) -> np.ndarray
     ScenarioError
         If the run would take more than :data:`MAX_STEPS` steps.
     """
-    check_step_count(breakpoints, duration, dt)
-    edges = np.unique(
-        np.concatenate([[0.0, duration], breakpoints[(breakpoints > 0) & (breakpoints < duration)]])
-    )
-    pieces = [np.array([0.0])]
-    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+    grid = TimeGrid.build(breakpoints, duration, dt)
+    return grid.points(0, grid.n_steps + 1)
+
+
+@dataclass(frozen=True)
+class TimeGrid:
+    """The time grid of :func:`time_grid` without its points: any slice of them on demand,
+    so a long run never holds all of its step boundaries at once.
+
+    Attributes
+    ----------
+    edges : ndarray, shape (p + 1,)
+        0, the breakpoints inside the run, and the duration (s).
+    counts : ndarray of int, shape (p,)
+        Equal steps between consecutive edges.
+    """
+
+    edges: np.ndarray
+    counts: np.ndarray
+
+    @classmethod
+    def build(cls, breakpoints: np.ndarray, duration: float, dt: float) -> TimeGrid:
+        """The grid from 0 to ``duration`` (s) with steps <= ``dt`` (s) and every breakpoint
+        on a boundary; raises ScenarioError beyond :data:`MAX_STEPS` steps."""
+        check_step_count(breakpoints, duration, dt)
+        edges = np.unique(
+            np.concatenate(
+                [[0.0, duration], breakpoints[(breakpoints > 0) & (breakpoints < duration)]]
+            )
+        )
         # The tolerance keeps a breakpoint that is an exact multiple of dt from costing a step.
-        count = max(1, math.ceil((hi - lo) / dt - 1e-9))
-        pieces.append(np.linspace(lo, hi, count + 1)[1:])
-    return np.concatenate(pieces)
+        counts = [
+            max(1, math.ceil((hi - lo) / dt - 1e-9))
+            for lo, hi in zip(edges[:-1], edges[1:], strict=True)
+        ]
+        return cls(edges, np.array(counts, dtype=np.int64))
+
+    @property
+    def n_steps(self) -> int:
+        return int(self.counts.sum())
+
+    @property
+    def duration(self) -> float:
+        return float(self.edges[-1])
+
+    def points(self, first: int, stop: int) -> np.ndarray:
+        """Grid points ``first .. stop - 1`` (s), shape (stop - first,).
+
+        Point ``i`` of an interval ``[lo, hi]`` of ``c`` steps is ``lo + i (hi - lo)/c``
+        (the formula of ``np.linspace``), and exactly ``hi`` at ``i = c``.
+        """
+        offsets = np.concatenate([[0], np.cumsum(self.counts)])
+        j = np.arange(first, stop)
+        piece = np.maximum(np.searchsorted(offsets, j, side="left") - 1, 0)
+        local = j - offsets[piece]
+        lo, hi = self.edges[piece], self.edges[piece + 1]
+        step = (hi - lo) / self.counts[piece]
+        return np.where(local == self.counts[piece], hi, local * step + lo)

@@ -75,15 +75,19 @@ class Drive:
     @classmethod
     def sample(cls, motion, t: np.ndarray, span: float) -> Drive:
         """Sample a :class:`~cranedyn.motion.TrolleyMotion` on the grid ``t`` for a span (m)."""
-        left, right = motion.evaluate(t, side=-1), motion.evaluate(t, side=+1)
+        left = motion.evaluate(t, side=-1)
         middle = motion.evaluate((t[:-1] + t[1:]) / 2).x
         restart = np.isin(t[:-1], motion.breakpoints)
         restart[0] = True
+        # The one-sided limits differ only at breakpoints (the TrolleyMotion contract), so the
+        # right limit is evaluated there alone: sampling is a third cheaper.
+        a_start = left.a[:-1].copy()
+        a_start[restart] = motion.evaluate(t[:-1][restart], side=+1).a
         return cls(
             t=t,
             x=left.x,
             v=left.v,
-            a_start=right.a[:-1],
+            a_start=a_start,
             a_end=left.a[1:],
             on_span=(middle > 0) & (middle < span),
             restart=restart,
@@ -92,6 +96,12 @@ class Drive:
     @property
     def n_steps(self) -> int:
         return len(self.t) - 1
+
+
+def output_rows(n_steps: int, every: int) -> np.ndarray:
+    """Grid indices kept in decimated output: 0, every, 2 every, ..., and always n_steps."""
+    rows = np.arange(0, n_steps + 1, every)
+    return rows if rows[-1] == n_steps else np.append(rows, n_steps)
 
 
 @dataclass

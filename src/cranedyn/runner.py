@@ -15,26 +15,35 @@ import numpy as np
 from .errors import numerical_failures_as_errors
 from .girder import ModalGirder
 from .models import build_model
-from .motion import time_grid, trolley_motion
-from .newmark import Drive, NewmarkSettings, Trajectory, integrate
-from .result import Result
+from .motion import TimeGrid, trolley_motion
+from .newmark import Drive, NewmarkSettings, Trajectory, integrate, output_rows
+from .result import STEP_EXTREMES, Result
 from .scenario import Scenario, load_scenario
 
+
+def kernel_integrate(model, drive: Drive, u0, v0, settings: NewmarkSettings) -> Trajectory:
+    """The compiled kernel behind the :func:`~cranedyn.newmark.integrate` signature."""
+    from .kernels import integrate as compiled  # numba is imported only when asked for
+
+    return compiled(model, drive, u0, v0, settings)
+
+
 #: integrator name -> function(model, drive, u0, v0, settings) -> Trajectory
-INTEGRATORS: dict[str, Callable[..., Trajectory]] = {"reference": integrate}
+INTEGRATORS: dict[str, Callable[..., Trajectory]] = {
+    "reference": integrate,
+    "kernel": kernel_integrate,
+}
 
 
-def prepare(scenario: Scenario):
-    """Everything an integrator needs: ``(model, drive, u0, v0, settings, motion)``."""
+def _setup(scenario: Scenario):
+    """``(model, motion, grid, u0, v0, settings)``: everything but the sampled motion."""
     sim = scenario.simulation
     motion = trolley_motion(scenario)
     duration = sim.duration if sim.duration is not None else motion.end_time
-    drive = Drive.sample(
-        motion, time_grid(motion.breakpoints, duration, sim.dt), scenario.girder.length
-    )
+    grid = TimeGrid.build(motion.breakpoints, duration, sim.dt)
     model = build_model(scenario)
     u0, v0 = model.initial_state(
-        float(drive.x[0]),
+        float(motion.evaluate(grid.points(0, 1), side=-1).x[0]),
         sim.initial_girder == "static",
         scenario.payload.initial_angle,
         scenario.payload.initial_rate,
@@ -42,6 +51,13 @@ def prepare(scenario: Scenario):
     settings = NewmarkSettings(
         sim.newmark_gamma, sim.newmark_beta, sim.newton_tol, sim.max_newton_iter
     )
+    return model, motion, grid, u0, v0, settings
+
+
+def prepare(scenario: Scenario):
+    """Everything an integrator needs: ``(model, drive, u0, v0, settings, motion)``."""
+    model, motion, grid, u0, v0, settings = _setup(scenario)
+    drive = Drive.sample(motion, grid.points(0, grid.n_steps + 1), scenario.girder.length)
     return model, drive, u0, v0, settings, motion
 
 
@@ -96,15 +112,17 @@ def simulate(
         The integration diverged or Newton failed; the message says at what time.
     """
     scenario = load_scenario(scenario)
+    if scenario.simulation.integrator == "kernel":
+        return _simulate_streamed(scenario, progress)
     model, drive, u0, v0, settings, motion = prepare(scenario)
-    integrator = INTEGRATORS[getattr(scenario.simulation, "integrator", "reference")]
+    integrator = INTEGRATORS[scenario.simulation.integrator]
     # Integrators that report progress take a ``progress`` keyword; others run silently.
     reports = progress is not None and "progress" in inspect.signature(integrator).parameters
     extra = {"progress": progress} if reports else {}
     traj = integrator(model, drive, u0, v0, settings, **extra)
     if progress is not None:
         progress(drive.n_steps, drive.n_steps)
-    return Result(
+    result = Result(
         scenario=scenario,
         time=drive.t,
         modal_coordinates=traj.u[:, : model.N],
@@ -113,6 +131,49 @@ def simulate(
         stats={
             "steps": drive.n_steps,
             "newton_iterations": int(traj.iterations.sum()),
-            "integrator": getattr(scenario.simulation, "integrator", "reference"),
+            "integrator": scenario.simulation.integrator,
         },
+    )
+    every = scenario.simulation.output_every
+    if every > 1:
+        # The summary's maxima over every step, then keep every k-th row (and the last).
+        summary = result.summary()
+        result.extremes = {key: summary[key] for key in STEP_EXTREMES}
+        rows = output_rows(drive.n_steps, every)
+        result.time = result.time[rows]
+        result.modal_coordinates = result.modal_coordinates[rows]
+        result.histories = {name: values[rows] for name, values in result.histories.items()}
+    return result
+
+
+def _simulate_streamed(scenario: Scenario, progress) -> Result:
+    """The kernel path: the motion is sampled chunk by chunk and only the kept rows are
+    stored, so memory does not grow with the duration when ``output_every`` > 1."""
+    from . import kernels  # numba is imported only when a kernel run is asked for
+
+    model, motion, grid, u0, v0, settings = _setup(scenario)
+    run = kernels.run(
+        model,
+        motion,
+        grid,
+        scenario.girder.length,
+        u0,
+        v0,
+        settings,
+        output_every=scenario.simulation.output_every,
+        stop_time=motion.stop_time,
+        progress=progress,
+    )
+    return Result(
+        scenario=scenario,
+        time=run.time,
+        modal_coordinates=run.u[:, : model.N],
+        histories=run.histories,
+        stop_time=motion.stop_time,
+        stats={
+            "steps": grid.n_steps,
+            "newton_iterations": run.newton_iterations,
+            "integrator": "kernel",
+        },
+        extremes=run.extremes,
     )
