@@ -430,13 +430,13 @@ def mutate(data) -> dict:
             )
             word = data.draw(st.sampled_from(choices))
             value = data.draw(st.sampled_from([word, typo(word, data), word.upper()]))
-            scenario.setdefault(field[0], {})[field[1]] = data.draw(
-                st.one_of(st.just(value), text_values)
-            )
+            section_data = scenario.setdefault(field[0], {})
+            if isinstance(section_data, dict):
+                section_data[field[1]] = data.draw(st.one_of(st.just(value), text_values))
         else:
             name = data.draw(st.sampled_from(SECTIONS))
             if data.draw(st.booleans()):
-                scenario[typo(name, data)] = scenario.pop(name)
+                scenario[typo(name, data)] = scenario.pop(name, {})
             else:
                 scenario[name] = data.draw(bad_values)
     return scenario

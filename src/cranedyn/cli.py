@@ -287,7 +287,8 @@ def main(argv: list[str] | None = None) -> None:
     try:
         app(args=args or ["--help"], standalone_mode=False)
     except (CranedynError, UserError) as exc:
-        typer.echo(f"error: {exc}", err=True)
+        # One line whatever the message holds, so scripts can rely on it.
+        typer.echo("error: " + " ".join(str(exc).split()), err=True)
         sys.exit(2)
     except typer.Exit as exc:
         sys.exit(exc.exit_code)
