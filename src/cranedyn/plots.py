@@ -88,6 +88,8 @@ def time_histories(result: Result):
         a.set_title(title)
     for a in ax:
         a.grid(True, alpha=0.3)
+        # nearly constant loads would otherwise be drawn as "+2.94e3" offsets
+        a.ticklabel_format(axis="y", useOffset=False)
     for a in axes[-1]:
         a.set_xlabel("time t (s)")
     fig.suptitle(_title(result))
@@ -99,8 +101,9 @@ def phase_plane(result: Result, ax=None, title: str | None = None, legend: bool 
 
     Draws on ``ax`` if given (and returns its figure), else on a new figure.
     """
-    if ax is None:
-        fig, axes = _figure(size=(6.0, 5.0))
+    standalone = ax is None
+    if standalone:
+        fig, axes = _figure(size=(6.5, 6.0))
         ax = axes[0, 0]
     else:
         fig = ax.figure
@@ -119,11 +122,14 @@ def phase_plane(result: Result, ax=None, title: str | None = None, legend: bool 
     ax.axvline(0, color="0.7", lw=0.5)
     ax.set_xlabel("swing angle θ (rad)")
     ax.set_ylabel("swing rate dθ/dt (rad/s)")
-    ax.set_title(title or f"phase plane: {_title(result)}")
+    ax.set_title(title or f"swing phase plane\n{_title(result)}")
     from matplotlib.ticker import MaxNLocator
 
     ax.xaxis.set_major_locator(MaxNLocator(5))
-    if legend:
+    if legend and standalone:
+        # below the axes: the trajectory fills the plane and a legend inside would hide it
+        fig.legend(loc="outside lower center", ncols=3, fontsize="small")
+    elif legend:
         ax.legend(loc="best", fontsize="small")
     ax.grid(True, alpha=0.3)
     return fig

@@ -1,0 +1,290 @@
+"""`cranedyn reproduce`: the paper's studies, their table, figures and HTML report.
+
+The table's numbers are checked against answers computed here independently of the code that
+produced them: the paper's peak accelerations (section 4.2.2) from v_max, l and g; the
+resonance cable length from the closed-form girder frequency; the swing of a pendulum on a
+rigid support from scipy's ODE solver; the moving-force deflection from Frýba's published
+dynamic amplification factors.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from html.parser import HTMLParser
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import cranedyn
+from cranedyn import report, studies
+from cranedyn.cli import main
+from cranedyn.motion import trolley_motion
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory) -> Path:
+    """One quick reproduce run shared by the tests of this module."""
+    out = tmp_path_factory.mktemp("reproduce")
+    report.reproduce(out, quick=True)
+    return out
+
+
+def _table(out: Path) -> list[dict[str, str]]:
+    with (out / "table.csv").open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _value(rows, study, quantity, case) -> float:
+    (row,) = [r for r in rows if (r["study"], r["quantity"], r["case"]) == (study, quantity, case)]
+    return float(row["value"])
+
+
+class _Links(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.images, self.links, self.headings, self.tables = [], [], 0, 0
+        self._in_h2 = False
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag == "img":
+            self.images.append(attrs["src"])
+            assert attrs.get("alt"), "every figure has alt text"
+        if tag == "a":
+            self.links.append(attrs["href"])
+        if tag == "h2":
+            self.headings += 1
+        if tag == "table":
+            self.tables += 1
+
+
+def test_every_file_is_written_and_non_empty(quick_report):
+    for stem in report.FIGURES:
+        path = quick_report / f"{stem}.png"
+        assert path.stat().st_size > 10_000, path  # a real figure, not an empty canvas
+        assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    for name in ("table.csv", "table.md", "summaries.json", "index.html"):
+        assert (quick_report / name).stat().st_size > 0, name
+    scenarios = sorted((quick_report / "scenarios").glob("*.toml"))
+    assert len(scenarios) == len(studies.plan(quick=True))
+    # every saved scenario reads back: a user can rerun any single case
+    cranedyn.load_scenario(scenarios[0])
+    assert not list(quick_report.rglob(".*.tmp")), "no temporary files left behind"
+
+
+def test_html_report_references_existing_files(quick_report):
+    page = (quick_report / "index.html").read_text(encoding="utf-8")
+    parser = _Links()
+    parser.feed(page)
+    parser.close()
+    assert page.startswith("<!DOCTYPE html>") and page.rstrip().endswith("</html>")
+    assert sorted(parser.images) == sorted(f"{stem}.png" for stem in report.FIGURES)
+    for ref in parser.images + parser.links:
+        target = quick_report / ref
+        assert target.is_file() and target.stat().st_size > 0, ref
+    assert parser.tables == 1
+    assert parser.headings == len(studies.STUDIES) + 1  # a section per study + the table
+    assert "ASSUMED" in page and "Quick mode" in page
+
+
+def test_markdown_table_matches_csv(quick_report):
+    rows = _table(quick_report)
+    lines = (quick_report / "table.md").read_text().splitlines()
+    assert len(lines) == len(rows) + 2
+    assert lines[1] == "|" + "---|" * len(report.TABLE_COLUMNS)
+    body = [line for i, line in enumerate(lines) if i != 1]
+    assert all(line.count(" | ") >= len(report.TABLE_COLUMNS) - 1 for line in body)
+
+
+def test_peak_accelerations_match_the_paper(quick_report):
+    # Section 4.2.2: t_a = swing period 2 pi sqrt(l/g) with l = 20 m, g = 9.8 m/s^2 and
+    # v_max = 0.4167 m/s; peaks a0 = v/t_a (constant), (pi/2) a0 (sine), 2 a0 (ramp).
+    a0 = 0.4167 / (2 * math.pi * math.sqrt(20.0 / 9.8))
+    expected = {"constant": a0, "sine": math.pi / 2 * a0, "ramp": 2 * a0}
+    paper = {"constant": 0.0464, "sine": 0.0729, "ramp": 0.0928}  # the paper, section 4.2.2
+    rows = _table(quick_report)
+    for profile in expected:
+        value = _value(rows, "4.2.2", "peak trolley acceleration", profile)
+        assert value == pytest.approx(expected[profile], rel=1e-5)  # the CSV keeps 6 digits
+        assert abs(value - paper[profile]) < 5e-5  # the paper prints 3 significant digits
+
+
+def test_resonance_length_formula(quick_report):
+    # The QD-300t/31m set of docs/model.md: L = 31 m, E = 2.06e11 Pa, I = 0.3238 m^4,
+    # rho = 7850 kg/m^3, A = 0.24 m^2, g = 9.8 m/s^2.
+    omega_1 = (math.pi / 31.0) ** 2 * math.sqrt(2.06e11 * 0.3238 / (7850.0 * 0.24))
+    length = 4 * 9.8 / omega_1**2
+    assert math.sqrt(9.8 / length) == pytest.approx(omega_1 / 2)  # the paper's statement
+    rows = _table(quick_report)
+    table_omega = _value(
+        rows, "4.2.3", "girder fundamental frequency omega_1 (unloaded)", "(pi/L)^2 sqrt(EI/rho A)"
+    )
+    table_length = _value(
+        rows, "4.2.3", "resonance cable length 4g/omega_1^2 (unloaded)", "sqrt(g/l) = omega_1/2"
+    )
+    assert table_omega == pytest.approx(omega_1, rel=1e-5)  # the CSV keeps 6 digits
+    assert table_length == pytest.approx(length, rel=1e-5)
+    assert table_length < 6.0  # far below the shortest cable studied, as the paper says
+
+
+def test_swing_numbers_against_closed_forms(quick_report):
+    rows = _table(quick_report)
+    # Constant acceleration a0 for one whole swing period from rest, rigid support, small
+    # angles: theta swings between 0 and -2 a0/g and returns to rest, so the deceleration
+    # (the mirror image) does the same; the residual swing is (2a/g)|sin(w tau/2)| = 0.
+    a0 = 0.4167 / (2 * math.pi * math.sqrt(20.0 / 9.8))
+    max_swing = _value(rows, "4.2.2", "max |swing angle|", "constant")
+    assert max_swing == pytest.approx(2 * a0 / 9.8, rel=2e-3)
+    assert _value(rows, "4.2.2", "residual swing amplitude", "constant") < 1e-3 * max_swing
+    # sine and ramp: the residual swing of the linear rigid-support equation solved by scipy
+    for profile in ("sine", "ramp"):
+        amplitude = _linear_swing_after_stop(profile, 20.0, 9.8)
+        simulated = _value(rows, "4.2.2", "residual swing amplitude", profile)
+        theory = _value(
+            rows, "4.2.2", "residual swing amplitude, linear rigid-support theory", profile
+        )
+        assert theory == pytest.approx(amplitude, rel=1e-5)  # the CSV keeps 6 digits
+        # the flexible girder, the finite angle and the coarse quick time step
+        assert simulated == pytest.approx(amplitude, rel=5e-3)
+    # and the paper's observation: the smoother curves leave more residual swing
+    assert _value(rows, "4.2.2", "residual swing amplitude", "ramp") > _value(
+        rows, "4.2.2", "residual swing amplitude", "sine"
+    )
+
+
+def _linear_swing_after_stop(profile: str, length: float, gravity: float) -> float:
+    """Amplitude of l th'' + g th = -a(t) from rest, after the move, by solve_ivp.
+
+    The acceleration curves are written out here from docs/model.md (the paper's equations
+    (14)-(16)): the move of qd300t31m_swing_period.toml, 27 m at 0.4167 m/s with t_a equal to
+    the swing period of a 20 m cable.
+    """
+    v, t_a = 0.4167, 2 * math.pi * math.sqrt(20.0 / 9.8)
+    a0, t_c = v / t_a, 27.0 / v - t_a
+
+    def pulse(tau: float) -> float:  # the acceleration phase, 0 <= tau <= t_a
+        if profile == "sine":
+            return math.pi / 2 * a0 * math.sin(math.pi * tau / t_a)
+        return 4 * a0 * (tau / t_a if tau < t_a / 2 else 1 - tau / t_a)  # ramp
+
+    def rhs(t, y, sign, start):
+        return [y[1], -(gravity * y[0] + sign * pulse(t - start)) / length]
+
+    w = math.sqrt(gravity / length)
+    y = np.zeros(2)
+    pieces = [
+        (0.0, t_a / 2, 1),
+        (t_a / 2, t_a, 1),
+        (t_a + t_c, t_a + t_c + t_a / 2, -1),
+        (t_a + t_c + t_a / 2, 2 * t_a + t_c, -1),
+    ]
+    previous_end = 0.0
+    for lo, hi, sign in pieces:
+        if lo > previous_end:  # cruise: free swing, a = 0
+            y = solve_ivp(
+                lambda t, y: [y[1], -gravity * y[0] / length],
+                (previous_end, lo),
+                y,
+                rtol=1e-10,
+                atol=1e-13,
+            ).y[:, -1]
+        start = 0.0 if sign > 0 else t_a + t_c
+        y = solve_ivp(rhs, (lo, hi), y, args=(sign, start), rtol=1e-10, atol=1e-13).y[:, -1]
+        previous_end = hi
+    return math.hypot(y[0], y[1] / w)
+
+
+def test_moving_force_and_mass(quick_report):
+    rows = _table(quick_report)
+    force = _value(rows, "4.1.1", "max midspan deflection", "moving force (simulated)")
+    series = _value(rows, "4.1.1", "max midspan deflection", "moving force (Fryba series)")
+    mass = _value(rows, "4.1.1", "max midspan deflection", "moving mass (simulated)")
+    static = _value(rows, "4.1.1", "max midspan deflection", "static, load at midspan (PL^3/48EI)")
+    # P L^3 / (48 E I) for 70 kg, g = 9.81, L = 10 m, E = 2.07e11 Pa, I = 1.04e-6 m^4
+    assert static == pytest.approx(70 * 9.81 * 1e3 / (48 * 2.07e11 * 1.04e-6) * 1e3, rel=1e-5)
+    assert force == pytest.approx(series, rel=2e-3)  # quick mode: dt = 5 ms
+    assert static < force and abs(mass - force) < 0.05 * force
+
+
+@pytest.mark.parametrize(("alpha", "daf"), [(0.25, 1.258), (0.5, 1.705)])
+def test_fryba_series_amplification(alpha, daf):
+    # Frýba (1972): midspan dynamic amplification of a moving force on an undamped simply
+    # supported beam at speed ratio alpha = v / v_cr, v_cr = omega_1 L / pi.
+    length, ei, rho_a, force = 10.0, 2.07e11 * 1.04e-6, 7800 * 9e-4, 1000.0
+    omega_1 = (math.pi / length) ** 2 * math.sqrt(ei / rho_a)
+    speed = alpha * omega_1 * length / math.pi
+    t = np.linspace(0.0, length / speed, 20001)
+    w = studies.fryba_midspan_deflection(t, length, ei, rho_a, force, speed)
+    assert w.max() / (force * length**3 / (48 * ei)) == pytest.approx(daf, abs=1e-3)
+
+
+def test_rigid_pendulum_closed_form_matches_ode_solver():
+    scenario = cranedyn.load_scenario(studies.example_path("swing_validation_6m.toml"))
+    motion = trolley_motion(scenario)
+    l, g, theta0 = 5.0, 9.81, -0.01
+    t = np.linspace(0.0, 70.0, 701)
+    closed = studies.rigid_pendulum_swing(t, motion, l, g, theta0)
+    edges = np.unique(np.r_[motion.breakpoints, 70.0])
+    y, numeric = np.array([theta0, 0.0]), []
+    for lo, hi in zip(edges[:-1], edges[1:], strict=True):
+        a = motion.evaluate(np.array([0.5 * (lo + hi)])).a[0]
+        sol = solve_ivp(
+            lambda _, y, a=a: [y[1], -(g * y[0] + a) / l],
+            (lo, hi),
+            y,
+            rtol=1e-11,
+            atol=1e-14,
+            dense_output=True,
+        )
+        inside = (t >= lo) & (t < hi) if hi < 70.0 else (t >= lo)
+        numeric.append(sol.sol(t[inside])[0])
+        y = sol.y[:, -1]
+    np.testing.assert_allclose(closed, np.concatenate(numeric), atol=1e-10)
+
+
+def test_reproduce_cli_is_reentrant_and_deterministic(quick_report, capsys):
+    before = (quick_report / "table.csv").read_bytes()
+    html_before = (quick_report / "index.html").read_bytes()
+    main(["reproduce", "--quick", "--quiet", "--out", str(quick_report)])  # returns on success
+    out = capsys.readouterr().out
+    assert str(quick_report / "index.html") in out
+    assert (quick_report / "table.csv").read_bytes() == before
+    assert (quick_report / "index.html").read_bytes() == html_before
+    assert not list(quick_report.rglob(".*.tmp"))
+
+
+def test_plan_covers_the_papers_studies():
+    runs = studies.plan()
+    assert {k.split("/")[0] for k in runs} == set(studies.STUDIES)
+    lengths = {
+        s.payload.cable_length
+        for k, s in runs.items()
+        if k.startswith("4.2.3") and s.simulation.model == "pendulum"
+    }
+    assert min(lengths) == 6.0 and max(lengths) == 22.0  # the paper's 6-22 m
+    for profile in studies.PROFILES:
+        without = runs[f"4.2.3/{profile}/without"]
+        with_swing = runs[f"4.2.3/{profile}/l=6"]
+        # a fair comparison (section 4.2.3): the same total mass and the same motion
+        assert without.simulation.model == "mass"
+        assert without.motion == with_swing.motion
+        assert without.trolley.mass + without.payload.mass == pytest.approx(
+            with_swing.trolley.mass + with_swing.payload.mass
+        )
+    assert runs["4.2.2/constant"].motion.accel_time == pytest.approx(
+        2 * math.pi * math.sqrt(20.0 / 9.8), rel=1e-6
+    )
+
+
+def test_plan_on_a_user_crane(qd300):
+    crane = qd300.replace(
+        {"girder.length": 20.0, "motion.distance": 15.0, "trolley.mass": 5e4, "title": "mine"}
+    )
+    runs = studies.plan(quick=True, crane=crane)
+    s = runs["4.2.1/v=0.25"]
+    assert s.girder.length == 20.0 and s.trolley.mass == 5e4
+    assert s.motion.start + s.motion.distance <= 20.0
+    assert runs["4.1.1/mass"].girder.length == 10.0  # the validation cases keep their beams
