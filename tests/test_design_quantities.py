@@ -131,7 +131,7 @@ def test_corrected_moment_converges_fast_in_a_dynamic_run():
     runs = {n: cranedyn.simulate(beam_scenario(modes=n, steps_per_period=400)) for n in (7, 41)}
     moment = {n: design_histories(r)["midspan_moment_corrected"] for n, r in runs.items()}
     scale = np.abs(moment[41]).max()
-    assert np.abs(moment[7] - moment[41]).max() < 5e-3 * scale
+    assert np.abs(moment[7] - moment[41]).max() < 2e-3 * scale  # measured 5e-4
     assert np.abs(runs[7].midspan_moment - moment[41]).max() > 0.03 * scale
 
 

@@ -78,13 +78,15 @@ def modes_command(scenario_path: Path, position: float | None, plot: Path | None
         f"{table.resonance_length_loaded:.4g} m loaded here, "
         f"{table.resonance_length_unloaded:.4g} m unloaded"
     )
+    gap = band.distance(length)
+    if gap == 0:
+        where = "lies inside it"
+    elif gap > 1:
+        where = f"is {gap + 1:.3g} times {'longer' if length > band.high else 'shorter'} than it"
+    else:
+        where = f"is {100 * gap:.3g} % away from it"
     typer.echo(
-        f"  resonance band along the move: {band.low:.4g}..{band.high:.4g} m; the cable "
-        + (
-            "lies inside it"
-            if band.distance(length) == 0
-            else f"is {100 * band.distance(length):.4g} % away from it"
-        )
+        f"  resonance band along the move: {band.low:.4g}..{band.high:.4g} m; the cable {where}"
     )
     if plot is not None:
         typer.echo(f"  figure written to {data['plot']}")
