@@ -20,6 +20,7 @@ import pytest
 import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pydantic import BaseModel
 
 import cranedyn
 from cranedyn.cli import main
@@ -327,6 +328,13 @@ def test_real_process_prints_one_line_and_exits_2(tmp_path, sections):
 # -- random bad scenarios ----------------------------------------------------------------------
 
 LEAVES = [(s, k) for s, keys in BASE.items() if isinstance(keys, dict) for k in keys]
+#: every key the schema knows (optional ones too)
+SCHEMA_LEAVES = [
+    (name, key)
+    for name, info in cranedyn.Scenario.model_fields.items()
+    if isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel)
+    for key in info.annotation.model_fields
+]
 text_values = st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=6)
 bad_values = st.one_of(
     st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -1.0, 1e300, 1e-300, 10**30]),
@@ -354,7 +362,8 @@ def bad_scenarios(draw) -> dict:
         elif kind == "misspell":
             target[key[:-1] or "x"] = target.pop(key, 1.0)
         elif kind == "replace":
-            target[key] = draw(bad_values)
+            section, key = draw(st.sampled_from(SCHEMA_LEAVES))
+            data.setdefault(section, {})[key] = draw(bad_values)
         else:
             where = draw(st.sampled_from([("motion", "profile"), ("simulation", "model")]))
             data.setdefault(where[0], {})[where[1]] = draw(choices)

@@ -16,6 +16,7 @@ import pytest
 import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from pydantic import BaseModel
 
 import cranedyn
 from cranedyn import ScenarioError
@@ -377,6 +378,14 @@ def test_table_file_that_is_not_text(tmp_path):
 
 LEAVES = [(s, k) for s, keys in BASE.items() if isinstance(keys, dict) for k in keys]
 SECTIONS = [s for s, v in BASE.items() if isinstance(v, dict)]
+#: every key the schema knows, so optional keys (shapers, tables, solver settings) get bad
+#: values too, and keys added later are covered without editing this test
+SCHEMA_LEAVES = [
+    (name, key)
+    for name, info in cranedyn.Scenario.model_fields.items()
+    if isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel)
+    for key in info.annotation.model_fields
+]
 
 text_values = st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=8)
 bad_values = st.one_of(
@@ -418,7 +427,9 @@ def mutate(data) -> dict:
         elif kind == "misspell":
             target[typo(key, data)] = target.pop(key, 1.0)
         elif kind == "replace":
-            target[key] = data.draw(bad_values)
+            section, key = data.draw(st.sampled_from(SCHEMA_LEAVES))
+            if isinstance(scenario.setdefault(section, {}), dict):
+                scenario[section][key] = data.draw(bad_values)
         elif kind == "choice":
             field, choices = data.draw(
                 st.sampled_from(
