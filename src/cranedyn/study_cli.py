@@ -64,7 +64,7 @@ def _writing(what: str):
             return self
 
         def __exit__(self, kind, exc, tb):
-            if isinstance(exc, OSError):
+            if isinstance(exc, OSError) and not isinstance(exc, CranedynError):
                 raise CranedynError(f"cannot write {what}: {exc.strerror or exc}") from None
             return False
 
