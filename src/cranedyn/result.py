@@ -107,6 +107,11 @@ class Result:
     stats: dict[str, Any] = field(default_factory=dict)
     extremes: dict[str, Any] = field(default_factory=dict)
 
+    def __setattr__(self, name: str, value: Any) -> None:
+        # Replacing any of the run's data makes a cached summary stale.
+        self.__dict__.pop("_summary", None)
+        object.__setattr__(self, name, value)
+
     def __getitem__(self, name: str) -> np.ndarray:
         return self.histories[name]
 
@@ -121,8 +126,15 @@ class Result:
         """Key numbers of the run (SI units, JSON-serialisable).
 
         ``residual_swing_amplitude_rad`` is the largest |θ| after the trolley has stopped, or
-        None if it never stops within the duration.
+        None if it never stops within the duration. Computed once per Result (a Result is
+        not changed after the run); each call returns a fresh copy.
         """
+        cached = self.__dict__.get("_summary")
+        if cached is None:
+            cached = self.__dict__["_summary"] = self._compute_summary()
+        return dict(cached)
+
+    def _compute_summary(self) -> dict[str, Any]:
         h, t = self.histories, self.time
         w = h["midspan_deflection"]
         k = int(np.argmax(w))
