@@ -31,7 +31,9 @@ from cranedyn.result import STEP_EXTREMES
 from cranedyn.runner import INTEGRATORS, prepare
 
 RTOL = 1e-10
-KERNEL_MODELS = ("force", "mass", "pendulum")
+KERNEL_MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
+#: the elastic rope's stiffness (N; k = EA / cable_length), harmless for the other models
+ROPE = {"payload.rope_EA": 2.0e9, "payload.rope_damping": 1.0e4}
 
 #: short moves of every profile on the QD-300t/31m crane; ``uniform`` runs off the span
 PROFILES = {
@@ -74,6 +76,7 @@ def scenario_for(qd300, model: str, profile: str, variant: dict, **extra) -> cra
         "simulation.model": model,
         "simulation.modes": 6,
         "simulation.dt": 0.02,
+        **ROPE,
         **PROFILES[profile],
         **variant,
         **extra,
@@ -196,6 +199,7 @@ def test_kernel_matches_reference_generated(
             "simulation.dt": dt,
             "girder.damping_ratio": damping,
             "simulation.initial_girder": "rest" if rest else "static",
+            **ROPE,
         }
     )
     assert_same_run(*both(scenario))
