@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -101,6 +102,10 @@ def test_demo_writes_figures_and_summary(short_file, tmp_path, capsys):
     ):
         assert (out / name).stat().st_size > 0, name
         assert name in text
+    # written through private temporary files, but shared with the usual mode of a new file
+    umask = os.umask(0o022)
+    os.umask(umask)
+    assert (out / "summary.json").stat().st_mode & 0o777 == 0o666 & ~umask
     summary = json.loads((out / "summary.json").read_text())
     assert f"{summary['max_midspan_deflection_m'] * 1e3:.5g} mm" in text
     assert str(out) in text
