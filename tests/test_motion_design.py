@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -82,6 +83,25 @@ def test_whole_moves_and_their_zeros(profile):
     for t_a in swing_zero_times(profile, OMEGA, count=2):
         amp = residual_swing_closed_form(profile, v_max, t_a, max(distance, v_max * t_a), OMEGA, G)
         assert amp < 1e-14
+
+
+def test_table_motion_residual_against_ode():
+    # A time table: the acceleration is a piecewise-linear spline with kinks at every row.
+    path = Path(cranedyn.__file__).parent / "examples" / "table_move.toml"
+    scenario = cranedyn.load_scenario(path)
+    motion = trolley_motion(scenario)
+    g = scenario.simulation.gravity
+    omega = math.sqrt(g / scenario.payload.cable_length)
+    expected = linear_swing_after(motion, motion.stop_time + 1.0, omega, g)
+    assert residual_swing_of_motion(motion, omega, g) == pytest.approx(expected, rel=1e-6)
+    # Shaped for a wrong frequency, the residual is |H(ω)| times the unshaped one (the
+    # spectrum of a convolution is the product of the spectra).
+    shaped = trolley_motion(
+        scenario.replace({"motion.shaper": "zvd", "motion.shaper_frequency": 0.8 * omega})
+    )
+    assert residual_swing_of_motion(shaped, omega, g) == pytest.approx(
+        float(shaper_gain("zvd", omega, 0.8 * omega)) * expected, rel=1e-6
+    )
 
 
 def test_map_minima_are_the_theoretical_zeros(qd300):
@@ -227,6 +247,18 @@ def test_design_report_matches_theory_and_simulation(qd300, tmp_path, capsys):
         assert (tmp_path / "f" / name).stat().st_size > 1000
     main(["design-motion", str(path), "--no-simulate"])
     assert "zero residual swing" in capsys.readouterr().out
+
+
+def test_design_motion_refuses_a_move_that_never_stops(qd300, tmp_path, capsys):
+    path = tmp_path / "u.toml"
+    path.write_text(
+        qd300.replace({"motion.profile": "uniform", "motion.accel_time": None}).to_toml()
+    )
+    with pytest.raises(SystemExit) as exc:
+        main(["design-motion", str(path)])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "uniform" in err[0]
 
 
 def test_shaper_scenario_errors(qd300):

@@ -350,19 +350,36 @@ def residual_swing_closed_form(
 
 def residual_swing_of_motion(motion, omega: float, gravity: float) -> float:
     """Residual swing amplitude (rad) of any motion that ends at rest, small angles, rigid
-    girder: ``(ω/g) |∫ a(t) e^{iωt} dt|`` by Gauss–Legendre quadrature between breakpoints
-    (the acceleration is smooth there, so 24 points per piece are exact to round-off)."""
+    girder: ``(ω/g) |∫ a(t) e^{iωt} dt|`` by Gauss–Legendre quadrature on pieces where the
+    acceleration is smooth (between breakpoints and table knots), each at most an eighth of
+    a swing period long, so 24 points per piece are exact to round-off."""
     if motion.stop_time is None:
         raise ValueError("the motion never stops, so it has no residual swing")
-    edges = np.union1d(motion.breakpoints, [0.0, motion.stop_time])
-    edges = edges[edges <= motion.stop_time]
+    edges = np.union1d(_smooth_edges(motion), [0.0, motion.stop_time])
+    edges = edges[(edges >= 0) & (edges <= motion.stop_time)]
+    longest = 2 * math.pi / omega / 8
     nodes, weights = np.polynomial.legendre.leggauss(24)
     total = 0.0 + 0.0j
     for lo, hi in zip(edges[:-1], edges[1:], strict=True):
-        t = lo + (hi - lo) * (nodes + 1) / 2
-        a = motion.evaluate(t).a
-        total += (hi - lo) / 2 * np.sum(weights * a * np.exp(1j * omega * t))
+        pieces = max(1, math.ceil((hi - lo) / longest))
+        for a_lo, a_hi in zip(
+            np.linspace(lo, hi, pieces + 1)[:-1], np.linspace(lo, hi, pieces + 1)[1:], strict=True
+        ):
+            t = a_lo + (a_hi - a_lo) * (nodes + 1) / 2
+            a = motion.evaluate(t).a
+            total += (a_hi - a_lo) / 2 * np.sum(weights * a * np.exp(1j * omega * t))
     return float(omega / gravity * abs(total))
+
+
+def _smooth_edges(motion) -> np.ndarray:
+    """Times (s) between which a motion's acceleration is smooth: its breakpoints, the knots
+    of a time table, and for a shaped motion those of its base shifted by every delay."""
+    own = np.asarray(motion.breakpoints, dtype=float)
+    if hasattr(motion, "base") and hasattr(motion, "delays"):
+        shifted = np.add.outer(motion.delays, _smooth_edges(motion.base)).ravel()
+        return np.union1d(own, shifted)
+    knots = getattr(motion, "times", None)
+    return own if knots is None else np.union1d(own, np.asarray(knots, dtype=float))
 
 
 def swing_zero_times(profile: str, omega: float, count: int = 3) -> np.ndarray:
