@@ -150,8 +150,6 @@ def test_resonance_cable_length_halves_the_fundamental(qd300):
 def test_shipped_examples_do_not_warn():
     for path in sorted(EXAMPLES.glob("*.toml")):
         scenario = cranedyn.load_scenario(path)
-        if scenario.motion.profile == "table" or scenario.simulation.resonance_margin == 0:
-            continue
         assert resonance_warning(scenario) is None, path.name
 
 
@@ -172,6 +170,7 @@ def test_run_warns_once_on_stderr_near_resonance(short_qd300, tmp_path, capsys):
     assert resonance_warning(near.replace({"simulation.resonance_margin": 0.0})) is None
     assert resonance_warning(near.replace({"simulation.resonance_margin": 0.01})) is None
     assert resonance_warning(short_qd300) is None
+    assert resonance_warning(near.replace({"simulation.model": "mass"})) is None  # no swing
 
 
 def test_modes_command_prints_table_and_plot(qd300, tmp_path, capsys):

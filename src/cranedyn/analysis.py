@@ -97,13 +97,13 @@ def rope_stiffness(scenario) -> float | None:
 def scenario_frequencies(scenario, position: float) -> np.ndarray:
     """Loaded natural frequencies (rad/s) of a scenario's crane with the trolley at ``position``.
 
-    The ``force`` model has no load inertia, so its girder keeps the unloaded frequencies.
+    These are the crane's: trolley and payload act as masses on the girder for every model
+    (the ``force`` model leaves their inertia out, so its simulated girder vibrates at the
+    unloaded frequencies instead). With ``elastic_pendulum`` the payload hangs on the rope's
+    spring.
     """
     girder = ModalGirder.from_scenario(scenario)
-    model = scenario.simulation.model
     m_c, m_p = scenario.trolley.mass, scenario.payload.mass
-    if model == "force":
-        return girder.omega.copy()
     k = rope_stiffness(scenario)
     if k is not None:
         return loaded_frequencies(girder, position, m_c, k, m_p)
@@ -185,10 +185,11 @@ def resonance_band(scenario, samples: int = 41) -> ResonanceBand:
 
 def resonance_warning(scenario) -> str | None:
     """A one-line warning when the cable length is within ``simulation.resonance_margin`` of
-    the resonance band of the move, else None. A margin of 0 switches the check off."""
+    the resonance band of the move, else None. A margin of 0 switches the check off, and the
+    models without swing (``force``, ``mass``) never warn."""
     margin = scenario.simulation.resonance_margin
-    if margin <= 0:
-        return None
+    if margin <= 0 or scenario.simulation.model not in ("pendulum", "elastic_pendulum"):
+        return None  # models without swing cannot show the coupling
     band = resonance_band(scenario)
     length = swing_length(scenario)
     gap = band.distance(length)
