@@ -288,3 +288,13 @@ def test_plan_on_a_user_crane(qd300):
     assert s.girder.length == 20.0 and s.trolley.mass == 5e4
     assert s.motion.start + s.motion.distance <= 20.0
     assert runs["4.1.1/mass"].girder.length == 10.0  # the validation cases keep their beams
+
+
+def test_report_on_a_user_crane_says_so(quick_report):
+    rows = [
+        {**r, "value": float(r["value"]), "paper": float(r["paper"]) if r["paper"] else None}
+        for r in _table(quick_report)
+    ]
+    page = report.render_html(rows, [], False, "study", crane="my 50 t crane")
+    assert "my 50 t crane" in page
+    assert "chosen to match the paper" not in page  # the assumed-set remark is not repeated

@@ -215,7 +215,7 @@ def _value(rows, study, quantity, case) -> float:
     raise KeyError((study, quantity, case))
 
 
-def study_paragraphs(rows: list[dict[str, Any]]) -> dict[str, str]:
+def study_paragraphs(rows: list[dict[str, Any]], crane: str | None = None) -> dict[str, str]:
     """One paragraph per study: what it shows, with its numbers."""
     v = lambda *key: _value(rows, *key)  # noqa: E731
     mass = v("4.1.1", "max midspan deflection", "moving mass (simulated)")
@@ -236,6 +236,7 @@ def study_paragraphs(rows: list[dict[str, Any]]) -> dict[str, str]:
     omega_1 = v(
         "4.2.3", "girder fundamental frequency omega_1 (unloaded)", "(pi/L)^2 sqrt(EI/rho A)"
     )
+    deflection = v("4.2.1", "max midspan deflection", "v_max = 0.4167 m/s")
     return {
         "4.1.1": (
             f"A 70 kg mass crosses the 10 m beam at 3.34 m/s (Fig. 3). The simulated moving force "
@@ -259,9 +260,14 @@ def study_paragraphs(rows: list[dict[str, Any]]) -> dict[str, str]:
             f"The crane moves at three maximum speeds with a 5 s acceleration time (Fig. 5). "
             f"Maximum midspan deflections: {speed_text}; the paper reports 34.65, 34.68 and "
             "34.69 mm. As in the paper, the speed barely changes the maximum: the accelerations "
-            "are small. The crane's parameters are assumed (the paper's table is lost), with I "
-            "chosen to match the paper's static deflection, so only the near-independence of "
-            "speed is a real comparison."
+            "are small. "
+            + (
+                "The crane's parameters are assumed (the paper's table is lost), with I chosen "
+                "to match the paper's static deflection, so only the near-independence of speed "
+                "is a real comparison."
+                if crane is None
+                else f"These runs use {crane}, not the paper's crane."
+            )
         ),
         "4.2.2": (
             "With the acceleration time equal to the 20 m cable's swing period, the three "
@@ -277,11 +283,17 @@ def study_paragraphs(rows: list[dict[str, Any]]) -> dict[str, str]:
             "Midspan deflection with payload swing (pendulum model) and without it (payload "
             "fixed to the trolley, the same total mass) for cable lengths across 6-22 m "
             f"(Figs. 7-12). The largest difference is {largest['value']:.3g} mm "
-            f"({largest['case']}), a tiny fraction of the 34.6 mm deflection: the swing hardly "
-            f"changes the girder's response, as the paper finds. The girder's fundamental "
+            f"({largest['case']}), {100 * largest['value'] / deflection:.2g} % of the "
+            f"{deflection:.4g} mm maximum deflection (the paper finds the swing's effect "
+            "small when the swing angle is small). The girder's fundamental "
             f"frequency is {omega_1:.2f} rad/s, so the pendulum would be at half of it for a "
             f"cable of {l_res * 1e3:.1f} mm ({l_res_loaded * 1e3:.0f} mm with the load's mass "
-            "at midspan), far shorter than any cable studied, which is the paper's explanation."
+            "at midspan), "
+            + (
+                "far shorter than any cable studied, which is the paper's explanation."
+                if l_res_loaded < 6.0
+                else "within reach of the cable lengths studied: a resonance to look for."
+            )
         ),
     }
 
@@ -298,10 +310,20 @@ th { background: #f2f2f2; } td.num { text-align: right; font-variant-numeric: ta
 """
 
 
-def render_html(rows: list[dict[str, Any]], figures: list[str], quick: bool, title: str) -> str:
-    """The report as one HTML page; ``figures`` are the PNG file names beside it."""
+def render_html(
+    rows: list[dict[str, Any]],
+    figures: list[str],
+    quick: bool,
+    title: str,
+    crane: str | None = None,
+) -> str:
+    """The report as one HTML page; ``figures`` are the PNG file names beside it.
+
+    ``crane`` names the user's crane the section 4.2 studies ran on (None: the assumed
+    representative set).
+    """
     e = html.escape
-    paragraphs = study_paragraphs(rows)
+    paragraphs = study_paragraphs(rows, crane)
     parts = [
         "<!DOCTYPE html>",
         '<html lang="en"><head><meta charset="utf-8">',
@@ -323,7 +345,10 @@ def render_html(rows: list[dict[str, Any]], figures: list[str], quick: bool, tit
     for study, meta in studies.STUDIES.items():
         parts.append(f"<h2>{e(study)} {e(meta['title'])} ({e(meta['figures'])})</h2>")
         parts.append(f"<p>{e(paragraphs[study])}</p>")
-        parts.append(f"<p><small>Parameters: {e(meta['parameters'])}.</small></p>")
+        where = meta["parameters"]
+        if crane is not None and study.startswith("4.2"):
+            where = f"the paper's motion and cable lengths; crane: {crane}"
+        parts.append(f"<p><small>Parameters: {e(where)}.</small></p>")
         for name in figures:
             stem = Path(name).stem
             number, fig_study, caption = FIGURES[stem]
@@ -384,7 +409,8 @@ def reproduce(
         if progress is not None:
             progress(f"run {key}", (index + fraction) / n_steps)
 
-    res = studies.run_studies(runs, progress=on_run, quick=quick)
+    label = None if crane is None else (crane.title or "user crane")
+    res = studies.run_studies(runs, progress=on_run, quick=quick, crane=label)
     rows = studies.table_rows(res)
     names = []
     from .plots import save_figure
@@ -404,7 +430,9 @@ def reproduce(
     text = json.dumps(summaries, indent=1)
     atomic_write(out / "summaries.json", lambda tmp: tmp.write_text(text))
     title = "cranedyn: the paper's study" + (" (quick preview)" if quick else "")
-    page = render_html(rows, names, quick, title)
+    if label is not None:
+        title += f" on {label}"
+    page = render_html(rows, names, quick, title, crane=label)
     path = atomic_write(out / "index.html", lambda tmp: tmp.write_text(page, encoding="utf-8"))
     if progress is not None:
         progress("done", 1.0)

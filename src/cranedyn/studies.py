@@ -204,18 +204,23 @@ class StudyResults:
         The same keys -> the largest |with - without| midspan deflection (m) over every step.
     quick : bool
         Whether the runs used the quick settings.
+    crane : str or None
+        Title of the user's crane the section 4.2 studies ran on; None for the representative
+        (assumed) QD-300t/31m set.
     """
 
     runs: dict[str, Result]
     differences: dict[str, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict)
     max_difference: dict[str, float] = field(default_factory=dict)
     quick: bool = False
+    crane: str | None = None
 
 
 def run_studies(
     runs: dict[str, Scenario],
     progress: Callable[[str, int, int, float], None] | None = None,
     quick: bool = False,
+    crane: str | None = None,
 ) -> StudyResults:
     """Run every scenario of :func:`plan` (sequentially; the order is deterministic).
 
@@ -225,12 +230,12 @@ def run_studies(
         Output of :func:`plan`.
     progress
         Optional ``progress(key, index, count, fraction_of_this_run)``.
-    quick
+    quick, crane
         Recorded in the output (the runs already carry their settings).
     """
     from .runner import simulate
 
-    out = StudyResults(runs={}, quick=quick)
+    out = StudyResults(runs={}, quick=quick, crane=crane)
     without: dict[str, np.ndarray] = {}
     keys = list(runs)
     for index, key in enumerate(keys):
@@ -427,7 +432,7 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
 
     rows: list[dict[str, Any]] = []
     runs = res.runs
-    assumed = "ASSUMED parameters"
+    assumed = "ASSUMED parameters" if res.crane is None else f"crane: {res.crane}"
 
     # 4.1.1: moving mass, moving force, Frýba
     mass, force = runs["4.1.1/mass"], runs["4.1.1/force"]
