@@ -1,4 +1,8 @@
-"""Figures of the engineering analyses. Each function returns a matplotlib Figure (Agg)."""
+"""Figures of the engineering analyses.
+
+Each function builds a :class:`matplotlib.figure.Figure` directly (no pyplot, so no global
+state and no display; ``fig.savefig`` renders with Agg) and returns it.
+"""
 
 from __future__ import annotations
 
@@ -6,9 +10,6 @@ import numpy as np
 
 
 def _figure(width: float = 7.0, height: float = 4.2, ncols: int = 1, nrows: int = 1, **kw):
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
     from matplotlib.figure import Figure
 
     fig = Figure(figsize=(width, height), layout="constrained")
