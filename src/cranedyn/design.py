@@ -139,6 +139,13 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     gd = sc.girder
     extra = design_histories(result)
     quasi = float(extra["quasi_static_midspan_deflection"].max())
+    x_c = result.histories["trolley_position"]
+    if x_c.min() <= gd.length / 2 <= x_c.max():
+        # The trolley path is continuous, so it passes midspan even between kept output rows:
+        # the quasi-static maximum is the midspan value there.
+        weight = (sc.trolley.mass + sc.payload.mass) * sc.simulation.gravity
+        rigidity = gd.youngs_modulus * gd.second_moment
+        quasi = float(static_midspan_deflection(gd.length, rigidity, weight, gd.length / 2))
     dynamic = float(summary["max_midspan_deflection_m"])
     moment = float(extra["midspan_moment_corrected"].max())
     sw_deflection, sw_moment = self_weight_midspan(sc) if gd.include_self_weight else (0.0, 0.0)
