@@ -59,7 +59,7 @@ def beam_scenario(model="force", alpha=0.25, modes=9, steps_per_period=800, exit
 def test_daf_reproduces_frybas_moving_force(alpha, published):
     summary = cranedyn.simulate(beam_scenario(alpha=alpha)).summary()
     # The quasi-static maximum is the closed form P L³ / 48 EI (the load passes midspan).
-    assert summary["quasi_static_max_midspan_deflection_m"] == pytest.approx(
+    assert summary["quasi_static_midspan_deflection_m"] == pytest.approx(
         P * L**3 / (48 * EI), rel=1e-12
     )
     assert summary["dynamic_amplification_factor"] == pytest.approx(published, abs=1e-3)

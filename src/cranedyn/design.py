@@ -157,7 +157,7 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     ratio = gd.length / total_deflection if total_deflection > 0 else None
     limit = gd.deflection_limit_ratio
     return {
-        "quasi_static_max_midspan_deflection_m": quasi,
+        "quasi_static_midspan_deflection_m": quasi,
         "dynamic_amplification_factor": dynamic / quasi if quasi > 0 else None,
         "max_midspan_moment_corrected_Nm": moment,
         "self_weight_midspan_deflection_m": sw_deflection if gd.include_self_weight else None,
