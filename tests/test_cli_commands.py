@@ -169,3 +169,14 @@ def test_error_in_a_real_process(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.startswith("error: ") and proc.stderr.count("\n") == 1
     assert "Traceback" not in proc.stderr and proc.stdout == ""
+
+
+def test_plot_of_a_model_without_swing(short_file, tmp_path, capsys):
+    import cranedyn
+
+    scenario = cranedyn.load_scenario(short_file).replace({"simulation.model": "mass"})
+    results = cranedyn.simulate(scenario).to_netcdf(tmp_path / "mass.nc")
+    assert _cli(["plot", str(results)]) == 0
+    assert "no phase plane" in capsys.readouterr().out
+    assert (tmp_path / "mass_time_histories.png").stat().st_size > 0
+    assert not (tmp_path / "mass_phase_plane.png").exists()

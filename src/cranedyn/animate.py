@@ -91,14 +91,15 @@ def build_scene(
 
     margin = 0.06 * span
     depth = (l if swings else 0.0) + 0.12 * span
-    x_range, y_range = span + 2 * margin, depth + 0.15 * span
+    top = 0.25 * span  # room above the girder for the time and deflection readout
+    x_range, y_range = span + 2 * margin, depth + 0.05 * span + top
     # the axes keep true proportions, so the figure takes the scene's aspect ratio
     height = min(max(5.8 * y_range / x_range + 1.2, 3.5), 8.0)
     fig = Figure(figsize=(7.0, height), layout="constrained")
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     ax.set_xlim(-margin, span + margin)
-    ax.set_ylim(-depth - 0.05 * span, 0.1 * span)
+    ax.set_ylim(-depth - 0.05 * span, top)
     ax.set_aspect("equal")
     ax.set_xlabel("position along the girder x (m)")
     ax.set_ylabel("height (m)")
@@ -118,15 +119,16 @@ def build_scene(
     ax.add_patch(payload)
     text = ax.text(
         0.02,
-        0.03,
+        0.97,
         "",
         transform=ax.transAxes,
-        va="bottom",
+        va="top",
         family="monospace",
         fontsize=9,
         bbox={"facecolor": "white", "alpha": 0.85, "edgecolor": "0.8"},
     )
-    ax.legend(loc="lower right", fontsize="small")
+    # below the axes: the payload may swing anywhere inside them
+    fig.legend(loc="outside lower center", ncols=4, fontsize="small")
     index = frame_indices(result.time, frames)
     h = result.histories
 

@@ -74,6 +74,17 @@ def time_histories(result: Result):
     ax[1].set_ylabel("swing angle θ (rad)")
     ax[1].set_title("payload swing")
     ax[1].legend(loc="best", fontsize="small")
+    if not swings(result):
+        model = result.scenario.simulation.model
+        ax[1].text(
+            0.5,
+            0.5,
+            f"no swing in the '{model}' model\n(payload fixed to the trolley)",
+            transform=ax[1].transAxes,
+            ha="center",
+            va="center",
+            color="0.4",
+        )
     panels = [
         (ax[2], h["trolley_position"], "position x_c (m)", "trolley position", 1.0),
         (ax[3], h["trolley_velocity"], "speed v (m/s)", "trolley speed", 1.0),
@@ -367,13 +378,18 @@ def differences(curves: Mapping[str, Sequence[np.ndarray]], title: str):
 
 
 def run_figures(result: Result, out: str | Path, stem: str = "") -> list[Path]:
-    """Write the time histories and the phase plane of one run as PNG files into ``out``."""
+    """Write the time histories and the phase plane of one run as PNG files into ``out``.
+
+    The phase plane is left out for the models without swing (``force``, ``mass``).
+    """
     out = Path(out)
     prefix = f"{stem}_" if stem else ""
-    paths = []
-    for name, fig in (
-        ("time_histories", time_histories(result)),
-        ("phase_plane", phase_plane(result)),
-    ):
-        paths.append(save_figure(fig, out / f"{prefix}{name}.png"))
+    paths = [save_figure(time_histories(result), out / f"{prefix}time_histories.png")]
+    if swings(result):
+        paths.append(save_figure(phase_plane(result), out / f"{prefix}phase_plane.png"))
     return paths
+
+
+def swings(result: Result) -> bool:
+    """Whether the run's model lets the payload swing (not ``force`` or ``mass``)."""
+    return result.scenario.simulation.model not in ("force", "mass")

@@ -151,6 +151,8 @@ def plot_command(results: Path, out: Path | None) -> None:
         paths = run_figures(result, folder, stem=results.stem)
     for path in paths:
         typer.echo(f"figure written to {path}")
+    if len(paths) == 1:
+        typer.echo(f"no phase plane: the '{result.scenario.simulation.model}' model has no swing")
 
 
 def animate_command(
