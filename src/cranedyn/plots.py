@@ -146,7 +146,9 @@ def phase_plane(result: Result, ax=None, title: str | None = None, legend: bool 
     return fig
 
 
-def motion_profiles(scenarios: Mapping[str, object], duration: float | None = None):
+def motion_profiles(
+    scenarios: Mapping[str, object], duration: float | None = None, title: str | None = None
+):
     """The paper's Fig. 2: acceleration, speed and position of several trolley moves.
 
     ``scenarios`` maps a legend label to a scenario; the kinematics come from the motion
@@ -167,17 +169,19 @@ def motion_profiles(scenarios: Mapping[str, object], duration: float | None = No
         axes[0, 0].plot(tt, aa, color=f"C{i}", label=f"{label} (peak {peak:.4f} m/s²)")
         axes[1, 0].plot(t, left.v, color=f"C{i}", label=label)
         axes[2, 0].plot(t, left.x - left.x[0], color=f"C{i}", label=label)
-    for ax, ylabel, title in zip(
+    for ax, ylabel, panel in zip(
         axes[:, 0],
         ("acceleration a (m/s²)", "speed v (m/s)", "displacement x_c − x_c(0) (m)"),
         ("trolley acceleration", "trolley speed", "trolley displacement"),
         strict=True,
     ):
         ax.set_ylabel(ylabel)
-        ax.set_title(title)
+        ax.set_title(panel)
         ax.grid(True, alpha=0.3)
         ax.legend(loc="best", fontsize="small")
     axes[-1, 0].set_xlabel("time t (s)")
+    if title:
+        fig.suptitle(title)
     return fig
 
 

@@ -106,7 +106,10 @@ def study_figures(res: studies.StudyResults):
     runs = res.runs
     yield (
         "fig02_motion_profiles",
-        plots.motion_profiles({p: runs[f"4.2.2/{p}"].scenario for p in studies.PROFILES}),
+        plots.motion_profiles(
+            {p: runs[f"4.2.2/{p}"].scenario for p in studies.PROFILES},
+            title="the three acceleration curves, acceleration time = swing period of l = 20 m",
+        ),
     )
 
     mass, force = runs["4.1.1/mass"], runs["4.1.1/force"]
