@@ -46,7 +46,7 @@ def modes_command(scenario_path: Path, position: float | None, plot: Path | None
         "modes": table.rows(),
         "pendulum_rad_s": table.pendulum,
         "pendulum_Hz": table.pendulum / (2 * math.pi),
-        "cable_length_m": length,
+        "swing_length_m": length,
         "resonance_cable_length_unloaded_m": table.resonance_length_unloaded,
         "resonance_cable_length_loaded_m": table.resonance_length_loaded,
         "resonance_band_m": [band.low, band.high],
@@ -154,8 +154,10 @@ def design_motion_command(
             f"  {o.profile:<9} {o.shaper:<6} {o.residual_swing_theory_rad:>21.4g} {sim:>16} "
             f"{o.peak_acceleration_m_s2:>18.4g} {o.move_time_s:>14.5g}"
         )
-    typer.echo("  (residual swing: small-angle theory on a rigid girder; simulated: the scenario's")
-    typer.echo("   own model, largest |theta| after the stop)")
+    model = scenario.simulation.model
+    model = model if model in ("pendulum", "elastic_pendulum") else "pendulum"
+    typer.echo("  (residual swing: small-angle theory on a rigid girder; simulated: largest")
+    typer.echo(f"   |theta| after the stop in the coupled '{model}' model)")
     if swing_map is not None:
         typer.echo(
             f"  zero residual swing at acceleration times (s), swing period "

@@ -86,7 +86,8 @@ def design_options(scenario, simulate: bool = True, settle: float | None = None)
         Its ``motion.max_speed``, ``accel_time`` and ``distance`` are kept; the profile
         (constant, ramp, sine; or the scenario's table) and the shaper vary.
     simulate : bool
-        Also run the scenario's model for each option (the nonlinear check).
+        Also run each option in the scenario's model (the nonlinear check); models without
+        swing (``force``, ``mass``) are checked with ``pendulum`` instead.
     settle : float, optional
         Simulated time after the stop (s) over which the residual swing is taken; default two
         swing periods.
@@ -98,6 +99,8 @@ def design_options(scenario, simulate: bool = True, settle: float | None = None)
     omega = pendulum_frequency(scenario.simulation.gravity, swing_length(scenario))
     settle = 2 * (2 * np.pi / omega) if settle is None else settle
     profiles = SYMMETRIC if scenario.motion.profile in SYMMETRIC else (scenario.motion.profile,)
+    if scenario.simulation.model not in ("pendulum", "elastic_pendulum"):
+        scenario = scenario.replace({"simulation.model": "pendulum"})
     options = []
     for profile in profiles:
         for shaper in SHAPERS:
