@@ -145,6 +145,11 @@ def test_resonance_cable_length_halves_the_fundamental(qd300):
     band = resonance_band(qd300)
     assert band.high == pytest.approx(table.resonance_length_loaded, rel=1e-12)
     assert band.low < band.high
+    # With an elastic rope the criterion uses the coupled crane's lowest vertical mode.
+    elastic = qd300.replace({"simulation.model": "elastic_pendulum", "payload.rope_EA": 2e9})
+    table_e = frequency_table(elastic)
+    assert table_e.loaded[0] < table.loaded[0]  # the rope's spring softens the support
+    assert resonance_band(elastic).high == pytest.approx(table_e.resonance_length_loaded, rel=1e-12)
 
 
 def test_shipped_examples_do_not_warn():

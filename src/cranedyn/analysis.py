@@ -252,9 +252,9 @@ def frequency_table(scenario, position: float | None = None) -> FrequencyTable:
     x = girder.length / 2 if position is None else float(position)
     loaded = scenario_frequencies(scenario, x)
     g = scenario.simulation.gravity
-    # The lowest loaded frequency that is a girder mode: with an elastic rope the bouncing
-    # mode may come first, and it is the girder's own fundamental the criterion refers to.
-    fundamental = _girder_fundamental(scenario, x, loaded)
+    # The lowest vertical mode of the loaded crane; with an elastic rope it is the coupled
+    # girder-bounce mode, which is what a tension fluctuation at twice the swing drives.
+    fundamental = float(loaded[0])
     return FrequencyTable(
         position=x,
         unloaded=girder.omega.copy(),
@@ -263,15 +263,6 @@ def frequency_table(scenario, position: float | None = None) -> FrequencyTable:
         resonance_length_unloaded=resonance_cable_length(float(girder.omega[0]), g),
         resonance_length_loaded=resonance_cable_length(fundamental, g),
     )
-
-
-def _girder_fundamental(scenario, x: float, loaded: np.ndarray) -> float:
-    if rope_stiffness(scenario) is None:
-        return float(loaded[0])
-    # With the rope's spring, the payload participates through it; the girder's fundamental
-    # is taken with the payload rigidly attached (the stiff-rope limit), as for the pendulum.
-    girder = ModalGirder.from_scenario(scenario)
-    return float(loaded_frequencies(girder, x, scenario.trolley.mass + scenario.payload.mass)[0])
 
 
 def frequencies_along_span(scenario, positions: np.ndarray) -> np.ndarray:
