@@ -331,19 +331,27 @@ def test_second_run_uses_the_compiled_cache(tmp_path, short_qd300):
 
 
 def test_one_hour_run_with_decimated_output_stays_under_200_mb(qd300, short_qd300, tmp_path):
-    """3.6 million steps at dt = 1 ms; the peak resident memory of the whole process
-    (interpreter, numpy, numba included) must stay below 200 MB. The kernel is compiled here
-    first, as on any machine after its first run: compiling itself briefly takes more."""
-    cranedyn.simulate(short_qd300)  # writes the compiled kernel to numba's cache
+    """3.6 million steps at dt = 1 ms: the peak resident memory of the whole process
+    (interpreter, numpy, numba and the compiled kernel included) stays below 200 MB.
+
+    A short run first loads the kernel (or compiles it, which by itself briefly takes more
+    memory and happens once per machine); the peak is then reset (Linux /proc/self/clear_refs)
+    so that it measures the long run."""
     path = tmp_path / "hour.toml"
     path.write_text(
         qd300.replace({"simulation.duration": 3600.0, "simulation.output_every": 1000}).to_toml()
     )
+    short = tmp_path / "short.toml"
+    short.write_text(short_qd300.to_toml())
     out = run_python(
         f"""
         import json, resource, cranedyn
+        cranedyn.simulate({str(short)!r})
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")  # reset the peak resident set size (VmHWM)
         result = cranedyn.simulate({str(path)!r})
-        peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        status = open("/proc/self/status").read().split("VmHWM:")[1]
+        peak = int(status.split()[0]) / 1024
         print(json.dumps([peak, result.stats["steps"], len(result.time)]))
         """
     )

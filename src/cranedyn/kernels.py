@@ -7,32 +7,38 @@ breakpoints) and is tested against it to round-off.
 
 Why O(N): with φ, φ', φ'' the mode shapes at the trolley, every moving-mass term in the girder
 block of the Newmark tangent is ``φ bᵀ`` with ``b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'')``, and the
-modal mass, damping and stiffness are diagonal, so the girder block is ``D + m φ bᵀ`` (a rank-one
-update of a diagonal matrix; not symmetric). The payload adds one bordering row ``f bᵀ`` and
-column ``e φ``. Sherman–Morrison solves the girder block in O(N), and the Schur complement of
-the border is a scalar. The shapes ``sin(iπx/L)``, ``cos(iπx/L)`` come from the angle-addition
-recurrence (a rotation, stable), so each step costs two transcendental calls instead of 2N.
+modal mass, damping and stiffness are diagonal, so the girder block is ``D + α φ bᵀ`` (a
+rank-one update of a diagonal matrix; not symmetric). The payload adds bordering rows ``f bᵀ``
+and columns ``φ eᵀ`` (one for the pendulum, two for the elastic pendulum). Sherman–Morrison
+solves the girder block in O(N), and the Schur complement of the border is 1 × 1 or 2 × 2. The
+shapes ``sin(iπx/L)``, ``cos(iπx/L)`` come from the angle-addition recurrence (a rotation,
+stable), so each step costs two transcendental calls instead of 2N.
 
-numba is imported here and nowhere else; the rest of the package imports this module only
-when a kernel run is requested, so ``import cranedyn`` stays light.
+The step loop is one compiled function (``_run``) that allocates its work arrays once per
+chunk of steps. numba is imported here and nowhere else; the rest of the package imports this
+module only when a kernel run is requested, so ``import cranedyn`` stays light. Compiled code
+is cached (``cache=True``) next to this file, or, where that is read-only, in numba's user
+cache directory (``NUMBA_CACHE_DIR`` chooses another).
 
 Adding a model
 --------------
-A model is a small set of ``@njit`` functions and one integer id:
+Every model of this family couples to the girder only through the girder acceleration under
+the trolley ``Ẅ`` and the wheel load ``P``, and adds at most two border unknowns ``y``. A model
+is therefore two scalar ``@njit`` functions and one integer id:
 
-1. ``_<name>_residual(acc, u, vel, phi, dphi, ddphi, v, a, par, tz, w2, r)``: write ``R`` into
-   ``r`` exactly as ``models.<Model>.residual`` does (girder rows first, then the extra rows).
-2. ``_<name>_solve(acc, u, vel, phi, dphi, ddphi, v, a, par, tz, w2, gdt, bdt2, rhs, out, z, w,
-   b)``: solve ``S out = rhs`` with the tangent ``S = ∂R/∂ü + gdt ∂R/∂u̇ + bdt2 ∂R/∂u`` (with
-   ``gdt = bdt2 = 0`` this is the mass matrix, used for the restarts). ``z, w, b`` are length-N
-   work arrays. Extra degrees of freedom are a border of k rows and columns: eliminate them
-   with a k × k Schur complement built from Sherman–Morrison solves of the girder block.
-3. ``_<name>_outputs(acc, u, vel, phi, dphi, ddphi, v, a, par, out)``: write swing angle,
-   swing rate, wheel load (before the on-span mask) and rope tension into ``out[0:4]``, as
-   ``models.<Model>.outputs`` does.
-4. Give it the next id in :data:`MODEL_IDS`, add one branch to each of ``_residual``, ``_solve``
-   and ``_outputs``, and extend :func:`_parameters` if it needs more constants in ``par``.
-5. Add it to the model list of ``tests/test_kernel.py``: the equivalence tests then cover it.
+1. ``_<name>_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)`` returns the wheel
+   load ``P``, ``α = −∂P/∂Ẅ``, the border residuals ``r1, r2``, ``e_j = −dP/dy_j``,
+   ``f_j = ∂r_j/∂Ẅ`` and ``d_ij = dr_i/dy_j``, where ``d/dy = ∂/∂ÿ + gdt ∂/∂ẏ + bdt2 ∂/∂y``
+   (see the comment above ``_force_terms``); they must match ``models.<Model>.residual`` and
+   ``.jacobians`` (the tests compare the two integrators to 1e-10).
+2. ``_<name>_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)`` returns swing angle, swing
+   rate, wheel load (before the on-span mask) and rope tension, as ``models.<Model>.outputs``.
+3. Give it the next id in :data:`MODEL_IDS` and its border size in :data:`BORDER`, add one
+   branch to ``_terms`` and ``_outputs``, and extend :func:`_parameters` if it needs more
+   constants in ``par`` (a tuple of floats; index it with the ``P_*`` constants).
+4. Add it to the model lists of ``tests/test_kernel.py``: the equivalence tests then cover it.
+
+A model with more than two border unknowns needs a larger Schur solve in ``_run``.
 """
 
 from __future__ import annotations
@@ -96,33 +102,33 @@ CHUNK_STEPS = 1 << 14
 #   dij      ∂r_i/∂y_j, combined with the Newmark weights
 #
 # and a second one returning the outputs (swing angle, swing rate, wheel load, rope tension).
-# Scalars in, scalars out: numba inlines these, so the model costs nothing per call.
+# Scalars in, scalars out: no arrays cross the call, so the model adds no reference counting.
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _force_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     mg = par[P_M] * par[P_G]
     return mg, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _force_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     return 0.0, 0.0, par[P_M] * par[P_G], par[P_MP] * par[P_G]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _mass_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     m = par[P_M]
     return m * (par[P_G] - w_dd), m, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _mass_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     g = par[P_G]
     return 0.0, 0.0, par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _pendulum_terms(w_dd, a, th, y2, thd, yd2, thdd, ydd2, gdt, bdt2, par):
     # models.Pendulum.residual and .jacobians, written for the single border unknown θ.
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
@@ -135,7 +141,7 @@ def _pendulum_terms(w_dd, a, th, y2, thd, yd2, thdd, ydd2, gdt, bdt2, par):
     return load, m, r1, 0.0, e1, 0.0, f1, 0.0, d11, 0.0, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _pendulum_outputs(w_dd, a, th, y2, thd, yd2, thdd, ydd2, par):
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
     s, c = np.sin(th), np.cos(th)
@@ -143,7 +149,7 @@ def _pendulum_outputs(w_dd, a, th, y2, thd, yd2, thdd, ydd2, par):
     return th, thd, load, mp * (g * c - a * s - w_dd * c + l * thd**2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _elastic_terms(w_dd, a, st, th, std, thd, stdd, thdd, gdt, bdt2, par):
     # models.ElasticPendulum.residual and .jacobians for the border unknowns (s, θ).
     m, mp, g, kr, cr = par[P_M], par[P_MP], par[P_G], par[P_K], par[P_CR]
@@ -168,7 +174,7 @@ def _elastic_terms(w_dd, a, st, th, std, thd, stdd, thdd, gdt, bdt2, par):
     return load, m, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _elastic_outputs(w_dd, a, st, th, std, thd, stdd, thdd, par):
     m, mp, g = par[P_M], par[P_MP], par[P_G]
     rho = par[P_L] + st
@@ -177,7 +183,7 @@ def _elastic_outputs(w_dd, a, st, th, std, thd, stdd, thdd, par):
     return th, thd, load, par[P_K] * st + par[P_CR] * std
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _terms(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     """Dispatch :data:`MODEL_IDS` -> the model's coupling terms."""
     if model == 0:
@@ -189,7 +195,7 @@ def _terms(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     return _elastic_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     """Dispatch :data:`MODEL_IDS` -> (swing angle, swing rate, wheel load, rope tension)."""
     if model == 0:
@@ -201,176 +207,11 @@ def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     return _elastic_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
 
 
-# -- the girder: O(N) pieces shared by every model -------------------------------------------
-@njit(cache=True)
-def _shapes(x, on_span, k, phi, dphi, ddphi):
-    """φ, φ', φ'' at ``x`` (m) by the angle-addition recurrence; zero off the span."""
-    n = k.size
-    if not on_span:
-        for i in range(n):
-            phi[i] = 0.0
-            dphi[i] = 0.0
-            ddphi[i] = 0.0
-        return
-    s1 = np.sin(k[0] * x)
-    c1 = np.cos(k[0] * x)
-    s, c = s1, c1
-    for i in range(n):
-        phi[i] = s
-        dphi[i] = k[i] * c
-        ddphi[i] = -(k[i] * k[i]) * s
-        s, c = s * c1 + c * s1, c * c1 - s * s1
-
-
-@njit(cache=True)
-def _w_dd(acc, u, vel, phi, dphi, ddphi, v, a):
-    """Girder acceleration under the trolley, Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (aφ' + v²φ'')ᵀq (m/s²)."""
-    direct = 0.0
-    first = 0.0
-    second = 0.0
-    for i in range(phi.size):
-        direct += phi[i] * acc[i]
-        first += 2 * v * dphi[i] * vel[i]
-        second += (a * dphi[i] + v * v * ddphi[i]) * u[i]
-    return direct + (first + second)
-
-
-@njit(cache=True)
-def _prepare(phi, dphi, ddphi, v, a, mb, tz, w2, gdt, bdt2, dinv, z, b):
-    """The step-constant parts of the tangent: D⁻¹, z = D⁻¹φ, b, and returns σ = bᵀz.
-
-    D = m_b(1 + γΔt 2ζω + βΔt² ω²) is the diagonal of the girder block and
-    b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'') = ∂Ẅ/∂q̈ along the Newmark update.
-    """
-    sigma = 0.0
-    for i in range(phi.size):
-        dinv[i] = 1.0 / (mb + gdt * (mb * tz[i]) + bdt2 * (mb * w2[i]))
-        z[i] = phi[i] * dinv[i]
-        b[i] = phi[i] + gdt * (2 * v * dphi[i]) + bdt2 * (a * dphi[i] + v * v * ddphi[i])
-        sigma += b[i] * z[i]
-    return sigma
-
-
-@njit(cache=True)
-def _newton_update(
-    model, nb, acc, u, vel, phi, dphi, ddphi, v, a, par, tz, w2, gdt, bdt2, dinv, z, b, sigma,
-    delta,
-):  # fmt: skip
-    """Solve ``S δ = −R`` at the state ``(acc, u, vel)`` in O(N); ``δ`` goes into ``delta``.
-
-    S = [[D + α φ bᵀ, φ eᵀ], [f bᵀ, d]]. With w = D⁻¹(−R_q), ρ = bᵀw and s = 1 + ασ,
-    Sherman–Morrison gives (D + αφbᵀ)⁻¹φ = z/s and bᵀ(D + αφbᵀ)⁻¹(−R_q) = ρ/s, so the border
-    solves the Schur complement (d − f eᵀ σ/s) y = −R_y − f ρ/s (1 × 1 or 2 × 2), and
-    δ_q = w − z (αρ + eᵀy)/s.
-    """
-    n = phi.size
-    mb = par[P_MB]
-    w_dd = _w_dd(acc, u, vel, phi, dphi, ddphi, v, a)
-    y1 = u[n] if nb > 0 else 0.0
-    yd1 = vel[n] if nb > 0 else 0.0
-    ydd1 = acc[n] if nb > 0 else 0.0
-    y2 = u[n + 1] if nb > 1 else 0.0
-    yd2 = vel[n + 1] if nb > 1 else 0.0
-    ydd2 = acc[n + 1] if nb > 1 else 0.0
-    load, alpha, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22 = _terms(
-        model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par
-    )
-    rho = 0.0
-    for i in range(n):
-        # −R_q, then w = D⁻¹(−R_q): the same residual as models.*.residual.
-        r = mb * (acc[i] + tz[i] * vel[i] + w2[i] * u[i]) - phi[i] * load
-        delta[i] = -r * dinv[i]
-        rho += b[i] * delta[i]
-    s = 1.0 + alpha * sigma
-    ey = 0.0
-    if nb == 1:
-        y = (-r1 - f1 * rho / s) / (d11 - f1 * e1 * sigma / s)
-        delta[n] = y
-        ey = e1 * y
-    elif nb == 2:
-        a11 = d11 - f1 * e1 * sigma / s
-        a12 = d12 - f1 * e2 * sigma / s
-        a21 = d21 - f2 * e1 * sigma / s
-        a22 = d22 - f2 * e2 * sigma / s
-        g1 = -r1 - f1 * rho / s
-        g2 = -r2 - f2 * rho / s
-        det = a11 * a22 - a12 * a21
-        ya = (g1 * a22 - a12 * g2) / det
-        yb = (a11 * g2 - a21 * g1) / det
-        delta[n] = ya
-        delta[n + 1] = yb
-        ey = e1 * ya + e2 * yb
-    factor = (alpha * rho + ey) / s
-    for i in range(n):
-        delta[i] -= z[i] * factor
-
-
 # -- the step loop ----------------------------------------------------------------------------
-@njit(cache=True)
-def _record(
-    row, t, x, v, a, model, nb, acc, u, vel, phi, dphi, ddphi, par, s_mid, c_mid, stop_row,
-    every, last_row, extremes, rows_h, rows_state, counters,
-):  # fmt: skip
-    """Outputs at grid point ``row``: update the running extremes (every step), and keep the
-    row if it is every ``every``-th or the last."""
-    n = phi.size
-    w_dd = _w_dd(acc, u, vel, phi, dphi, ddphi, v, a)
-    y1 = u[n] if nb > 0 else 0.0
-    yd1 = vel[n] if nb > 0 else 0.0
-    ydd1 = acc[n] if nb > 0 else 0.0
-    y2 = u[n + 1] if nb > 1 else 0.0
-    yd2 = vel[n + 1] if nb > 1 else 0.0
-    ydd2 = acc[n + 1] if nb > 1 else 0.0
-    angle, rate, wheel, rope = _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
-    on = False
-    mid = 0.0
-    under = 0.0
-    curvature = 0.0
-    for i in range(n):
-        on = on or phi[i] != 0.0  # as models.LoadPoint.on_span
-        mid += u[i] * s_mid[i]
-        under += phi[i] * u[i]
-        curvature += u[i] * c_mid[i]
-    if not on:
-        wheel = 0.0
-    moment = par[P_EI] * curvature
-    theta = abs(angle)
-    # Strict comparison keeps the first occurrence, as numpy's argmax does.
-    if mid > extremes[E_MAX_MID]:
-        extremes[E_MAX_MID] = mid
-        extremes[E_T_MAX_MID] = t
-    extremes[E_MAX_THETA] = max(extremes[E_MAX_THETA], theta)
-    if row >= stop_row:
-        extremes[E_RESIDUAL] = max(extremes[E_RESIDUAL], theta)
-    extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(a))
-    extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
-    extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
-    extremes[E_MAX_ROPE] = max(extremes[E_MAX_ROPE], rope)
-    extremes[E_MAX_TROLLEY] = max(extremes[E_MAX_TROLLEY], under)
-    extremes[E_MAX_MOMENT] = max(extremes[E_MAX_MOMENT], moment)
-    if row % every == 0 or row == last_row:
-        j = counters[0]
-        rows_h[j, 0] = t
-        rows_h[j, 1] = x
-        rows_h[j, 2] = v
-        rows_h[j, 3] = a
-        rows_h[j, 4] = mid
-        rows_h[j, 5] = under
-        rows_h[j, 6] = angle
-        rows_h[j, 7] = rate
-        rows_h[j, 8] = wheel
-        rows_h[j, 9] = rope
-        rows_h[j, 10] = moment
-        kept = rows_state.shape[1]
-        for i in range(u.size):
-            rows_state[j, 0, i] = u[i]
-            if kept == 3:
-                rows_state[j, 1, i] = vel[i]
-                rows_state[j, 2, i] = acc[i]
-        counters[0] = j + 1
-
-
-@njit(cache=True)
+# One function on purpose: numba reference-counts every array passed to a compiled call, and at
+# ~20 such calls per step that bookkeeping would cost more than the arithmetic. The model
+# functions above take and return scalars only, so they add none.
+@njit(cache=True, error_model="numpy")
 def _run(
     model, nb, linear, par, tz, w2, k, s_mid, c_mid,
     t, x, v, a_start, a_end, on_span, restart,
@@ -379,13 +220,16 @@ def _run(
 ):  # fmt: skip
     """Integrate the steps of one chunk of the grid, carrying ``(u, vel, acc)`` in place.
 
-    ``first_row`` is the global index of ``t[0]``; ``last_row`` that of the run's final grid
-    point. On failure ``counters[1]`` holds the status code, ``counters[2]`` the local step
-    and ``info[0]`` the last ``|Δü|``.
+    ``first_row`` is the global index of ``t[0]``, ``last_row`` that of the run's final grid
+    point; every ``every``-th row and the last are written to ``rows_h`` (time and
+    :data:`HISTORY_COLUMNS`) and ``rows_state`` (u, and vel and acc if it has room), and the
+    running ``extremes`` are updated at every row. On failure ``counters[1]`` holds the status
+    code, ``counters[2]`` the local step and ``info[0]`` the last ``|Δü|``.
     """
     n = k.size
     dof = u.size
-    mb = par[P_MB]
+    mb, ei = par[P_MB], par[P_EI]
+    keep = rows_state.shape[1]
     # Work arrays: allocated once per chunk, never inside the step loop.
     phi = np.empty(n)
     dphi = np.empty(n)
@@ -393,74 +237,203 @@ def _run(
     dinv = np.empty(n)
     z = np.empty(n)
     b = np.empty(n)
-    zeros = np.zeros(dof)
     delta = np.empty(dof)
     new = np.empty(dof)
     u_pred = np.empty(dof)
     v_pred = np.empty(dof)
     u_new = np.empty(dof)
     v_new = np.empty(dof)
+    d_gdt, d_bdt2 = -1.0, -1.0  # the Newmark weights that dinv holds D⁻¹ for
+    j_out = counters[0]
     for step in range(t.size - 1):
         row = first_row + step
-        if restart[step]:
-            # A breakpoint: ü from the equations of motion with the step's right limits
-            # (R is affine in ü, so one solve with the mass matrix from ü = 0 is exact).
-            xs, vs, as_ = x[step], v[step], a_start[step]
-            _shapes(xs, on_span[step], k, phi, dphi, ddphi)
-            sigma = _prepare(phi, dphi, ddphi, vs, as_, mb, tz, w2, 0.0, 0.0, dinv, z, b)
-            _newton_update(model, nb, zeros, u, vel, phi, dphi, ddphi, vs, as_, par, tz, w2,
-                           0.0, 0.0, dinv, z, b, sigma, acc)  # fmt: skip
-            if row == 0:
-                _record(0, t[0], xs, vs, as_, model, nb, acc, u, vel, phi, dphi, ddphi, par,
-                        s_mid, c_mid, stop_row, every, last_row, extremes, rows_h, rows_state,
-                        counters)  # fmt: skip
-        dt = t[step + 1] - t[step]
-        gdt = gamma * dt
-        bdt2 = beta * dt**2
-        half = (0.5 - beta) * dt**2
-        for i in range(dof):
-            u_pred[i] = u[i] + dt * vel[i] + half * acc[i]
-            v_pred[i] = vel[i] + (1 - gamma) * dt * acc[i]
-            new[i] = acc[i]
-        xe, ve, ae = x[step + 1], v[step + 1], a_end[step]
-        _shapes(xe, on_span[step], k, phi, dphi, ddphi)
-        sigma = _prepare(phi, dphi, ddphi, ve, ae, mb, tz, w2, gdt, bdt2, dinv, z, b)
-        converged = False
-        for it in range(1, max_iter + 1):
-            for i in range(dof):
-                u_new[i] = u_pred[i] + bdt2 * new[i]
-                v_new[i] = v_pred[i] + gdt * new[i]
-            _newton_update(model, nb, new, u_new, v_new, phi, dphi, ddphi, ve, ae, par, tz, w2,
-                           gdt, bdt2, dinv, z, b, sigma, delta)  # fmt: skip
-            finite = True
-            big_delta = 0.0
-            big_new = 0.0
-            for i in range(dof):
-                new[i] += delta[i]
-                finite = finite and np.isfinite(new[i])
-                big_delta = max(big_delta, abs(delta[i]))
-                big_new = max(big_new, abs(new[i]))
-            iterations[step] = it
-            info[0] = big_delta
-            if not finite:
-                counters[1] = DIVERGED
-                counters[2] = step
+        # Phase 0, only at a breakpoint: ü from the equations of motion with the step's right
+        # limits. R is affine in ü, so this is one solve with the mass matrix (the tangent with
+        # zero Newmark weights) from ü = 0. Phase 1: the Newmark step itself.
+        for phase in range(0 if restart[step] else 1, 2):
+            if phase == 0:
+                xp, vp, ap = x[step], v[step], a_start[step]
+                gdt, bdt2, iters, lin = 0.0, 0.0, 1, True
+                for i in range(dof):
+                    u_pred[i] = u[i]
+                    v_pred[i] = vel[i]
+                    new[i] = 0.0
+            else:
+                xp, vp, ap = x[step + 1], v[step + 1], a_end[step]
+                dt = t[step + 1] - t[step]
+                gdt, bdt2, iters, lin = gamma * dt, beta * (dt * dt), max_iter, linear
+                half, gdt1 = (0.5 - beta) * (dt * dt), (1 - gamma) * dt
+                for i in range(dof):
+                    u_pred[i] = u[i] + dt * vel[i] + half * acc[i]
+                    v_pred[i] = vel[i] + gdt1 * acc[i]
+                    new[i] = acc[i]
+            # φ, φ', φ'' at xp by the angle-addition recurrence (zero off the span).
+            if on_span[step]:
+                s1, c1 = np.sin(k[0] * xp), np.cos(k[0] * xp)
+                sn, cn = s1, c1
+                for i in range(n):
+                    phi[i] = sn
+                    dphi[i] = k[i] * cn
+                    ddphi[i] = -(k[i] * k[i]) * sn
+                    sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
+            else:
+                for i in range(n):
+                    phi[i] = 0.0
+                    dphi[i] = 0.0
+                    ddphi[i] = 0.0
+            # The step-constant parts of the tangent. D = m_b(1 + γΔt 2ζω + βΔt²ω²) is the
+            # diagonal of the girder block (it changes only with Δt); z = D⁻¹φ;
+            # b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'') = dẄ/dq̈ along the Newmark update; σ = bᵀz.
+            if gdt != d_gdt or bdt2 != d_bdt2:
+                for i in range(n):
+                    dinv[i] = 1.0 / (mb + gdt * (mb * tz[i]) + bdt2 * (mb * w2[i]))
+                d_gdt, d_bdt2 = gdt, bdt2
+            sigma = 0.0
+            for i in range(n):
+                z[i] = phi[i] * dinv[i]
+                b[i] = (
+                    phi[i] + gdt * (2 * vp * dphi[i]) + bdt2 * (ap * dphi[i] + vp * vp * ddphi[i])
+                )
+                sigma += b[i] * z[i]
+            converged = False
+            for it in range(1, iters + 1):
+                for i in range(dof):
+                    u_new[i] = u_pred[i] + bdt2 * new[i]
+                    v_new[i] = v_pred[i] + gdt * new[i]
+                # Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (aφ' + v²φ'')ᵀq, then the model's coupling terms.
+                direct, first, second = 0.0, 0.0, 0.0
+                for i in range(n):
+                    direct += phi[i] * new[i]
+                    first += 2 * vp * dphi[i] * v_new[i]
+                    second += (ap * dphi[i] + vp * vp * ddphi[i]) * u_new[i]
+                w_dd = direct + (first + second)
+                y1 = u_new[n] if nb > 0 else 0.0
+                yd1 = v_new[n] if nb > 0 else 0.0
+                ydd1 = new[n] if nb > 0 else 0.0
+                y2 = u_new[n + 1] if nb > 1 else 0.0
+                yd2 = v_new[n + 1] if nb > 1 else 0.0
+                ydd2 = new[n + 1] if nb > 1 else 0.0
+                load, alpha, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22 = _terms(
+                    model, w_dd, ap, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par
+                )
+                # S δ = −R with S = [[D + α φ bᵀ, φ eᵀ], [f bᵀ, d]]: w = D⁻¹(−R_q), ρ = bᵀw,
+                # s = 1 + ασ. Sherman–Morrison: (D + αφbᵀ)⁻¹φ = z/s, bᵀ(D + αφbᵀ)⁻¹(−R_q) = ρ/s;
+                # the border solves its Schur complement (d − f eᵀ σ/s) y = −R_y − f ρ/s, and
+                # δ_q = w − z (αρ + eᵀy)/s.
+                rho = 0.0
+                for i in range(n):
+                    r = mb * (new[i] + tz[i] * v_new[i] + w2[i] * u_new[i]) - phi[i] * load
+                    delta[i] = -r * dinv[i]
+                    rho += b[i] * delta[i]
+                s = 1.0 + alpha * sigma
+                ey = 0.0
+                if nb == 1:
+                    y = (-r1 - f1 * rho / s) / (d11 - f1 * e1 * sigma / s)
+                    delta[n] = y
+                    ey = e1 * y
+                elif nb == 2:
+                    a11 = d11 - f1 * e1 * sigma / s
+                    a12 = d12 - f1 * e2 * sigma / s
+                    a21 = d21 - f2 * e1 * sigma / s
+                    a22 = d22 - f2 * e2 * sigma / s
+                    g1 = -r1 - f1 * rho / s
+                    g2 = -r2 - f2 * rho / s
+                    det = a11 * a22 - a12 * a21
+                    ya = (g1 * a22 - a12 * g2) / det
+                    yb = (a11 * g2 - a21 * g1) / det
+                    delta[n] = ya
+                    delta[n + 1] = yb
+                    ey = e1 * ya + e2 * yb
+                factor = (alpha * rho + ey) / s
+                finite = True
+                big_delta = 0.0
+                big_new = 0.0
+                for i in range(dof):
+                    if i < n:
+                        delta[i] -= z[i] * factor
+                    new[i] += delta[i]
+                    finite = finite and np.isfinite(new[i])
+                    big_delta = max(big_delta, abs(delta[i]))
+                    big_new = max(big_new, abs(new[i]))
+                if phase == 1:
+                    iterations[step] = it
+                info[0] = big_delta
+                if not finite:
+                    counters[0], counters[1], counters[2] = j_out, DIVERGED, step
+                    return
+                if lin or big_delta <= tol * (1 + big_new):
+                    converged = True
+                    break
+            if not converged:
+                counters[0], counters[1], counters[2] = j_out, NO_CONVERGENCE, step
                 return
-            if linear or big_delta <= tol * (1 + big_new):
-                converged = True
-                break
-        if not converged:
-            counters[1] = NO_CONVERGENCE
-            counters[2] = step
-            return
-        for i in range(dof):
-            acc[i] = new[i]
-            u[i] = u_pred[i] + bdt2 * acc[i]
-            vel[i] = v_pred[i] + gdt * acc[i]
-        _record(row + 1, t[step + 1], xe, ve, ae, model, nb, acc, u, vel, phi, dphi, ddphi, par,
-                s_mid, c_mid, stop_row, every, last_row, extremes, rows_h, rows_state,
-                counters)  # fmt: skip
-    counters[1] = OK
+            for i in range(dof):
+                acc[i] = new[i]
+            if phase == 0:
+                if row != 0:
+                    continue  # a restart records nothing, except the initial state (row 0)
+                rec, tp = 0, t[0]
+            else:
+                for i in range(dof):
+                    u[i] = u_pred[i] + bdt2 * acc[i]
+                    vel[i] = v_pred[i] + gdt * acc[i]
+                rec, tp = row + 1, t[step + 1]
+            # -- outputs at grid point `rec`: running extremes, and the row if it is kept --
+            direct, first, second = 0.0, 0.0, 0.0
+            mid, under, curvature = 0.0, 0.0, 0.0
+            on = False
+            for i in range(n):
+                direct += phi[i] * acc[i]
+                first += 2 * vp * dphi[i] * vel[i]
+                second += (ap * dphi[i] + vp * vp * ddphi[i]) * u[i]
+                on = on or phi[i] != 0.0  # as models.LoadPoint.on_span
+                mid += u[i] * s_mid[i]
+                under += phi[i] * u[i]
+                curvature += u[i] * c_mid[i]
+            w_dd = direct + (first + second)
+            y1 = u[n] if nb > 0 else 0.0
+            yd1 = vel[n] if nb > 0 else 0.0
+            ydd1 = acc[n] if nb > 0 else 0.0
+            y2 = u[n + 1] if nb > 1 else 0.0
+            yd2 = vel[n + 1] if nb > 1 else 0.0
+            ydd2 = acc[n + 1] if nb > 1 else 0.0
+            angle, rate, wheel, rope = _outputs(model, w_dd, ap, y1, y2, yd1, yd2, ydd1, ydd2, par)
+            if not on:
+                wheel = 0.0
+            moment = ei * curvature
+            theta = abs(angle)
+            # Strict comparison keeps the first occurrence, as numpy's argmax does.
+            if mid > extremes[E_MAX_MID]:
+                extremes[E_MAX_MID] = mid
+                extremes[E_T_MAX_MID] = tp
+            extremes[E_MAX_THETA] = max(extremes[E_MAX_THETA], theta)
+            if rec >= stop_row:
+                extremes[E_RESIDUAL] = max(extremes[E_RESIDUAL], theta)
+            extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(ap))
+            extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
+            extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
+            extremes[E_MAX_ROPE] = max(extremes[E_MAX_ROPE], rope)
+            extremes[E_MAX_TROLLEY] = max(extremes[E_MAX_TROLLEY], under)
+            extremes[E_MAX_MOMENT] = max(extremes[E_MAX_MOMENT], moment)
+            if rec % every == 0 or rec == last_row:
+                rows_h[j_out, 0] = tp
+                rows_h[j_out, 1] = xp
+                rows_h[j_out, 2] = vp
+                rows_h[j_out, 3] = ap
+                rows_h[j_out, 4] = mid
+                rows_h[j_out, 5] = under
+                rows_h[j_out, 6] = angle
+                rows_h[j_out, 7] = rate
+                rows_h[j_out, 8] = wheel
+                rows_h[j_out, 9] = rope
+                rows_h[j_out, 10] = moment
+                for i in range(dof):
+                    rows_state[j_out, 0, i] = u[i]
+                    if keep == 3:
+                        rows_state[j_out, 1, i] = vel[i]
+                        rows_state[j_out, 2, i] = acc[i]
+                j_out += 1
+    counters[0], counters[1] = j_out, OK
 
 
 # -- Python side --------------------------------------------------------------------------------
@@ -487,7 +460,7 @@ def _parameters(model):
         model_id,
         BORDER[model_id],
         bool(model.linear),
-        par,
+        tuple(float(p) for p in par),
         2 * model.zeta * model.omega,
         model.omega**2,
         k,
