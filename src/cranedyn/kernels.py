@@ -80,6 +80,17 @@ E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = STEP_EXTREMES
 
+#: compiler options: cached; division by zero gives inf as in numpy (caught by the finiteness
+#: test) instead of raising; and only the fast-math flags that let LLVM reorder and vectorise
+#: the O(N) sums and fuse multiply-adds (~25 % faster, round-off level changes). The others
+#: ("nnan", "ninf", "nsz", "arcp") are left out: with them an overflowing run was no longer
+#: reported as diverged at the same step as the reference.
+_JIT = {
+    "cache": True,
+    "error_model": "numpy",
+    "fastmath": {"reassoc", "contract"},
+}
+
 # Kernel status codes.
 OK, DIVERGED, NO_CONVERGENCE = 0, 1, 2
 
@@ -105,30 +116,30 @@ CHUNK_STEPS = 1 << 14
 # Scalars in, scalars out: no arrays cross the call, so the model adds no reference counting.
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _force_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     mg = par[P_M] * par[P_G]
     return mg, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _force_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     return 0.0, 0.0, par[P_M] * par[P_G], par[P_MP] * par[P_G]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _mass_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     m = par[P_M]
     return m * (par[P_G] - w_dd), m, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _mass_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     g = par[P_G]
     return 0.0, 0.0, par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _pendulum_terms(w_dd, a, th, y2, thd, yd2, thdd, ydd2, gdt, bdt2, par):
     # models.Pendulum.residual and .jacobians, written for the single border unknown θ.
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
@@ -141,7 +152,7 @@ def _pendulum_terms(w_dd, a, th, y2, thd, yd2, thdd, ydd2, gdt, bdt2, par):
     return load, m, r1, 0.0, e1, 0.0, f1, 0.0, d11, 0.0, 0.0, 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _pendulum_outputs(w_dd, a, th, y2, thd, yd2, thdd, ydd2, par):
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
     s, c = np.sin(th), np.cos(th)
@@ -149,7 +160,7 @@ def _pendulum_outputs(w_dd, a, th, y2, thd, yd2, thdd, ydd2, par):
     return th, thd, load, mp * (g * c - a * s - w_dd * c + l * thd**2)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _elastic_terms(w_dd, a, st, th, std, thd, stdd, thdd, gdt, bdt2, par):
     # models.ElasticPendulum.residual and .jacobians for the border unknowns (s, θ).
     m, mp, g, kr, cr = par[P_M], par[P_MP], par[P_G], par[P_K], par[P_CR]
@@ -174,7 +185,7 @@ def _elastic_terms(w_dd, a, st, th, std, thd, stdd, thdd, gdt, bdt2, par):
     return load, m, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _elastic_outputs(w_dd, a, st, th, std, thd, stdd, thdd, par):
     m, mp, g = par[P_M], par[P_MP], par[P_G]
     rho = par[P_L] + st
@@ -183,7 +194,7 @@ def _elastic_outputs(w_dd, a, st, th, std, thd, stdd, thdd, par):
     return th, thd, load, par[P_K] * st + par[P_CR] * std
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _terms(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     """Dispatch :data:`MODEL_IDS` -> the model's coupling terms."""
     if model == 0:
@@ -195,7 +206,7 @@ def _terms(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
     return _elastic_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     """Dispatch :data:`MODEL_IDS` -> (swing angle, swing rate, wheel load, rope tension)."""
     if model == 0:
@@ -211,7 +222,7 @@ def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
 # One function on purpose: numba reference-counts every array passed to a compiled call, and at
 # ~20 such calls per step that bookkeeping would cost more than the arithmetic. The model
 # functions above take and return scalars only, so they add none.
-@njit(cache=True, error_model="numpy")
+@njit(**_JIT)
 def _run(
     model, nb, linear, par, tz, w2, k, s_mid, c_mid,
     t, x, v, a_start, a_end, on_span, restart,
