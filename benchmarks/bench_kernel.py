@@ -203,9 +203,7 @@ def section_solve_ivp(scenario, quick: bool) -> None:
             np.max(np.abs(th - th_true)) / np.max(np.abs(th_true)),
         )
 
-    print(
-        f"  (truth: Richardson; the kernel at dt = 0.025 ms differs from it by {error(w2, th2):.1e})"
-    )
+    print(f"  (truth: Richardson; the kernel at dt = 0.025 ms is {error(w2, th2):.1e} from it)")
     RESULTS["ivp_run_s"] = duration
     for method in ("DOP853", "Radau"):
         t0 = time.perf_counter()
@@ -222,7 +220,7 @@ def section_solve_ivp(scenario, quick: bool) -> None:
         wall_k, _ = timed(lambda run=run: runner._simulate_streamed(run, None), 5)
         err_k = error(wk, thk)
         default = short.replace({"simulation.dt": 1e-3})
-        wall_1ms, _ = timed(lambda: runner._simulate_streamed(default, None), 5)
+        wall_1ms, _ = timed(lambda default=default: runner._simulate_streamed(default, None), 5)
         show(
             f"solve_ivp {method} rtol 1e-9 ({nfev} f-evals)", wall_ivp, None, f"error {err_ivp:.1e}"
         )
