@@ -421,7 +421,9 @@ def reproduce(
     for i, (stem, fig) in enumerate(study_figures(res)):
         if progress is not None:
             progress(f"figure {stem}", (len(runs) + i) / n_steps)
-        names.append(save_figure(fig, out / f"{stem}.png").name)
+        # a preview needs no print resolution, and rendering is most of its time
+        dpi = 72 if quick else 120
+        names.append(save_figure(fig, out / f"{stem}.png", dpi=dpi).name)
     if progress is not None:
         progress("table and report", (n_steps - 1) / n_steps)
     write_table(rows, out)
