@@ -8,10 +8,39 @@ on a prescribed motion, and a payload swings on a cable beneath it.
 >>> cranedyn.simulate(scenario).summary()["max_midspan_deflection_m"]  # doctest: +SKIP
 """
 
+from typing import TYPE_CHECKING
+
 from .errors import CranedynError, ScenarioError, SimulationError
-from .result import Result, open_result
-from .runner import simulate
-from .scenario import Scenario, load_scenario
+
+if TYPE_CHECKING:
+    from .result import Result, open_result
+    from .runner import simulate
+    from .scenario import Scenario, load_scenario
+
+# The rest of the API is imported on first use (PEP 562), so that ``import cranedyn.cli`` and
+# with it ``cranedyn --help`` do not pay for numpy, scipy and pydantic.
+_LAZY = {
+    "Result": "result",
+    "open_result": "result",
+    "simulate": "runner",
+    "Scenario": "scenario",
+    "load_scenario": "scenario",
+}
+
+
+def __getattr__(name: str):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
 
 __all__ = [
     "CranedynError",
