@@ -29,6 +29,7 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -180,8 +181,11 @@ def solve_with_ivp(scenario, method: str, rtol: float, t_eval: np.ndarray):
     return q @ np.sin(model.girder.wavenumbers * scenario.girder.length / 2), theta, nfev
 
 
-def kernel_on(scenario, dt: float, t_eval: np.ndarray):
-    r = cranedyn.simulate(scenario.replace({"simulation.dt": dt}))
+def kernel_on(scenario, dt: float, t_eval: np.ndarray, newton_tol: float | None = None):
+    changes = {"simulation.dt": dt}
+    if newton_tol is not None:
+        changes["simulation.newton_tol"] = newton_tol
+    r = cranedyn.simulate(scenario.replace(changes))
     idx = np.searchsorted(r.time, t_eval)
     assert np.allclose(r.time[idx], t_eval, rtol=0, atol=1e-12)
     return r.midspan_deflection[idx], r.swing_angle[idx]
@@ -193,8 +197,9 @@ def section_solve_ivp(scenario, quick: bool) -> None:
     short = scenario.replace({"simulation.duration": duration})
     t_eval = np.linspace(0.0, duration, int(round(duration / 0.01)) + 1)
     # Truth: Richardson extrapolation of the second-order kernel (nested grids).
-    w1, th1 = kernel_on(short, 5e-5, t_eval)
-    w2, th2 = kernel_on(short, 2.5e-5, t_eval)
+    # Newton converged to 1e-13 so that its tolerance does not limit the truth.
+    w1, th1 = kernel_on(short, 5e-5, t_eval, newton_tol=1e-13)
+    w2, th2 = kernel_on(short, 2.5e-5, t_eval, newton_tol=1e-13)
     w_true, th_true = (4 * w2 - w1) / 3, (4 * th2 - th1) / 3
 
     def error(w, th):
@@ -271,7 +276,8 @@ def section_modes(scenario, repeats: int) -> None:
 # -- 5 -------------------------------------------------------------------------------------------
 def section_cold(scenario, quick: bool) -> None:
     print("\n5. start-up, cache and memory (fresh processes)")
-    exe = [sys.executable, "-m", "cranedyn.cli"]
+    script = shutil.which("cranedyn")
+    exe = [script] if script else [sys.executable, "-m", "cranedyn.cli"]
     helps = []
     for _ in range(3 if quick else 5):
         t0 = time.perf_counter()
@@ -311,6 +317,9 @@ def section_cold(scenario, quick: bool) -> None:
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "hour.toml"
+        (Path(tmp) / "short.toml").write_text(
+            scenario.replace({"simulation.duration": 1.0}).to_toml()
+        )
         path.write_text(
             scenario.replace(
                 {"simulation.duration": 3600.0, "simulation.output_every": 1000}
@@ -319,18 +328,27 @@ def section_cold(scenario, quick: bool) -> None:
         code = textwrap.dedent(
             f"""
             import json, resource, time, cranedyn
+            from cranedyn import kernels
+            cranedyn.simulate({str(path)!r}.replace("hour", "short"))  # load the kernel
+            loaded = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+            misses = sum(kernels._run.stats.cache_misses.values())
+            with open("/proc/self/clear_refs", "w") as fh:
+                fh.write("5")  # reset the peak resident set size (VmHWM) to the current one
             t0 = time.perf_counter()
             r = cranedyn.simulate({str(path)!r})
             wall = time.perf_counter() - t0
-            peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-            print(json.dumps([wall, peak, r.stats["steps"], len(r.time)]))
+            peak = int(open("/proc/self/status").read().split("VmHWM:")[1].split()[0]) / 1024
+            print(json.dumps([wall, peak, loaded, misses, r.stats["steps"], len(r.time)]))
             """
         )
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                              check=True).stdout  # fmt: skip
-        wall, peak, steps, rows = json.loads(out)
+        wall, peak, loaded, misses, steps, rows = json.loads(out)
         show(f"1 h at dt = 1 ms ({steps:,} steps, {rows} rows kept)", wall, None,
              f"peak RSS {peak:.0f} MB")  # fmt: skip
+        compiled = "compiled it" if misses else "loaded it from the cache"
+        print(f"  (the process peaked at {loaded:.0f} MB before, while it {compiled})")
+        RESULTS["hour_loading_peak_mb"] = loaded
         RESULTS["hour_run_s"], RESULTS["hour_peak_rss_mb"] = wall, peak
 
 
