@@ -131,24 +131,27 @@ class SymmetricMove(TrolleyMotion):
         # Phase 0 accelerate, 1 cruise, 2 decelerate, 3 rest; at an edge the side decides.
         phase = np.searchsorted(edges, t, side="right" if side > 0 else "left")
         phase = np.where(t < 0, 0, phase)
-        s_acc = np.clip(t / t_a, 0.0, 1.0)
-        s_dec = np.clip((t - t_a - t_c) / t_a, 0.0, 1.0)
-        al_a, nu_a, xi_a = _accel_shape(self.profile, s_acc)
-        al_d, nu_d, xi_d = _accel_shape(self.profile, s_dec)
+        x = np.full(t.shape, float(self.distance))  # phase 3: at rest at the end
+        v = np.zeros(t.shape)
+        a = np.zeros(t.shape)
         x_cruise = v_max * t_a / 2
-        x = np.select(
-            [phase == 0, phase == 1, phase == 2],
-            [
-                v_max * t_a * xi_a,
-                x_cruise + v_max * (t - t_a),
-                x_cruise + v_max * t_c + v_max * t_a * (s_dec - xi_d),
-            ],
-            default=self.distance,
-        )
-        v = np.select(
-            [phase == 0, phase == 1, phase == 2], [v_max * nu_a, v_max, v_max * (1 - nu_d)], 0.0
-        )
-        a = np.select([phase == 0, phase == 1, phase == 2], [a0 * al_a, 0.0, -a0 * al_d], 0.0)
+        # Each phase's formula only where it applies: sampling long grids stays cheap.
+        for p in (0, 1, 2):
+            here = phase == p
+            if not here.any():
+                continue
+            tp = t[here]
+            if p == 0:
+                s = np.clip(tp / t_a, 0.0, 1.0)
+                alpha, nu, xi = _accel_shape(self.profile, s)
+                x[here], v[here], a[here] = v_max * t_a * xi, v_max * nu, a0 * alpha
+            elif p == 1:
+                x[here], v[here] = x_cruise + v_max * (tp - t_a), v_max
+            else:
+                s = np.clip((tp - t_a - t_c) / t_a, 0.0, 1.0)
+                alpha, nu, xi = _accel_shape(self.profile, s)
+                x[here] = x_cruise + v_max * t_c + v_max * t_a * (s - xi)
+                v[here], a[here] = v_max * (1 - nu), -a0 * alpha
         return Kinematics(self.start + x, v, a)
 
 
