@@ -12,7 +12,11 @@ like a real study's. The plain loop runs an evenly spaced sample of the same cas
 them with ``--loop-sample 0``) in this process, after a warm-up; its mean cost per case is
 the kernel time. Overhead = (sweep wall time x workers) / (cases x kernel time) - 1: the share
 of the workers' time not spent simulating (scheduling, transfer, store writes, idling at the
-end).
+end). On a machine shared with other work the loop and the sweep see different loads, so two
+load-independent measures are also printed: ``overhead_fraction_in_sweep`` uses the time
+the workers themselves spent in the cases instead of the loop, and ``overhead_fraction_cpu``
+is the CPU time of every sweep process (client + scheduler, workers) beyond the CPU time of
+the cases, over the latter.
 """
 
 from __future__ import annotations
@@ -84,6 +88,9 @@ def main() -> None:
     loop_time = time.perf_counter() - start
     per_case = loop_time / len(picks)
 
+    # One-time imports of the store's libraries are start-up, not per-case overhead.
+    import xarray  # noqa: F401
+    import zarr  # noqa: F401
     from distributed import Client, LocalCluster
 
     folder = Path(tempfile.mkdtemp(prefix="bench-sweep-"))
@@ -101,9 +108,13 @@ def main() -> None:
         ):
             client.run(_warm_up)
             startup = time.perf_counter() - t0
+            workers_cpu = sum(client.run(time.process_time).values())
+            client_cpu = time.process_time()
             t1 = time.perf_counter()
             report = run_sweep(sweep, folder / "bench.zarr", client=client, progress=False)
             wall = time.perf_counter() - t1
+            client_cpu = time.process_time() - client_cpu
+            workers_cpu = sum(client.run(time.process_time).values()) - workers_cpu
         store_bytes = sum(
             p.stat().st_size for p in (folder / "bench.zarr").rglob("*") if p.is_file()
         )
@@ -127,6 +138,13 @@ def main() -> None:
         "sweep_cases_per_s": n / wall,
         "speedup_vs_loop": (n / wall) * per_case,
         "overhead_fraction": wall * args.workers / kernel_total - 1.0,
+        "worker_case_s_per_case": report.case_seconds / n,
+        "overhead_fraction_in_sweep": wall * args.workers / report.case_seconds - 1.0,
+        "cpu_kernel_s": report.case_cpu_seconds,
+        "cpu_workers_other_s": workers_cpu - report.case_cpu_seconds,
+        "cpu_client_scheduler_s": client_cpu,
+        "overhead_fraction_cpu": (client_cpu + workers_cpu - report.case_cpu_seconds)
+        / report.case_cpu_seconds,
         "done": report.done,
         "failed": report.failed,
         "store_MB": store_bytes / 1e6,

@@ -34,16 +34,20 @@ def dt_for_case_seconds(target: float) -> float:
     """A time step making one TINY case take about ``target`` seconds on this machine.
 
     Measured, because the cost per step differs by orders of magnitude between integrators;
-    tests that must catch a case in flight need cases of a known length.
+    tests that must catch a case in flight need cases of a known length. The cost is a fixed
+    part plus a part per step, so the step is refined on a few measured runs.
     """
-    scenario = cranedyn.load_scenario(BASE).replace(TINY)
-    cranedyn.simulate(scenario)  # warm-up (a compiled kernel compiles here)
-    start = time.perf_counter()
-    result = cranedyn.simulate(scenario)
-    per_step = (time.perf_counter() - start) / result.summary()["steps"]
-    duration = float(result.time[-1])
-    steps = max(10.0, target / per_step)
-    return float(min(0.05, max(1e-4, duration / steps)))
+    base = cranedyn.load_scenario(BASE).replace(TINY)
+    cranedyn.simulate(base)  # warm-up (a compiled kernel compiles or loads here)
+    dt = 0.05
+    for _ in range(3):
+        start = time.perf_counter()
+        cranedyn.simulate(base.replace({"simulation.dt": dt}))
+        elapsed = time.perf_counter() - start
+        dt = float(min(0.05, max(2e-5, dt * elapsed / target)))
+        if 0.7 < elapsed / target < 1.4:
+            break
+    return dt
 
 
 _DIRECT: dict[str, cranedyn.Result] = {}

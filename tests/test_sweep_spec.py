@@ -175,6 +175,7 @@ def test_unreachable_scheduler_is_one_clear_error_and_leaves_no_store(tmp_path):
     import socket
 
     import dask
+    import distributed  # noqa: F401 - its defaults must be in dask's config before the override
 
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

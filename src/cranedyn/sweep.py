@@ -549,12 +549,16 @@ def run_batch(
     list of dict
         One per case: ``index``, ``status`` (``done`` or ``failed``), ``error`` (message or
         ``""``), ``metrics`` (name -> float) and ``histories`` (name -> array over
-        ``history_time``, NaN past the case's end; empty without a grid).
+        ``history_time``, NaN past the case's end; empty without a grid), ``seconds`` and
+        ``cpu_seconds`` (wall and CPU time of the case on the worker).
     """
+    import time
+
     from .runner import simulate
 
     out = []
     for index, scenario in cases:
+        wall, cpu = time.perf_counter(), time.process_time()
         try:
             result = simulate(load_scenario(scenario))
             metrics = numeric_metrics(result.summary())
@@ -571,6 +575,8 @@ def run_batch(
                     "error": "",
                     "metrics": metrics,
                     "histories": histories,
+                    "seconds": time.perf_counter() - wall,
+                    "cpu_seconds": time.process_time() - cpu,
                 }
             )
         except Exception as exc:  # noqa: BLE001 - a failing case is data, not a crash
@@ -582,6 +588,8 @@ def run_batch(
                     "error": message,
                     "metrics": {},
                     "histories": {},
+                    "seconds": time.perf_counter() - wall,
+                    "cpu_seconds": time.process_time() - cpu,
                 }
             )
     return out
@@ -603,7 +611,10 @@ class SweepReport:
     skipped : int
         Cases already in the store when the run started.
     elapsed : float
-        Wall time (s) of the computing part.
+        Wall time (s) from the first task sent to the last case stored (the cluster's
+        start-up is not counted).
+    case_seconds, case_cpu_seconds : float
+        Wall and CPU time (s) the workers spent in the cases computed by this run.
     """
 
     total: int
@@ -612,6 +623,8 @@ class SweepReport:
     computed: int = 0
     skipped: int = 0
     elapsed: float = 0.0
+    case_seconds: float = 0.0
+    case_cpu_seconds: float = 0.0
     store: Path | None = None
 
 
@@ -782,7 +795,6 @@ def run_sweep(
             todo = store.todo(retry_failed=retry_failed)
             if len(todo) == 0:
                 return _report(sweep, store, todo)
-        start = time.perf_counter()
         if client is None:
             client = _connect(scheduler, workers, stack)
         if store is None:
@@ -795,6 +807,7 @@ def run_sweep(
             )
             stack.callback(store.close)
             todo = store.todo()
+        start = time.perf_counter()
         report = _report(sweep, store, todo)
         if retry_failed:
             report.failed -= int(np.sum(store.status_of(todo) == "failed"))
@@ -845,6 +858,8 @@ def run_sweep(
                 report.done += n_done
                 report.failed += len(outcomes) - n_done
                 report.computed += len(outcomes)
+                report.case_seconds += sum(o.get("seconds", 0.0) for o in outcomes)
+                report.case_cpu_seconds += sum(o.get("cpu_seconds", 0.0) for o in outcomes)
                 report.elapsed = time.perf_counter() - start
                 bar.advance(n_done, len(outcomes) - n_done)
                 if on_batch is not None:

@@ -146,6 +146,7 @@ class SweepStore:
         self.histories: list[str] = list(attrs.get("histories", []))
         self.time = np.asarray(self.group["time"][:]) if "time" in self.group else None
         self._status = np.asarray(self.group["status"][:]).astype(object)
+        self._arrays: dict[str, Any] = {}
 
     # -- opening -------------------------------------------------------------------------
     @staticmethod
@@ -363,6 +364,8 @@ class SweepStore:
                 fill_value=np.nan,
                 dimension_names=("case",),
                 attributes=attrs,
+                # A chunk is a few numbers: compressing it costs more than it saves.
+                compressors=None,
             )
         self.metrics.append(name)
         self.group.attrs["metrics"] = self.metrics
@@ -379,28 +382,56 @@ class SweepStore:
         else:
             where = idx
 
-        def put(name: str, values: np.ndarray) -> None:
-            array = self.group[name]
-            if isinstance(where, slice):
-                array[where] = values
-            else:
-                array.oindex[where] = values
-
         names = []
         for o in outcomes:
             names.extend(k for k in o["metrics"] if k not in names)
         for name in names:
             self._ensure_metric(name)
-        for name in self.metrics:
-            put(name, np.array([o["metrics"].get(name, np.nan) for o in outcomes], dtype=float))
+        data = {
+            name: np.array([o["metrics"].get(name, np.nan) for o in outcomes], dtype=float)
+            for name in self.metrics
+        }
         if self.time is not None:
             blank = np.full(len(self.time), np.nan)
             for name in self.histories:
-                put(name, np.stack([o["histories"].get(name, blank) for o in outcomes]))
-        put("error", np.array([o["error"] for o in outcomes], dtype=object))
+                data[name] = np.stack([o["histories"].get(name, blank) for o in outcomes])
+        data["error"] = np.array([o["error"] for o in outcomes], dtype=object)
         status = np.array([o["status"] for o in outcomes], dtype=object)
-        put("status", status)
+        # The status goes last, in a write of its own: "done" implies the rest is on disk.
+        self._put(where, data)
+        self._put(where, {"status": status})
         self._status[idx] = status
+
+    def _array(self, name: str):
+        if name not in self._arrays:
+            self._arrays[name] = self.group[name]
+        return self._arrays[name]
+
+    def _put(self, where: Any, data: Mapping[str, np.ndarray]) -> None:
+        """Write several arrays at ``where``; concurrently when zarr's async layer allows."""
+        arrays = {name: self._array(name) for name in data}
+        if isinstance(where, slice):
+            try:
+                from zarr.core.sync import sync
+
+                # One round trip to zarr's I/O loop for all arrays instead of one per array:
+                # this is most of the client's cost per batch.
+                async def write_all() -> None:
+                    import asyncio
+
+                    await asyncio.gather(
+                        *(a._async_array.setitem(where, data[n]) for n, a in arrays.items())
+                    )
+
+                sync(write_all())
+                return
+            except (ImportError, AttributeError):  # pragma: no cover - other zarr versions
+                pass
+        for name, array in arrays.items():
+            if isinstance(where, slice):
+                array[where] = data[name]
+            else:
+                array.oindex[where] = data[name]
 
 
 # -- reading stores -------------------------------------------------------------------------
