@@ -13,8 +13,9 @@ parameters): pendulum model, N = 10, dt = 1 ms, the full 69.8 s move. Sections:
 3. kernel vs scipy solve_ivp (DOP853 and Radau, rtol = 1e-9) at equal accuracy, on the first
    second of the move (the acceleration jump excites every mode): the accuracy of each is its
    largest error in midspan deflection and swing angle, relative to their largest values,
-   against a Richardson-extrapolated kernel solution (dt = 0.05 ms and 0.025 ms); the kernel's
-   step is halved from 1 ms until it is at least as accurate as solve_ivp;
+   against a Richardson-extrapolated kernel solution (dt = 6.25 us and 3.125 us). Both ways:
+   the kernel's step halved from 1 ms until it is as accurate as solve_ivp at rtol 1e-9, and
+   solve_ivp's rtol loosened from 1e-9 while it is still as accurate as the kernel at 1 ms;
 4. kernel time vs N = 5, 10, 20, 40, 80 (and the dense step's, for contrast);
 5. cold-start costs: ``cranedyn --help``, a second ``cranedyn run`` (numba cache), and the
    peak memory of a 1-hour run with decimated output.
@@ -166,7 +167,8 @@ def solve_with_ivp(scenario, method: str, rtol: float, t_eval: np.ndarray):
     pieces, nfev = [], 0
     for lo, hi in zip(edges[:-1], edges[1:], strict=True):
         inside = t_eval[(t_eval >= lo) & (t_eval <= hi)]
-        sol = solve_ivp(rhs, (lo, hi), y, method=method, rtol=rtol, atol=1e-12, args=(lo,),
+        # atol = 1e-3 rtol: the states are O(1e-2) m and rad, so neither tolerance dominates.
+        sol = solve_ivp(rhs, (lo, hi), y, method=method, rtol=rtol, atol=1e-3 * rtol, args=(lo,),
                         dense_output=True)  # fmt: skip
         if not sol.success:
             raise RuntimeError(sol.message)
@@ -196,11 +198,13 @@ def section_solve_ivp(scenario, quick: bool) -> None:
     print(f"\n3. solve_ivp at equal accuracy, first {duration:g} s of the move")
     short = scenario.replace({"simulation.duration": duration})
     t_eval = np.linspace(0.0, duration, int(round(duration / 0.01)) + 1)
-    # Truth: Richardson extrapolation of the second-order kernel (nested grids).
-    # Newton converged to 1e-13 so that its tolerance does not limit the truth.
-    w1, th1 = kernel_on(short, 5e-5, t_eval, newton_tol=1e-13)
-    w2, th2 = kernel_on(short, 2.5e-5, t_eval, newton_tol=1e-13)
+    # Truth: Richardson extrapolation of the second-order kernel on nested grids, fine enough
+    # (ω_N dt <= 0.04) for the dt² term to dominate; Newton converged to 1e-13.
+    w1, th1 = kernel_on(short, 6.25e-6, t_eval, newton_tol=1e-13)
+    w2, th2 = kernel_on(short, 3.125e-6, t_eval, newton_tol=1e-13)
     w_true, th_true = (4 * w2 - w1) / 3, (4 * th2 - th1) / 3
+    w0, th0 = kernel_on(short, 1.25e-5, t_eval, newton_tol=1e-13)
+    w_coarse, th_coarse = (4 * w1 - w0) / 3, (4 * th1 - th0) / 3
 
     def error(w, th):
         return max(
@@ -208,32 +212,52 @@ def section_solve_ivp(scenario, quick: bool) -> None:
             np.max(np.abs(th - th_true)) / np.max(np.abs(th_true)),
         )
 
-    print(f"  (truth: Richardson; the kernel at dt = 0.025 ms is {error(w2, th2):.1e} from it)")
+    print(
+        "  error = max relative error of midspan deflection and swing angle (every 10 ms) vs a\n"
+        "  Richardson-extrapolated kernel run (dt = 6.25 and 3.125 us); its change from the\n"
+        f"  next coarser pair is {error(w_coarse, th_coarse):.1e}"
+    )
     RESULTS["ivp_run_s"] = duration
+    default = short.replace({"simulation.dt": 1e-3})
+    wall_1ms, _ = timed(lambda: runner._simulate_streamed(default, None), 7)
+    err_1ms = error(*kernel_on(short, 1e-3, t_eval))
+    show("kernel, dt = 1 ms (the default)", wall_1ms, None, f"error {err_1ms:.1e}")
     for method in ("DOP853", "Radau"):
         t0 = time.perf_counter()
         w, th, nfev = solve_with_ivp(short, method, 1e-9, t_eval)
         wall_ivp = time.perf_counter() - t0
         err_ivp = error(w, th)
+        # The kernel made as accurate as solve_ivp at rtol 1e-9: halve dt until it is.
         dt = 1e-3
         while True:
             wk, thk = kernel_on(short, dt, t_eval)
-            if error(wk, thk) <= err_ivp or dt < 1e-5:
+            if error(wk, thk) <= err_ivp or dt < 2e-6:
                 break
             dt /= 2
         run = short.replace({"simulation.dt": dt})
         wall_k, _ = timed(lambda run=run: runner._simulate_streamed(run, None), 5)
         err_k = error(wk, thk)
-        default = short.replace({"simulation.dt": 1e-3})
-        wall_1ms, _ = timed(lambda default=default: runner._simulate_streamed(default, None), 5)
-        show(
-            f"solve_ivp {method} rtol 1e-9 ({nfev} f-evals)", wall_ivp, None, f"error {err_ivp:.1e}"
-        )
+        show(f"solve_ivp {method} rtol 1e-9 ({nfev} f-evals)", wall_ivp, None,
+             f"error {err_ivp:.1e}")  # fmt: skip
         show(f"kernel, dt = {dt * 1e3:g} ms", wall_k, None, f"error {err_k:.1e}")
-        print(f"  -> kernel is {wall_ivp / wall_k:,.0f}x faster than {method} at equal accuracy")
-        err_1ms = error(*kernel_on(short, 1e-3, t_eval))
-        show("kernel, dt = 1 ms (the default)", wall_1ms, None, f"error {err_1ms:.1e}")
-        print(f"  -> at dt = 1 ms the kernel is {wall_ivp / wall_1ms:,.0f}x faster than {method}")
+        print(
+            f"  -> kernel is {wall_ivp / wall_k:,.0f}x faster than {method} at rtol 1e-9's accuracy"
+        )
+        print(f"  -> at dt = 1 ms it is {wall_ivp / wall_1ms:,.0f}x faster (error {err_1ms:.0e})")
+        # solve_ivp made only as accurate as the kernel at 1 ms: loosen rtol while it still is.
+        rtol, loose = 1e-9, (wall_ivp, err_ivp, 1e-9)
+        while rtol < 1e-3:
+            rtol *= 10
+            t0 = time.perf_counter()
+            w, th, _ = solve_with_ivp(short, method, rtol, t_eval)
+            wall_loose = time.perf_counter() - t0
+            if error(w, th) > err_1ms:
+                break
+            loose = (wall_loose, error(w, th), rtol)
+        show(f"solve_ivp {method} rtol {loose[2]:.0e}", loose[0], None, f"error {loose[1]:.1e}")
+        print(
+            f"  -> at the kernel's 1 ms accuracy the kernel is {loose[0] / wall_1ms:,.0f}x faster"
+        )
         RESULTS[f"ivp_{method}"] = {
             "ivp_s": wall_ivp,
             "ivp_error": err_ivp,
@@ -245,6 +269,10 @@ def section_solve_ivp(scenario, quick: bool) -> None:
             "kernel_ms_at_1ms": wall_1ms * 1e3,
             "speedup": wall_ivp / wall_k,
             "speedup_at_1ms": wall_ivp / wall_1ms,
+            "loose_rtol": loose[2],
+            "loose_ivp_s": loose[0],
+            "loose_error": loose[1],
+            "speedup_at_kernel_accuracy": loose[0] / wall_1ms,
         }
 
 

@@ -55,7 +55,7 @@ from .result import STEP_EXTREMES
 #: model name -> integer id used by the compiled dispatchers
 MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2, "elastic_pendulum": 3}
 
-# Layout of the parameter vector ``par``.
+# Positions in the parameter tuple ``par`` (a tuple of floats: no reference counting).
 P_MB, P_M, P_MC, P_MP, P_L, P_G, P_EI = range(7)
 P_K, P_CR = 7, 8  # elastic rope: axial stiffness k (N/m) and damping c (N s/m)
 
