@@ -19,6 +19,7 @@ import os
 import subprocess
 import sys
 import textwrap
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -311,22 +312,25 @@ def test_import_does_not_load_numba():
 
 
 def test_second_run_uses_the_compiled_cache(tmp_path, short_qd300):
-    """The kernel is compiled once per machine: a second process loads it from the cache
-    (here NUMBA_CACHE_DIR, where numba also goes when the package folder is read-only)."""
+    """The kernel is compiled once per machine: after this process has run it, a new process
+    loads it from numba's cache (written where the user can write) instead of compiling."""
+    from cranedyn import kernels
+
+    cranedyn.simulate(short_qd300)
+    cache = Path(kernels._run.stats.cache_path)
+    assert os.access(cache, os.W_OK) and list(cache.glob("kernels._run-*.nbi"))
     path = tmp_path / "s.toml"
     path.write_text(short_qd300.to_toml())
-    code = f"""
+    out = run_python(
+        f"""
         import json, cranedyn
         from cranedyn import kernels
         cranedyn.simulate({str(path)!r})
         stats = kernels._run.stats
-        print(json.dumps([stats.cache_hits and sum(stats.cache_hits.values()),
-                          sum(stats.cache_misses.values())]))
-    """
-    cache = tmp_path / "numba-cache"
-    run_python(code, NUMBA_CACHE_DIR=str(cache))
-    assert list(cache.rglob("*.nbi")) and list(cache.rglob("*.nbc"))
-    hits, misses = json.loads(run_python(code, NUMBA_CACHE_DIR=str(cache)))
+        print(json.dumps([sum(stats.cache_hits.values()), sum(stats.cache_misses.values())]))
+        """
+    )
+    hits, misses = json.loads(out)
     assert hits >= 1 and misses == 0
 
 
