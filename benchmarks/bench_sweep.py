@@ -81,11 +81,12 @@ def main() -> None:
     _warm_up()
     sample = n if args.loop_sample <= 0 else min(n, args.loop_sample)
     picks = np.unique(np.linspace(0, n - 1, sample).round().astype(int))
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     steps = 0
     for i in picks:
         steps += cranedyn.simulate(sweep.cases[i].scenario).summary()["steps"]
     loop_time = time.perf_counter() - start
+    loop_cpu = time.process_time() - cpu
     per_case = loop_time / len(picks)
 
     # One-time imports of the store's libraries are start-up, not per-case overhead.
@@ -131,6 +132,7 @@ def main() -> None:
         "integrator": sweep.base.simulation.model_dump().get("integrator", "reference"),
         "loop_cases_timed": int(len(picks)),
         "loop_s_per_case": per_case,
+        "loop_cpu_s_per_case": loop_cpu / len(picks),
         "loop_us_per_step": loop_time / steps * 1e6,
         "loop_cases_per_s": 1.0 / per_case,
         "cluster_startup_s": startup,
@@ -139,6 +141,7 @@ def main() -> None:
         "speedup_vs_loop": (n / wall) * per_case,
         "overhead_fraction": wall * args.workers / kernel_total - 1.0,
         "worker_case_s_per_case": report.case_seconds / n,
+        "worker_case_cpu_s_per_case": report.case_cpu_seconds / n,
         "overhead_fraction_in_sweep": wall * args.workers / report.case_seconds - 1.0,
         "cpu_kernel_s": report.case_cpu_seconds,
         "cpu_workers_other_s": workers_cpu - report.case_cpu_seconds,
