@@ -651,13 +651,7 @@ class SweepProgress:
 
     def __init__(self, total: int, done: int, failed: int, enabled: bool = True, console=None):
         from rich.console import Console
-        from rich.progress import (
-            BarColumn,
-            MofNCompleteColumn,
-            Progress,
-            TextColumn,
-            TimeRemainingColumn,
-        )
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
         console = console if console is not None else Console(stderr=True)
         self.progress = Progress(
@@ -666,14 +660,22 @@ class SweepProgress:
             MofNCompleteColumn(),
             TextColumn("done {task.fields[done]}, failed {task.fields[failed]}"),
             TextColumn("{task.fields[rate]}"),
-            TextColumn("ETA"),
-            TimeRemainingColumn(),
+            TextColumn("ETA {task.fields[eta]}"),
             console=console,
             disable=not (enabled and console.is_terminal),
         )
-        self.done, self.failed = done, failed
+        import time
+
+        self.done, self.failed, self.total = done, failed, total
+        self.computed, self.started, self.clock = 0, time.perf_counter(), time.perf_counter
         self.task = self.progress.add_task(
-            "sweep", total=total, completed=done + failed, done=done, failed=failed, rate=""
+            "sweep",
+            total=total,
+            completed=done + failed,
+            done=done,
+            failed=failed,
+            rate="- cases/s",
+            eta="-:--:--",
         )
 
     def __enter__(self) -> SweepProgress:
@@ -687,12 +689,20 @@ class SweepProgress:
         """Count newly finished cases."""
         self.done += n_done
         self.failed += n_failed
+        self.computed += n_done + n_failed
+        # The rate of this run so far: batches finish in bursts, so a short moving window
+        # (rich's own estimate) swings far too much.
+        rate = self.computed / max(self.clock() - self.started, 1e-9)
+        left = self.total - self.done - self.failed
+        eta = int(round(left / rate)) if rate > 0 else 0
         self.progress.update(
-            self.task, advance=n_done + n_failed, done=self.done, failed=self.failed
+            self.task,
+            advance=n_done + n_failed,
+            done=self.done,
+            failed=self.failed,
+            rate=f"{rate:.3g} cases/s",
+            eta=f"{eta // 3600}:{eta // 60 % 60:02d}:{eta % 60:02d}",
         )
-        speed = self.progress.tasks[0].speed
-        rate = f"{speed:.3g} cases/s" if speed else ""
-        self.progress.update(self.task, rate=rate)
 
 
 def _connect(scheduler: str | None, workers: int | None, stack):
@@ -717,7 +727,7 @@ def _connect(scheduler: str | None, workers: int | None, stack):
             n_workers=n,
             threads_per_worker=1,
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",  # any free port: never clash with another cluster
             silence_logs=logging.ERROR,
         )
     )
