@@ -355,18 +355,28 @@ def section_cold(scenario, quick: bool) -> None:
         )
         code = textwrap.dedent(
             f"""
-            import json, resource, time, cranedyn
+            import json, time
+
+            def reset_peak():
+                # Linux keeps the peak resident size (VmHWM) across fork and exec, so a child
+                # of a large process would inherit its peak: reset it to the current size.
+                with open("/proc/self/clear_refs", "w") as fh:
+                    fh.write("5")
+
+            def peak_mb():
+                return int(open("/proc/self/status").read().split("VmHWM:")[1].split()[0]) / 1024
+
+            reset_peak()
+            import cranedyn
             from cranedyn import kernels
             cranedyn.simulate({str(path)!r}.replace("hour", "short"))  # load the kernel
-            loaded = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+            loaded = peak_mb()
             misses = sum(kernels._run.stats.cache_misses.values())
-            with open("/proc/self/clear_refs", "w") as fh:
-                fh.write("5")  # reset the peak resident set size (VmHWM) to the current one
+            reset_peak()
             t0 = time.perf_counter()
             r = cranedyn.simulate({str(path)!r})
             wall = time.perf_counter() - t0
-            peak = int(open("/proc/self/status").read().split("VmHWM:")[1].split()[0]) / 1024
-            print(json.dumps([wall, peak, loaded, misses, r.stats["steps"], len(r.time)]))
+            print(json.dumps([wall, peak_mb(), loaded, misses, r.stats["steps"], len(r.time)]))
             """
         )
         out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
