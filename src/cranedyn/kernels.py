@@ -279,8 +279,12 @@ def _run(
                     v_pred[i] = vel[i] + gdt1 * acc[i]
                     new[i] = acc[i]
             # φ, φ', φ'' at xp by the angle-addition recurrence (zero off the span).
+            # With φ_1 = sin(kx) exactly 0 every φ_i is 0: the load is then off the girder
+            # (models.LoadPoint.on_span tests φ != 0 in the same way).
+            loaded = False
             if on_span[step]:
                 s1, c1 = np.sin(k[0] * xp), np.cos(k[0] * xp)
+                loaded = s1 != 0.0
                 sn, cn = s1, c1
                 for i in range(n):
                     phi[i] = sn
@@ -356,12 +360,12 @@ def _run(
                     delta[n + 1] = yb
                     ey = e1 * ya + e2 * yb
                 factor = (alpha * rho + ey) / s
+                for i in range(n):
+                    delta[i] -= z[i] * factor
                 finite = True
                 big_delta = 0.0
                 big_new = 0.0
                 for i in range(dof):
-                    if i < n:
-                        delta[i] -= z[i] * factor
                     new[i] += delta[i]
                     finite = finite and np.isfinite(new[i])
                     big_delta = max(big_delta, abs(delta[i]))
@@ -392,12 +396,10 @@ def _run(
             # -- outputs at grid point `rec`: running extremes, and the row if it is kept --
             direct, first, second = 0.0, 0.0, 0.0
             mid, under, curvature = 0.0, 0.0, 0.0
-            on = False
             for i in range(n):
                 direct += phi[i] * acc[i]
                 first += 2 * vp * dphi[i] * vel[i]
                 second += (ap * dphi[i] + vp * vp * ddphi[i]) * u[i]
-                on = on or phi[i] != 0.0  # as models.LoadPoint.on_span
                 mid += u[i] * s_mid[i]
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
@@ -409,7 +411,7 @@ def _run(
             yd2 = vel[n + 1] if nb > 1 else 0.0
             ydd2 = acc[n + 1] if nb > 1 else 0.0
             angle, rate, wheel, rope = _outputs(model, w_dd, ap, y1, y2, yd1, yd2, ydd1, ydd2, par)
-            if not on:
+            if not loaded:
                 wheel = 0.0
             moment = ei * curvature
             theta = abs(angle)
