@@ -233,3 +233,30 @@ def test_a_worker_killed_mid_sweep_has_its_cases_retried(client, tmp_path):
         assert_case_matches(ds, case.index, direct_metrics(case.scenario))
     client.wait_for_workers(2, timeout=60)
     assert killed["pid"] not in client.run(os.getpid).values()
+
+
+def test_cli_export_and_plot_write_their_files(small, tmp_path):
+    from cranedyn.cli import main
+
+    _, path, _ = small
+    main(["sweep-export", str(path), "-o", str(tmp_path / "s.parquet")])
+    assert len(pd.read_parquet(tmp_path / "s.parquet")) == 4
+    figure = tmp_path / "heat.png"
+    main(
+        [
+            "sweep-plot",
+            str(path),
+            "--metric",
+            "max_midspan_deflection_m",
+            "--x",
+            "motion.accel_time",
+            "--y",
+            "motion.profile",
+            "-o",
+            str(figure),
+        ]
+    )
+    assert figure.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(SystemExit) as exit_:
+        main(["sweep-plot", str(path), "--metric", "max_midspan", "--x", "motion.accel_time"])
+    assert exit_.value.code == 2
