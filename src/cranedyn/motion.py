@@ -498,9 +498,16 @@ class TimeGrid:
         (the formula of ``np.linspace``), and exactly ``hi`` at ``i = c``.
         """
         offsets = np.concatenate([[0], np.cumsum(self.counts)])
-        j = np.arange(first, stop)
-        piece = np.maximum(np.searchsorted(offsets, j, side="left") - 1, 0)
-        local = j - offsets[piece]
-        lo, hi = self.edges[piece], self.edges[piece + 1]
-        step = (hi - lo) / self.counts[piece]
-        return np.where(local == self.counts[piece], hi, local * step + lo)
+        out = np.empty(stop - first)
+        j = first
+        while j < stop:  # one interval at a time: point j >= 1 lies in (offsets[p], offsets[p+1]]
+            p = max(int(np.searchsorted(offsets, j, side="left")) - 1, 0)
+            end = min(stop, int(offsets[p + 1]) + 1)
+            lo, hi, count = self.edges[p], self.edges[p + 1], self.counts[p]
+            local = np.arange(j - offsets[p], end - offsets[p])
+            values = local * ((hi - lo) / count) + lo
+            if local[-1] == count:
+                values[-1] = hi
+            out[j - first : end - first] = values
+            j = end
+        return out
