@@ -248,6 +248,8 @@ def _run(
     dinv = np.empty(n)
     z = np.empty(n)
     b = np.empty(n)
+    hq = np.empty(n)
+    hk = np.empty(n)
     delta = np.empty(dof)
     new = np.empty(dof)
     u_pred = np.empty(dof)
@@ -303,12 +305,13 @@ def _run(
                 for i in range(n):
                     dinv[i] = 1.0 / (mb + gdt * (mb * tz[i]) + bdt2 * (mb * w2[i]))
                 d_gdt, d_bdt2 = gdt, bdt2
+            # hq, hk: Ẅ = φᵀq̈ + hqᵀq̇ + hkᵀq, with hq = 2vφ' and hk = aφ' + v²φ''.
             sigma = 0.0
             for i in range(n):
+                hq[i] = 2 * vp * dphi[i]
+                hk[i] = ap * dphi[i] + vp * vp * ddphi[i]
                 z[i] = phi[i] * dinv[i]
-                b[i] = (
-                    phi[i] + gdt * (2 * vp * dphi[i]) + bdt2 * (ap * dphi[i] + vp * vp * ddphi[i])
-                )
+                b[i] = phi[i] + gdt * hq[i] + bdt2 * hk[i]
                 sigma += b[i] * z[i]
             converged = False
             for it in range(1, iters + 1):
@@ -319,8 +322,8 @@ def _run(
                 direct, first, second = 0.0, 0.0, 0.0
                 for i in range(n):
                     direct += phi[i] * new[i]
-                    first += 2 * vp * dphi[i] * v_new[i]
-                    second += (ap * dphi[i] + vp * vp * ddphi[i]) * u_new[i]
+                    first += hq[i] * v_new[i]
+                    second += hk[i] * u_new[i]
                 w_dd = direct + (first + second)
                 y1 = u_new[n] if nb > 0 else 0.0
                 yd1 = v_new[n] if nb > 0 else 0.0
@@ -398,8 +401,8 @@ def _run(
             mid, under, curvature = 0.0, 0.0, 0.0
             for i in range(n):
                 direct += phi[i] * acc[i]
-                first += 2 * vp * dphi[i] * vel[i]
-                second += (ap * dphi[i] + vp * vp * ddphi[i]) * u[i]
+                first += hq[i] * vel[i]
+                second += hk[i] * u[i]
                 mid += u[i] * s_mid[i]
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
