@@ -88,6 +88,9 @@ def test_velocity_and_position_are_integrals(move, profile):
     for t in times:
         pieces = [(lo, min(hi, t)) for lo, hi in zip(bps[:-1], bps[1:], strict=True) if lo < t]
         pieces.append((min(bps[-1], t), t))
+        # A phase shorter than round-off (e.g. a 1e-15 s cruise) contributes below 1e-12 of
+        # the tolerance, and QUADPACK rightly refuses to sample it.
+        pieces = [(lo, hi) for lo, hi in pieces if hi - lo > 1e-12 * t_a]
 
         def acc(s):
             return float(motion.evaluate(s).a)
