@@ -46,21 +46,31 @@ def static_midspan_deflection(span: float, rigidity: float, load, a) -> np.ndarr
 
 def modal_static_moment(girder: ModalGirder, load, a, x) -> np.ndarray:
     """The N-mode approximation of :func:`static_moment` (what the modal series gives)."""
-    load, a, x = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (load, a, x)))
+    # x stays unbroadcast: at a fixed section its recurrence below is scalar arithmetic.
+    load, a = np.broadcast_arrays(np.asarray(load, dtype=float), np.asarray(a, dtype=float))
+    x = np.asarray(x, dtype=float)
     k = girder.wavenumbers
     # q_i = P φ_i(a) / (m_b ω_i²) and M = EI Σ k_i² sin(k_i x) q_i; m_b ω_i² = EI L k_i⁴ / 2,
     # so M = P Σ 2 sin(k_i a) sin(k_i x) / (L k_i²). sin(k_i a) comes from the recurrence
     # sin((i+1)θ) = 2 cos θ sin(iθ) − sin((i−1)θ): N cheap passes instead of N·n sines.
     theta_a, theta_x = np.pi * a / girder.length, np.pi * x / girder.length
     two_ca, two_cx = 2 * np.cos(theta_a), 2 * np.cos(theta_x)
+    on = (a >= 0) & (a <= girder.length)
+    if x.ndim == 0:
+        # A fixed section (the summary's midspan): the series is Σ c_i sin(iθ_a) with constant
+        # c_i, which Clenshaw's recurrence sums in three array operations per mode.
+        coefficients = 2.0 * np.sin(k * float(x)) / (girder.length * k**2)
+        b1, b2 = np.zeros_like(a), np.zeros_like(a)
+        for c in coefficients[::-1]:
+            b1, b2 = two_ca * b1 - b2 + c, b1
+        return np.where(on, load * b1 * np.sin(theta_a), 0.0)
     sa_prev, sa = np.zeros_like(a), np.sin(theta_a)
     sx_prev, sx = np.zeros_like(x), np.sin(theta_x)
-    total = np.zeros_like(a)
+    total = np.zeros(np.broadcast_shapes(a.shape, x.shape))
     for i in range(girder.modes):
-        total += 2.0 / (girder.length * k[i] ** 2) * sa * sx
+        total += (2.0 / (girder.length * k[i] ** 2) * sx) * sa
         sa_prev, sa = sa, two_ca * sa - sa_prev
         sx_prev, sx = sx, two_cx * sx - sx_prev
-    on = (a >= 0) & (a <= girder.length)
     return np.where(on, load * total, 0.0)
 
 
@@ -137,17 +147,24 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     """
     sc = result.scenario
     gd = sc.girder
-    extra = design_histories(result)
-    quasi = float(extra["quasi_static_midspan_deflection"].max())
-    x_c = result.histories["trolley_position"]
+    girder = ModalGirder.from_scenario(sc)
+    h = result.histories
+    x_c = h["trolley_position"]
+    # The static midspan deflection grows as the load nears midspan, so its maximum over the
+    # move is at the kept position closest to midspan, or at midspan itself when the path
+    # (continuous, even between kept output rows) crosses it.
     if x_c.min() <= gd.length / 2 <= x_c.max():
-        # The trolley path is continuous, so it passes midspan even between kept output rows:
-        # the quasi-static maximum is the midspan value there.
-        weight = (sc.trolley.mass + sc.payload.mass) * sc.simulation.gravity
-        rigidity = gd.youngs_modulus * gd.second_moment
-        quasi = float(static_midspan_deflection(gd.length, rigidity, weight, gd.length / 2))
+        nearest = gd.length / 2
+    else:
+        nearest = float(x_c[np.argmin(np.abs(x_c - gd.length / 2))])
+    weight = (sc.trolley.mass + sc.payload.mass) * sc.simulation.gravity
+    quasi = float(static_midspan_deflection(gd.length, girder.flexural_rigidity, weight, nearest))
     dynamic = float(summary["max_midspan_deflection_m"])
-    moment = float(extra["midspan_moment_corrected"].max())
+    moment = float(
+        corrected_moment(
+            girder, result.modal_coordinates, gd.length / 2, h["wheel_load"], x_c
+        ).max()
+    )
     sw_deflection, sw_moment = self_weight_midspan(sc) if gd.include_self_weight else (0.0, 0.0)
     # The largest live-load deflection: at midspan or under the trolley, both taken over every
     # step. The span's maximum lies between the two and, when the load is near midspan where
