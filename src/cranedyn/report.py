@@ -101,7 +101,6 @@ def study_figures(res: studies.StudyResults):
     """Yield ``(stem, Figure)`` for every figure of :data:`FIGURES`, one at a time."""
     from . import plots
     from .girder import ModalGirder
-    from .motion import trolley_motion
 
     runs = res.runs
     yield (
@@ -124,15 +123,7 @@ def study_figures(res: studies.StudyResults):
     yield "fig03_moving_mass", plots.moving_mass_validation(mass, force, t_ref, w_ref, static)
 
     swing = runs["4.1.2/swing"]
-    s = swing.scenario
-    ref = studies.rigid_pendulum_swing(
-        swing.time,
-        trolley_motion(s),
-        s.payload.cable_length,
-        s.simulation.gravity,
-        s.payload.initial_angle,
-        s.payload.initial_rate,
-    )
+    ref = studies.run_swing_reference(swing)
     yield "fig04_swing_validation", plots.swing_validation(swing, ref)
 
     speeds = {

@@ -373,6 +373,21 @@ def rigid_pendulum_swing(
     return out
 
 
+def run_swing_reference(result: Result) -> np.ndarray:
+    """:func:`rigid_pendulum_swing` at a run's output times, for the run's own scenario."""
+    from .motion import trolley_motion
+
+    s = result.scenario
+    return rigid_pendulum_swing(
+        result.time,
+        trolley_motion(s),
+        s.payload.cable_length,
+        s.simulation.gravity,
+        s.payload.initial_angle,
+        s.payload.initial_rate,
+    )
+
+
 def linear_residual_swing(motion, cable_length: float, gravity: float) -> float:
     """Residual swing amplitude (rad) after a move from rest, by small-angle linear theory.
 
@@ -455,15 +470,7 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
 
     # 4.1.2: swing against the rigid-support closed form
     swing = runs["4.1.2/swing"]
-    s = swing.scenario
-    ref = rigid_pendulum_swing(
-        swing.time,
-        trolley_motion(s),
-        s.payload.cable_length,
-        s.simulation.gravity,
-        s.payload.initial_angle,
-        s.payload.initial_rate,
-    )
+    ref = run_swing_reference(swing)
     note = "paper motion and initial angle; ASSUMED beam, masses, cable"
     rows.append(
         _row(
