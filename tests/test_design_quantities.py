@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from beams import EI, MU, L, P, fryba_crossing
 
 import cranedyn
 from cranedyn.design import (
@@ -19,39 +20,15 @@ from cranedyn.design import (
 )
 from cranedyn.girder import ModalGirder
 
+
 # The moving-force beam of Frýba's tables (Vibration of Solids and Structures under Moving
 # Loads, §1.3): DAF = max dynamic / static midspan deflection ≈ 1.258 at α = 0.25 and 1.705
-# at α = 0.5, α = v / v_cr, v_cr = ω_1 L / π.
-L, E, RHO, A, I = 20.0, 2.1e11, 7850.0, 0.05, 0.01
-EI, MU = E * I, RHO * A
-OMEGA_1 = (np.pi / L) ** 2 * np.sqrt(EI / MU)
-G = 9.81
-P = 1.0e5
-
-
+# at α = 0.5, α = v / v_cr, v_cr = ω_1 L / π (the beam and constants: tests/beams.py).
 def beam_scenario(model="force", alpha=0.25, modes=9, steps_per_period=800, exits=1.5):
-    v = alpha * OMEGA_1 * L / np.pi
     return cranedyn.load_scenario(
-        {
-            "girder": {
-                "length": L,
-                "youngs_modulus": E,
-                "density": RHO,
-                "area": A,
-                "second_moment": I,
-            },
-            "trolley": {"mass": P / G / 2},
-            "payload": {"mass": P / G / 2, "cable_length": 1.0},
-            "motion": {"profile": "uniform", "start": 0.0, "max_speed": v, "distance": L},
-            "simulation": {
-                "model": model,
-                "modes": modes,
-                "dt": 2 * np.pi / OMEGA_1 / steps_per_period,
-                "duration": exits * L / v,
-                "gravity": G,
-                "initial_girder": "rest",
-            },
-        }  # fmt: skip
+        fryba_crossing(
+            alpha, model=model, modes=modes, steps_per_period=steps_per_period, exits=exits
+        )
     )
 
 

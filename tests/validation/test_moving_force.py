@@ -16,14 +16,10 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from beams import EI, OMEGA_1, L, P, fryba_crossing
 
 import cranedyn
 
-L, E, RHO, A, I = 20.0, 2.1e11, 7850.0, 0.05, 0.01
-EI, MU = E * I, RHO * A
-OMEGA_1 = (np.pi / L) ** 2 * np.sqrt(EI / MU)
-G = 9.81
-P = 1.0e5  # N, carried as (m_c + m_p) g
 STATIC = P * L**3 / (48 * EI)  # midspan deflection under P at midspan (closed form)
 
 
@@ -50,30 +46,15 @@ def simulate_force(
     alpha: float, modes: int, steps_per_period: int, exits: float = 1.5, integrator="kernel"
 ):
     """The code's moving-force run: load enters at t = 0, duration ``exits`` crossing times."""
-    v = alpha * OMEGA_1 * L / np.pi
-    half = P / G / 2  # the force model carries (m_c + m_p) g
-    scenario = {
-        "girder": {
-            "length": L,
-            "youngs_modulus": E,
-            "density": RHO,
-            "area": A,
-            "second_moment": I,
-        },
-        "trolley": {"mass": half},
-        "payload": {"mass": half, "cable_length": 1.0},
-        "motion": {"profile": "uniform", "start": 0.0, "max_speed": v, "distance": L},
-        "simulation": {
-            "model": "force",
-            "modes": modes,
-            "dt": 2 * np.pi / OMEGA_1 / steps_per_period,
-            "duration": exits * L / v,
-            "gravity": G,
-            "initial_girder": "rest",
-            "integrator": integrator,
-        },
-    }
-    return cranedyn.simulate(scenario)
+    return cranedyn.simulate(
+        fryba_crossing(
+            alpha,
+            modes=modes,
+            steps_per_period=steps_per_period,
+            exits=exits,
+            integrator=integrator,
+        )
+    )
 
 
 @pytest.mark.parametrize(("alpha", "published"), [(0.25, 1.258), (0.5, 1.705)])

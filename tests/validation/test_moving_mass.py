@@ -17,6 +17,7 @@ import functools
 
 import numpy as np
 import pytest
+from beams import crossing
 from scipy.integrate import solve_ivp
 
 import cranedyn
@@ -60,29 +61,22 @@ def reference_modal_coordinates(t: np.ndarray) -> np.ndarray:
 
 
 def simulate_mass(dt: float, integrator: str = "kernel"):
-    half = MASS / 2  # the mass model moves m_c + m_p as one body
+    """The code's moving-mass run over the whole crossing."""
     return cranedyn.simulate(
-        {
-            "girder": {
-                "length": L,
-                "youngs_modulus": E,
-                "density": RHO,
-                "area": A,
-                "second_moment": I,
-            },
-            "trolley": {"mass": half},
-            "payload": {"mass": half, "cable_length": 1.0},
-            "motion": {"profile": "uniform", "start": 0.0, "max_speed": SPEED, "distance": L},
-            "simulation": {
-                "model": "mass",
-                "modes": MODES,
-                "dt": dt,
-                "duration": L / SPEED,  # the whole crossing
-                "gravity": G,
-                "initial_girder": "rest",
-                "integrator": integrator,
-            },
-        }
+        crossing(
+            length=L,
+            youngs_modulus=E,
+            density=RHO,
+            area=A,
+            second_moment=I,
+            load_mass=MASS,
+            speed=SPEED,
+            model="mass",
+            modes=MODES,
+            dt=dt,
+            gravity=G,
+            integrator=integrator,
+        )
     )
 
 
