@@ -1,0 +1,172 @@
+"""Initial girder state, Newton controls and the residual-swing rule of the summary.
+
+Sources: the static deflection of a simply supported beam under a point load P at midspan in
+N sine modes, ``w = (2PL³/π⁴EI) Σ_{odd j <= N} 1/j⁴`` (modal balance m_b ω_j² q_j = P φ_j(L/2)
+with m_b = ρAL/2, ω_j² = (jπ/L)⁴ EI/ρA); and the average-acceleration Newmark rule applied to
+an undamped oscillator, which is the trapezoidal rule and advances it by the phase
+``Ω h = 2 arctan(ω h / 2)`` per step with the energy kept exactly (Hughes, *The Finite Element
+Method*, 2000, §9.3). A step load applied to a girder at rest therefore gives
+``q(t_n) = q_s (1 − cos Ω t_n)`` to round-off.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import cranedyn
+
+L, E, RHO, A, I = 31.0, 2.06e11, 7850.0, 0.24, 0.3238
+M_C, M_P, G = 80e3, 300e3, 9.8
+INTEGRATORS = ("kernel", "reference")
+
+
+def crane(**changes) -> cranedyn.Scenario:
+    """The QD-300t/31m crane (assumed parameters) with the trolley parked at midspan: a
+    ``uniform`` creep of 1 µm/s for 2 s moves φ_j(x_c) by < 1e-13, so the load is constant."""
+    base = cranedyn.load_scenario(
+        {
+            "girder": {
+                "length": L,
+                "youngs_modulus": E,
+                "density": RHO,
+                "area": A,
+                "second_moment": I,
+            },
+            "trolley": {"mass": M_C},
+            "payload": {"mass": M_P, "cable_length": 10.0},
+            "motion": {
+                "profile": "uniform",
+                "start": L / 2,
+                "max_speed": 1e-6,
+                "distance": 2e-6,
+            },
+            "simulation": {"model": "pendulum", "modes": 3, "dt": 0.002, "gravity": G},
+        }
+    )
+    return base.replace(changes)
+
+
+def static_midspan(modes: int) -> float:
+    """Closed-form N-mode static midspan deflection (m) under (m_c + m_p) g at midspan."""
+    p = (M_C + M_P) * G
+    return 2 * p * L**3 / (math.pi**4 * E * I) * sum(1 / j**4 for j in range(1, modes + 1, 2))
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+@pytest.mark.parametrize("model", ["force", "mass", "pendulum"])
+def test_static_initial_girder_stays_in_equilibrium(model, integrator):
+    """``initial_girder = "static"`` (the default) starts at the closed-form static
+    deflection, and the parked load leaves it there."""
+    result = cranedyn.simulate(
+        crane(**{"simulation.model": model, "simulation.integrator": integrator})
+    )
+    assert result.scenario.simulation.initial_girder == "static"
+    w = result.midspan_deflection
+    np.testing.assert_allclose(w, static_midspan(3), rtol=1e-9)
+    assert np.max(np.abs(result.swing_angle)) < 1e-12
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_girder_at_rest_takes_the_step_load(integrator):
+    """``initial_girder = "rest"``: undeformed at t = 0, then the step response
+    q_s (1 − cos Ω t) of the one-mode girder under the moving force, to round-off."""
+    result = cranedyn.simulate(
+        crane(
+            **{
+                "simulation.model": "force",
+                "simulation.modes": 1,
+                "simulation.initial_girder": "rest",
+                "simulation.integrator": integrator,
+            }
+        )
+    )
+    w = result.midspan_deflection
+    assert w[0] == 0.0
+    h = result.scenario.simulation.dt
+    omega = (math.pi / L) ** 2 * math.sqrt(E * I / (RHO * A))
+    discrete = 2 * math.atan(omega * h / 2) / h
+    q_s = static_midspan(1)
+    expected = q_s * (1 - np.cos(discrete * result.time))
+    np.testing.assert_allclose(w, expected, rtol=0, atol=1e-9 * q_s)
+    assert w.max() == pytest.approx(2 * q_s, rel=1e-4)  # it overshoots to twice the static
+
+
+# -- Newton controls -----------------------------------------------------------------------------
+
+
+def swinging_move(integrator: str) -> cranedyn.Scenario:
+    """A nonlinear case: the payload released at 0.5 rad during a short constant-profile move."""
+    return crane(
+        **{
+            "motion.profile": "constant",
+            "motion.start": 10.0,
+            "motion.max_speed": 0.4,
+            "motion.accel_time": 2.0,
+            "motion.distance": 2.0,
+            "payload.initial_angle": 0.5,
+            "simulation.dt": 0.02,
+            "simulation.integrator": integrator,
+        }
+    )
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_newton_tolerance_is_used(integrator):
+    """A looser ``simulation.newton_tol`` stops Newton earlier (fewer iterations) and moves
+    the answer by about that tolerance; the default is tight enough that a tighter one does
+    not change the swing beyond round-off."""
+    base = swinging_move(integrator)
+    runs = {
+        tol: cranedyn.simulate(base.replace({"simulation.newton_tol": tol}))
+        for tol in (1e-3, 1e-10, 1e-13)
+    }
+    iterations = {tol: run.stats["newton_iterations"] for tol, run in runs.items()}
+    assert iterations[1e-3] < iterations[1e-10] <= iterations[1e-13], iterations
+    theta = {tol: run.swing_angle for tol, run in runs.items()}
+    loose = np.max(np.abs(theta[1e-3] - theta[1e-13]))
+    tight = np.max(np.abs(theta[1e-10] - theta[1e-13]))
+    assert 0 < loose < 1e-2 and tight < 1e-9, (loose, tight)
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_newton_iteration_cap_is_used(integrator):
+    """The case above needs more than two iterations in some step: a cap of two fails it and
+    says when, a cap of 25 (the default) does not."""
+    base = swinging_move(integrator)
+    assert cranedyn.simulate(base).stats["newton_iterations"] > 0
+    with pytest.raises(cranedyn.SimulationError) as info:
+        cranedyn.simulate(base.replace({"simulation.max_newton_iter": 2}))
+    assert f"t = {info.value.time:.6g} s" in str(info.value)
+    assert "2 iterations" in str(info.value)
+
+
+# -- residual swing: null unless the trolley stops within the run --------------------------------
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_residual_swing_is_null_when_the_run_ends_before_the_stop(integrator):
+    """``residual_swing_amplitude_rad`` is None for a duration shorter than the move, and the
+    largest |θ| from the stop on for a duration beyond it."""
+    move = swinging_move(integrator).replace({"payload.initial_angle": 0.0})
+    stop = 2 * 2.0 + 3.0  # 2 m at 0.4 m/s: 2 s accelerating, 3 s cruising, 2 s braking
+    short = cranedyn.simulate(move.replace({"simulation.duration": stop - 1.0})).summary()
+    assert short["trolley_stop_time_s"] == pytest.approx(stop)
+    assert short["residual_swing_amplitude_rad"] is None
+    long_run = cranedyn.simulate(move.replace({"simulation.duration": stop + 4.0}))
+    summary = long_run.summary()
+    after = long_run.time >= stop - 1e-9
+    assert summary["residual_swing_amplitude_rad"] == pytest.approx(
+        np.max(np.abs(long_run.swing_angle[after])), rel=1e-12
+    )
+    assert summary["residual_swing_amplitude_rad"] > 0
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_residual_swing_is_null_for_a_uniform_load(integrator):
+    """A ``uniform`` load never stops: the summary says None (JSON null) on either path."""
+    summary = cranedyn.simulate(crane(**{"simulation.integrator": integrator})).summary()
+    assert summary["trolley_stop_time_s"] is None
+    assert summary["residual_swing_amplitude_rad"] is None
