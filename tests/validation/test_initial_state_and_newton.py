@@ -94,6 +94,57 @@ def test_girder_at_rest_takes_the_step_load(integrator):
     assert w.max() == pytest.approx(2 * q_s, rel=1e-4)  # it overshoots to twice the static
 
 
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+@pytest.mark.parametrize("beta", [0.25, 0.4])
+def test_newmark_beta_sets_the_discrete_frequency(beta, integrator):
+    """With γ = ½ Newmark's displacements obey the recurrence whose phase per step is
+    ``cos Ω h = 1 − ½ω²h² / (1 + βω²h²)`` and whose first step from rest is exactly
+    ``q_1 = q_s(1 − cos Ω h)`` (Hughes 2000, §9.3), so ``simulation.newmark_beta`` is checked
+    by the step response: β = 0.4 drifts by 0.14 rad of phase from β = ¼ over this run."""
+    result = cranedyn.simulate(
+        crane(
+            **{
+                "simulation.model": "force",
+                "simulation.modes": 1,
+                "simulation.initial_girder": "rest",
+                "simulation.newmark_beta": beta,
+                "simulation.integrator": integrator,
+            }
+        )
+    )
+    h = result.scenario.simulation.dt
+    omega_h = (math.pi / L) ** 2 * math.sqrt(E * I / (RHO * A)) * h
+    discrete = math.acos(1 - 0.5 * omega_h**2 / (1 + beta * omega_h**2)) / h
+    q_s = static_midspan(1)
+    expected = q_s * (1 - np.cos(discrete * result.time))
+    np.testing.assert_allclose(result.midspan_deflection, expected, rtol=0, atol=1e-9 * q_s)
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_newmark_gamma_above_half_damps(integrator):
+    """γ > ½ (here 0.6 with β = (γ + ½)²/4) adds numerical damping: the step response's swing
+    about the static value decays, while γ = ½ keeps it (energy-conserving)."""
+    swings = {}
+    for gamma in (0.5, 0.6):
+        result = cranedyn.simulate(
+            crane(
+                **{
+                    "simulation.model": "force",
+                    "simulation.modes": 1,
+                    "simulation.initial_girder": "rest",
+                    "simulation.newmark_gamma": gamma,
+                    "simulation.newmark_beta": (gamma + 0.5) ** 2 / 4,
+                    "simulation.integrator": integrator,
+                }
+            )
+        )
+        p = np.abs(result.midspan_deflection - static_midspan(1))
+        half = len(p) // 2
+        swings[gamma] = p[half:].max() / p[:half].max()
+    assert swings[0.5] == pytest.approx(1.0, abs=1e-6)
+    assert swings[0.6] < 0.9, swings
+
+
 # -- Newton controls -----------------------------------------------------------------------------
 
 
