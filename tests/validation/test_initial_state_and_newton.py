@@ -221,3 +221,65 @@ def test_residual_swing_is_null_for_a_uniform_load(integrator):
     summary = cranedyn.simulate(crane(**{"simulation.integrator": integrator})).summary()
     assert summary["trolley_stop_time_s"] is None
     assert summary["residual_swing_amplitude_rad"] is None
+
+
+# -- initial swing angle and rate --------------------------------------------------------------
+
+
+def free_swing(angle: float, rate: float, integrator: str, dt: float) -> cranedyn.Result:
+    """The parked crane on a rigid girder (E x 1e6, deflection ~1e-8 m, so Ẅ ≈ 0 and a = 0):
+    the payload swings freely from the given initial angle (rad) and rate (rad/s)."""
+    return cranedyn.simulate(
+        crane(
+            **{
+                "girder.youngs_modulus": E * 1e6,
+                "payload.initial_angle": angle,
+                "payload.initial_rate": rate,
+                "motion.distance": 2.5e-5,  # 25 s at 1 µm/s
+                "simulation.modes": 2,
+                "simulation.dt": dt,
+                "simulation.integrator": integrator,
+            }
+        )
+    )
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_initial_angle_and_rate_small_swing(integrator):
+    """Small angles: the linear pendulum ``θ(t) = θ₀ cos Ωt + (θ̇₀/ω) sin Ωt``, ω = √(g/l),
+    advanced by the trapezoidal rule at its discrete frequency Ω = 2 arctan(ωh/2)/h (Hughes
+    2000, §9.3; the rule keeps ω²θ² + θ̇² exactly), to the sin θ ≈ θ correction: a phase
+    error of about ωt A²/16 ≈ 1e-7 for the amplitude A = 2.2e-4 rad over 25 s."""
+    theta0, rate0 = 1e-4, -2e-4
+    result = free_swing(theta0, rate0, integrator, dt=0.005)
+    omega = math.sqrt(G / 10.0)
+    h = result.scenario.simulation.dt
+    discrete = 2 * math.atan(omega * h / 2) / h
+    t = result.time
+    expected = theta0 * np.cos(discrete * t) + rate0 / omega * np.sin(discrete * t)
+    amplitude = math.hypot(theta0, rate0 / omega)
+    np.testing.assert_allclose(result.swing_angle, expected, rtol=0, atol=1e-6 * amplitude)
+    assert result.swing_rate[0] == rate0 and result.swing_angle[0] == theta0
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+def test_large_angle_period_is_the_elliptic_one(integrator):
+    """Released from rest at 1 rad, the nonlinear pendulum's period is
+    ``T = 4 K(sin²(θ₀/2)) / ω`` (complete elliptic integral of the first kind, e.g. Landau &
+    Lifshitz, *Mechanics*, §11 problem 1), 6.6 % longer than the small-angle 2π/ω. The period
+    is measured between downward zero crossings of θ (interpolated linearly, where θ'' = 0)."""
+    from scipy.special import ellipk
+
+    theta0 = 1.0
+    result = free_swing(theta0, 0.0, integrator, dt=0.005)
+    omega = math.sqrt(G / 10.0)
+    period = 4 * ellipk(math.sin(theta0 / 2) ** 2) / omega
+    t, th = result.time, result.swing_angle
+    down = np.flatnonzero((th[:-1] > 0) & (th[1:] <= 0))
+    crossings = t[down] - th[down] * (t[down + 1] - t[down]) / (th[down + 1] - th[down])
+    assert len(crossings) >= 3
+    measured = np.diff(crossings)
+    np.testing.assert_allclose(measured, period, rtol=2e-5)
+    assert period / (2 * math.pi / omega) == pytest.approx(1.066, abs=1e-3)
+    # and the amplitude is kept: the energy-conserving rule on a conservative system
+    assert np.max(np.abs(th)) == pytest.approx(theta0, rel=1e-4)
