@@ -218,6 +218,21 @@ def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
     return _elastic_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
 
 
+# Inlined into the step loop (numba IR inlining), so the arrays it reads add no call and no
+# reference counting there.
+@njit(inline="always", **_JIT)
+def _border(u, v, a, n, nb):
+    """The border unknowns (y1, y2), rates and accelerations after the n girder coordinates;
+    0 where the model has fewer than two."""
+    y1 = u[n] if nb > 0 else 0.0
+    yd1 = v[n] if nb > 0 else 0.0
+    ydd1 = a[n] if nb > 0 else 0.0
+    y2 = u[n + 1] if nb > 1 else 0.0
+    yd2 = v[n + 1] if nb > 1 else 0.0
+    ydd2 = a[n + 1] if nb > 1 else 0.0
+    return y1, y2, yd1, yd2, ydd1, ydd2
+
+
 # -- the step loop ----------------------------------------------------------------------------
 # One function on purpose: numba reference-counts every array passed to a compiled call, and at
 # ~20 such calls per step that bookkeeping would cost more than the arithmetic. The model
@@ -325,12 +340,7 @@ def _run(
                     first += hq[i] * v_new[i]
                     second += hk[i] * u_new[i]
                 w_dd = direct + (first + second)
-                y1 = u_new[n] if nb > 0 else 0.0
-                yd1 = v_new[n] if nb > 0 else 0.0
-                ydd1 = new[n] if nb > 0 else 0.0
-                y2 = u_new[n + 1] if nb > 1 else 0.0
-                yd2 = v_new[n + 1] if nb > 1 else 0.0
-                ydd2 = new[n + 1] if nb > 1 else 0.0
+                y1, y2, yd1, yd2, ydd1, ydd2 = _border(u_new, v_new, new, n, nb)
                 load, alpha, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22 = _terms(
                     model, w_dd, ap, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par
                 )
@@ -407,12 +417,7 @@ def _run(
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
             w_dd = direct + (first + second)
-            y1 = u[n] if nb > 0 else 0.0
-            yd1 = vel[n] if nb > 0 else 0.0
-            ydd1 = acc[n] if nb > 0 else 0.0
-            y2 = u[n + 1] if nb > 1 else 0.0
-            yd2 = vel[n + 1] if nb > 1 else 0.0
-            ydd2 = acc[n + 1] if nb > 1 else 0.0
+            y1, y2, yd1, yd2, ydd1, ydd2 = _border(u, vel, acc, n, nb)
             angle, rate, wheel, rope = _outputs(model, w_dd, ap, y1, y2, yd1, yd2, ydd1, ydd2, par)
             if not loaded:
                 wheel = 0.0
