@@ -180,3 +180,47 @@ def test_plot_of_a_model_without_swing(short_file, tmp_path, capsys):
     assert "no phase plane" in capsys.readouterr().out
     assert (tmp_path / "mass_time_histories.png").stat().st_size > 0
     assert not (tmp_path / "mass_phase_plane.png").exists()
+
+
+def _on_a_terminal(args: list[str]) -> tuple[int, str]:
+    """Run the CLI as a process whose stdin, stdout and stderr are a pseudo-terminal."""
+    import pty
+
+    leader, follower = pty.openpty()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cranedyn.cli", *args],
+        stdin=follower,
+        stdout=follower,
+        stderr=follower,
+        close_fds=True,
+    )
+    os.close(follower)
+    chunks = []
+    while True:
+        try:
+            data = os.read(leader, 4096)
+        except OSError:  # the terminal closes when the process ends
+            break
+        if not data:
+            break
+        chunks.append(data)
+    os.close(leader)
+    return proc.wait(timeout=120), b"".join(chunks).decode(errors="replace")
+
+
+def test_run_progress_bar_on_a_terminal_and_quiet(short_file, tmp_path):
+    import cranedyn
+
+    # The readable reference integrator on 1,500 steps: a run of a few seconds, longer than
+    # the half second before a bar appears.
+    scenario = cranedyn.load_scenario(short_file).replace(
+        {"simulation.integrator": "reference", "simulation.dt": 0.008}
+    )
+    path = tmp_path / "slow.toml"
+    path.write_text(scenario.to_toml())
+    code, text = _on_a_terminal(["run", str(path)])
+    assert code == 0 and "max_midspan_deflection_m" in text
+    assert "simulating" in text and "━" in text  # the rich bar was drawn
+    code, text = _on_a_terminal(["run", str(path), "--quiet"])
+    assert code == 0 and "max_midspan_deflection_m" in text
+    assert "simulating" not in text and "━" not in text
