@@ -585,50 +585,26 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
     g = ModalGirder.from_scenario(s)
     grav = s.simulation.gravity
     omega_1 = float(g.omega[0])
-    rows.append(
-        _row(
-            "4.2.3",
-            "girder fundamental frequency omega_1 (unloaded)",
-            "(pi/L)^2 sqrt(EI/rho A)",
-            omega_1,
-            "rad/s",
-            None,
-            assumed,
-        )
-    )
-    rows.append(
-        _row(
-            "4.2.3",
-            "resonance cable length 4g/omega_1^2 (unloaded)",
-            "sqrt(g/l) = omega_1/2",
-            resonance_cable_length(omega_1, grav),
-            "m",
-            None,
-            assumed,
-        )
-    )
     m = s.trolley.mass + s.payload.mass
     omega_loaded = omega_1 * math.sqrt(g.modal_mass / (g.modal_mass + m))
-    rows.append(
-        _row(
-            "4.2.3",
+    # (frequency, its row's quantity and case, the resonance length row's quantity and case)
+    for omega, frequency, formula, length, rule in (
+        (
+            omega_1,
+            "girder fundamental frequency omega_1 (unloaded)",
+            "(pi/L)^2 sqrt(EI/rho A)",
+            "resonance cable length 4g/omega_1^2 (unloaded)",
+            "sqrt(g/l) = omega_1/2",
+        ),
+        (
+            omega_loaded,
             "girder fundamental frequency, load at midspan (one mode)",
             "omega_1 sqrt(m_b / (m_b + m_c + m_p))",
-            omega_loaded,
-            "rad/s",
-            None,
-            assumed,
-        )
-    )
-    rows.append(
-        _row(
-            "4.2.3",
             "resonance cable length, load at midspan (one mode)",
             "sqrt(g/l) = omega/2",
-            resonance_cable_length(omega_loaded, grav),
-            "m",
-            None,
-            assumed,
-        )
-    )
+        ),
+    ):
+        rows.append(_row("4.2.3", frequency, formula, omega, "rad/s", None, assumed))
+        length_m = resonance_cable_length(omega, grav)
+        rows.append(_row("4.2.3", length, rule, length_m, "m", None, assumed))
     return rows
