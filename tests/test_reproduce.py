@@ -197,6 +197,26 @@ def _linear_swing_after_stop(profile: str, length: float, gravity: float) -> flo
     return math.hypot(y[0], y[1] / w)
 
 
+def test_swing_validation_difference_is_the_known_period_errors(quick_report):
+    # Section 4.1.2 (Fig. 4): the simulated swing drifts in phase from the small-angle,
+    # rigid-support closed form by two known period errors: the trapezoidal Newmark rule
+    # lengthens the period by (w dt)^2 / 12 (Hughes, The Finite Element Method, 1987, sec.
+    # 9.3), and the nonlinear pendulum by A^2 / 16 at amplitude A (the first term of the
+    # elliptic-integral series). After a phase w t the difference is at most
+    # A w t ((w dt)^2 / 12 + A^2 / 16); the flexible girder adds next to nothing.
+    scenario = studies.plan(quick=True)["4.1.2/swing"]
+    length, g = scenario.payload.cable_length, scenario.simulation.gravity
+    dt, t_end = scenario.simulation.dt, trolley_motion(scenario).stop_time  # 15 + 30 + 15 s
+    rows = _table(quick_report)
+    amplitude = _value(rows, "4.1.2", "max |swing angle|", "simulated")
+    difference = _value(rows, "4.1.2", "max |simulated - rigid-support closed form|", "swing angle")
+    w = math.sqrt(g / length)
+    bound = amplitude * w * t_end * ((w * dt) ** 2 / 12 + amplitude**2 / 16)
+    # The amplitude is smaller than its maximum for most of the run: measured 0.85 of the
+    # bound at the quick dt = 50 ms, 0.65 at the full run's 2 ms.
+    assert 0.5 * bound < difference < bound
+
+
 def test_moving_force_and_mass(quick_report):
     rows = _table(quick_report)
     force = _value(rows, "4.1.1", "max midspan deflection", "moving force (simulated)")
