@@ -128,6 +128,21 @@ def test_resonance_length_formula(quick_report):
     assert table_omega == pytest.approx(omega_1, rel=1e-5)  # the CSV keeps 6 digits
     assert table_length == pytest.approx(length, rel=1e-5)
     assert table_length < 6.0  # far below the shortest cable studied, as the paper says
+    # One sine mode with the trolley (80 t) and payload (300 t) at midspan: the modal mass
+    # rho A L / 2 against 380 t, omega^2 = omega_1^2 m_b / (m_b + M).
+    m_b = 7850.0 * 0.24 * 31.0 / 2
+    loaded = omega_1 * math.sqrt(m_b / (m_b + 380e3))
+    table_loaded = _value(
+        rows,
+        "4.2.3",
+        "girder fundamental frequency, load at midspan (one mode)",
+        "omega_1 sqrt(m_b / (m_b + m_c + m_p))",
+    )
+    table_loaded_length = _value(
+        rows, "4.2.3", "resonance cable length, load at midspan (one mode)", "sqrt(g/l) = omega/2"
+    )
+    assert table_loaded == pytest.approx(loaded, rel=1e-5)
+    assert table_loaded_length == pytest.approx(4 * 9.8 / loaded**2, rel=1e-5)
 
 
 def test_swing_numbers_against_closed_forms(quick_report):
