@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from .analysis import resonance_cable_length  # the paper's resonance statement, 4.2.3
 from .result import Result
 from .scenario import Scenario, load_scenario
 
@@ -411,14 +412,6 @@ def linear_residual_swing(motion, cable_length: float, gravity: float) -> float:
         im = quad(lambda s: acc(s) * math.sin(w * s), lo, hi, limit=200)[0]
         total += complex(re, im)
     return abs(total) / (cable_length * w)
-
-
-def resonance_cable_length(omega_1: float, gravity: float) -> float:
-    """Cable length (m) whose pendulum frequency √(g/l) is half of ``omega_1`` (rad/s).
-
-    ``√(g/l) = ω₁/2`` gives ``l = 4g/ω₁²`` (the paper's resonance statement, section 4.2.3).
-    """
-    return 4.0 * gravity / omega_1**2
 
 
 # -- the table -----------------------------------------------------------------------------
