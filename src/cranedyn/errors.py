@@ -6,8 +6,9 @@ the bad value, what is allowed and the unit, so the CLI can print it verbatim.
 
 from __future__ import annotations
 
+import difflib
 import functools
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
 
 
@@ -35,6 +36,13 @@ class SimulationError(CranedynError, RuntimeError):
     def __init__(self, message: str, time: float):
         super().__init__(message)
         self.time = time
+
+
+def did_you_mean(word: str, choices: Iterable[str], cutoff: float = 0.6) -> str:
+    """``"; did you mean 'choice'?"`` naming the choice closest to ``word``, or ``""`` when
+    none is as close as ``cutoff`` (difflib's similarity ratio, 0-1)."""
+    guess = difflib.get_close_matches(word, list(choices), n=1, cutoff=cutoff)
+    return f"; did you mean '{guess[0]}'?" if guess else ""
 
 
 _MAGNITUDES = "check the scenario for values far outside physical ranges"

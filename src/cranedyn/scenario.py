@@ -26,7 +26,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from .errors import ScenarioError
+from .errors import ScenarioError, did_you_mean
 
 PROFILES = ("constant", "ramp", "sine", "uniform", "table")
 MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
@@ -347,9 +347,7 @@ def _describe(error: Mapping[str, Any]) -> str:
     elif kind == "literal_error":
         choices = _literal_choices(Scenario, loc)
         allowed = "allowed: " + ", ".join(choices)
-        guess = difflib.get_close_matches(str(value), choices, n=1, cutoff=0.5)
-        if guess:
-            allowed += f"; did you mean '{guess[0]}'?"
+        allowed += did_you_mean(str(value), choices, cutoff=0.5)
     elif kind in _EXPECTED:
         allowed = _EXPECTED[kind]
     else:

@@ -17,7 +17,6 @@ importing this module stays cheap.
 
 from __future__ import annotations
 
-import difflib
 import hashlib
 import json
 import math
@@ -32,7 +31,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel
 
-from .errors import CranedynError, ScenarioError
+from .errors import CranedynError, ScenarioError, did_you_mean
 from .result import VARIABLES
 from .scenario import Scenario, load_scenario
 
@@ -106,8 +105,7 @@ def check_key(key: str, what: str) -> None:
             f"{what} '{key}' is a section, not a value; give a dotted key such as "
             f"'{inside[0]}' (allowed: {', '.join(inside)})"
         )
-    guess = difflib.get_close_matches(key, valid, n=1, cutoff=0.6)
-    hint = f"; did you mean '{guess[0]}'?" if guess else ""
+    hint = did_you_mean(key, valid)
     raise ScenarioError(
         f"{what} '{key}' is not a scenario key{hint} (keys are dotted, e.g. payload.mass, "
         "motion.max_speed, simulation.dt)"
@@ -236,8 +234,7 @@ def _parse_range(key: str, spec: Mapping[str, Any]) -> Axis:
     where = f"sweep axis '{key}'"
     unknown = [k for k in spec if k not in RANGE_KEYS]
     if unknown:
-        guess = difflib.get_close_matches(unknown[0], RANGE_KEYS, n=1)
-        hint = f"; did you mean '{guess[0]}'?" if guess else ""
+        hint = did_you_mean(unknown[0], RANGE_KEYS)
         raise ScenarioError(
             f"{where}: unknown range key '{unknown[0]}'{hint} (allowed: {', '.join(RANGE_KEYS)})"
         )
@@ -323,8 +320,7 @@ def _parse_histories(spec: Any) -> HistorySpec:
         raise ScenarioError("sweep histories.variables: must be a non-empty list of names")
     for name in variables:
         if name not in VARIABLES:
-            guess = difflib.get_close_matches(str(name), list(VARIABLES), n=1)
-            hint = f"; did you mean '{guess[0]}'?" if guess else ""
+            hint = did_you_mean(str(name), VARIABLES)
             raise ScenarioError(
                 f"sweep histories.variables: unknown variable {name!r}{hint} "
                 f"(allowed: {', '.join(VARIABLES)})"
@@ -389,8 +385,7 @@ def load_sweep(source: str | Path | Mapping[str, Any], base_dir: str | Path | No
 
     unknown = [k for k in data if k not in SWEEP_KEYS]
     if unknown:
-        guess = difflib.get_close_matches(unknown[0], SWEEP_KEYS, n=1)
-        hint = f"; did you mean '{guess[0]}'?" if guess else ""
+        hint = did_you_mean(unknown[0], SWEEP_KEYS)
         raise ScenarioError(
             f"sweep: unknown key '{unknown[0]}'{hint} (allowed here: {', '.join(SWEEP_KEYS)})"
         )
@@ -441,8 +436,7 @@ def load_sweep(source: str | Path | Mapping[str, Any], base_dir: str | Path | No
 
     combine = data.get("combine", "grid")
     if combine not in COMBINE:
-        guess = difflib.get_close_matches(str(combine), COMBINE, n=1)
-        hint = f"; did you mean '{guess[0]}'?" if guess else ""
+        hint = did_you_mean(str(combine), COMBINE)
         raise ScenarioError(
             f"sweep.combine = {combine!r} is not allowed: allowed: grid (every combination), "
             f"zip (element-wise){hint}"

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -10,14 +9,13 @@ from typing import Any
 
 import numpy as np
 
-from .errors import CranedynError
+from .errors import CranedynError, did_you_mean
 
 
 def _pick(name: str, allowed: Sequence[str], what: str, option: str) -> str:
     if name in allowed:
         return name
-    guess = difflib.get_close_matches(name, list(allowed), n=1, cutoff=0.5)
-    hint = f"; did you mean '{guess[0]}'?" if guess else ""
+    hint = did_you_mean(name, allowed, cutoff=0.5)
     raise CranedynError(
         f"{option} = {name!r} is not {what} of this sweep{hint} (allowed: {', '.join(allowed)})"
     )

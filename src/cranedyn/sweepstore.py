@@ -23,7 +23,6 @@ so a case can never be stored twice.
 
 from __future__ import annotations
 
-import difflib
 import fcntl
 import json
 import os
@@ -35,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import CranedynError
+from .errors import CranedynError, did_you_mean
 from .result import VARIABLES, atomic_write
 
 FORMAT = "cranedyn-sweep"
@@ -496,8 +495,7 @@ def export_summary(store: str | Path, out: str | Path, fmt: str | None = None) -
                 f"-o '{out}': unknown suffix '{out.suffix}'; use .csv or .parquet, or --format"
             )
     if fmt not in ("csv", "parquet"):
-        guess = difflib.get_close_matches(fmt, ["csv", "parquet"], n=1)
-        hint = f"; did you mean '{guess[0]}'?" if guess else ""
+        hint = did_you_mean(fmt, ["csv", "parquet"])
         raise CranedynError(f"--format = {fmt!r} is not allowed: allowed: csv, parquet{hint}")
     ds = open_sweep(store)
     table = summary_table(ds[["status", "error", *ds.attrs.get("metrics", [])]].load())
