@@ -12,7 +12,6 @@ import math
 import subprocess
 import sys
 import tempfile
-import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -20,13 +19,10 @@ import pytest
 import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from pydantic import BaseModel
+from scenario_keys import BASE, LEAVES, SCHEMA_LEAVES
 
 import cranedyn
 from cranedyn.cli import main
-
-EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
-BASE = tomllib.loads((EXAMPLES / "qd300t31m.toml").read_text())
 
 #: a short, coarse version of the representative move (about a hundred steps)
 SHORT = {"simulation": {"dt": 0.02, "modes": 2, "duration": 2.0}}
@@ -327,14 +323,6 @@ def test_real_process_prints_one_line_and_exits_2(tmp_path, sections):
 
 # -- random bad scenarios ----------------------------------------------------------------------
 
-LEAVES = [(s, k) for s, keys in BASE.items() if isinstance(keys, dict) for k in keys]
-#: every key the schema knows (optional ones too)
-SCHEMA_LEAVES = [
-    (name, key)
-    for name, info in cranedyn.Scenario.model_fields.items()
-    if isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel)
-    for key in info.annotation.model_fields
-]
 text_values = st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=6)
 bad_values = st.one_of(
     st.sampled_from([math.nan, math.inf, -math.inf, 0.0, -1.0, 1e300, 1e-300, 10**30]),

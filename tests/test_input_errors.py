@@ -9,20 +9,15 @@ from __future__ import annotations
 
 import copy
 import math
-import tomllib
-from pathlib import Path
 
 import pytest
 import tomli_w
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from pydantic import BaseModel
+from scenario_keys import BASE, LEAVES, SCHEMA_LEAVES
 
 import cranedyn
 from cranedyn import ScenarioError
-
-EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
-BASE = tomllib.loads((EXAMPLES / "qd300t31m.toml").read_text())
 
 
 def changed(*edits: tuple[str, object]) -> dict:
@@ -376,16 +371,7 @@ def test_table_file_that_is_not_text(tmp_path):
 
 # -- random bad scenarios ---------------------------------------------------------------------
 
-LEAVES = [(s, k) for s, keys in BASE.items() if isinstance(keys, dict) for k in keys]
 SECTIONS = [s for s, v in BASE.items() if isinstance(v, dict)]
-#: every key the schema knows, so optional keys (shapers, tables, solver settings) get bad
-#: values too, and keys added later are covered without editing this test
-SCHEMA_LEAVES = [
-    (name, key)
-    for name, info in cranedyn.Scenario.model_fields.items()
-    if isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel)
-    for key in info.annotation.model_fields
-]
 
 text_values = st.text(alphabet=st.characters(blacklist_categories=("Cs",)), max_size=8)
 bad_values = st.one_of(
