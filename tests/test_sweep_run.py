@@ -61,6 +61,10 @@ def test_every_case_equals_simulate_run_directly(small):
     assert (report.total, report.done, report.failed, report.computed) == (4, 4, 0, 4)
     ds = open_sweep(path).load()
     assert ds.sizes["case"] == 4
+    # the axes' values are coordinates along the case dimension, the metrics variables
+    assert {"motion.accel_time", "motion.profile"} <= set(ds.coords)
+    assert ds["motion.accel_time"].dims == ("case",)
+    assert "max_midspan_deflection_m" in ds.data_vars
     assert list(ds["status"].values) == ["done"] * 4
     assert list(ds["error"].values) == [""] * 4
     np.testing.assert_array_equal(ds["motion.accel_time"].values, [1.0, 1.0, 2.0, 2.0])
