@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -88,6 +89,23 @@ def test_html_report_references_existing_files(quick_report):
     assert parser.tables == 1
     assert parser.headings == len(studies.STUDIES) + 1  # a section per study + the table
     assert "ASSUMED" in page and "Quick mode" in page
+
+
+def test_every_study_figure_has_units_a_title_and_a_legend():
+    # Deflections in mm, angles in rad, every axis with data labelled with its unit.
+    unit = re.compile(r"\((mm|m|s|rad|rad/s|m/s|m/s²|mm, downward \+)\)")
+    res = studies.run_studies(studies.plan(quick=True), quick=True)
+    stems = []
+    for stem, fig in report.study_figures(res):
+        stems.append(stem)
+        assert fig.get_suptitle() or any(ax.get_title() for ax in fig.axes), stem
+        assert fig.legends or any(ax.get_legend() for ax in fig.axes), stem
+        for ax in (ax for ax in fig.axes if ax.lines):
+            assert unit.search(ax.get_ylabel()), (stem, ax.get_ylabel())
+            assert ax.get_xlabel() == "" or unit.search(ax.get_xlabel()), (stem, ax.get_xlabel())
+        deflection_axes = [ax for ax in fig.axes if "deflection" in ax.get_ylabel()]
+        assert all("(mm" in ax.get_ylabel() for ax in deflection_axes), stem
+    assert sorted(stems) == sorted(report.FIGURES)
 
 
 def test_markdown_table_matches_csv(quick_report):
