@@ -25,7 +25,8 @@ DEMO_NUMBERS = (
     ("max_abs_trolley_acceleration_m_s2", 1.0, "m/s^2", "max |trolley acceleration|"),
     ("max_wheel_load_N", 1e-3, "kN", "max wheel load"),
     ("max_rope_tension_N", 1e-3, "kN", "max rope tension"),
-    ("max_midspan_moment_Nm", 1e-6, "MN m", "max midspan moment"),
+    # the modal moment alone misses ~4/(pi^2 N) of a point load's moment: print the corrected one
+    ("max_midspan_moment_corrected_Nm", 1e-6, "MN m", "max midspan moment"),
 )
 
 
