@@ -215,10 +215,10 @@ def _on_a_terminal(args: list[str]) -> tuple[int, str]:
 def test_run_progress_bar_on_a_terminal_and_quiet(short_file, tmp_path):
     import cranedyn
 
-    # The readable reference integrator on 1,500 steps: a run of a few seconds, longer than
-    # the half second before a bar appears.
+    # The readable reference integrator on 6,000 steps: over a second even on a fast machine
+    # (about 0.2 ms a step), well past the half second before a bar appears.
     scenario = cranedyn.load_scenario(short_file).replace(
-        {"simulation.integrator": "reference", "simulation.dt": 0.008}
+        {"simulation.integrator": "reference", "simulation.dt": 0.002}
     )
     path = tmp_path / "slow.toml"
     path.write_text(scenario.to_toml())
