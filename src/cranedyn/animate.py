@@ -9,15 +9,13 @@ matplotlib's animation module with the pillow writer.
 from __future__ import annotations
 
 import math
-import os
-import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
 from .errors import CranedynError
-from .result import Result
+from .result import Result, atomic_write
 
 #: file extensions the pillow writer handles as animations
 FORMATS = (".gif",)
@@ -207,11 +205,8 @@ def write_animation(
             "and fps >= 1"
         )
     fig, draw, count, factors = build_scene(result, frames, scale, swing_scale)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    # The writer picks the format from the extension, so the temporary file keeps it.
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}.", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
+
+    def write(tmp: Path) -> None:
         writer = PillowWriter(fps=fps)
         with writer.saving(fig, tmp, dpi=90):
             for k in range(count):
@@ -219,11 +214,7 @@ def write_animation(
                 writer.grab_frame()
                 if progress is not None:
                     progress(k + 1, count)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a GIF is for sharing
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+
+    # The writer picks the format from the extension, so the temporary file keeps it.
+    atomic_write(path, write, keep_suffix=True)
     return {**factors, "path": path}

@@ -52,11 +52,15 @@ _UMASK = os.umask(0o022)
 os.umask(_UMASK)
 
 
-def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
+def atomic_write(
+    path: str | Path, write: Callable[[Path], None], keep_suffix: bool = False
+) -> Path:
     """Call ``write(tmp)`` on a temporary file beside ``path``, then rename it into place.
 
     A crash or an exception never leaves a half-written ``path`` behind. A path that cannot
-    be written raises :class:`~cranedyn.errors.OutputError` with a one-line message.
+    be written raises :class:`~cranedyn.errors.OutputError` with a one-line message. With
+    ``keep_suffix`` the temporary name ends in ``path``'s suffix too (``.x.gif.abc.tmp.gif``),
+    for writers that pick the format from the extension.
     """
     from .errors import OutputError
 
@@ -65,7 +69,8 @@ def atomic_write(path: str | Path, write: Callable[[Path], None]) -> Path:
         raise OutputError(f"cannot write '{path}': it is a directory; give a file name")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+        suffix = ".tmp" + (path.suffix if keep_suffix else "")
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix, dir=path.parent)
     except OSError as exc:
         where = f" ('{exc.filename}')" if exc.filename and str(exc.filename) != str(path) else ""
         raise OutputError(f"cannot write '{path}': {exc.strerror or exc}{where}") from None
