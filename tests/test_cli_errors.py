@@ -388,3 +388,11 @@ def test_random_bad_scenarios_never_crash_the_cli(capsys, data):
         assert_one_line_error(code, err)
     else:
         assert set(json.loads(out)) >= {"max_midspan_deflection_m", "max_rope_tension_N"}
+
+
+def test_run_out_with_a_name_that_is_not_netcdf_is_refused_before_the_run(capsys, tmp_path):
+    # --out always writes netCDF: a .csv name would give a netCDF file called .csv.
+    target = tmp_path / "results.csv"
+    code, out, err = cli(capsys, "run", write(tmp_path, scenario_dict()), "--out", target)
+    assert_one_line_error(code, err, "--out", "results.csv", ".nc")
+    assert out == "" and not target.exists()

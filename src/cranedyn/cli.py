@@ -39,6 +39,10 @@ def _print_summary(summary: dict) -> None:
         typer.echo(f"  {key:<36} {text}")
 
 
+#: file name endings of netCDF files (``run --out``)
+NETCDF_SUFFIXES = (".nc", ".nc4", ".cdf", ".netcdf")
+
+
 @app.command()
 def run(
     scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML).")],
@@ -62,9 +66,10 @@ def run(
     from .study_cli import output_file
 
     loaded = load_scenario(scenario)
-    for path, option in ((out, "--out"), (csv, "--csv")):
+    # --out writes netCDF whatever the name, so a name that says otherwise is a mistake.
+    for path, option, suffixes in ((out, "--out", NETCDF_SUFFIXES), (csv, "--csv", ())):
         if path is not None:
-            output_file(path, option, ())
+            output_file(path, option, suffixes)
     _warn_resonance(loaded)
     with ProgressBar("simulating", enabled=False if quiet else None) as bar:
         result = simulate(loaded, progress=bar.steps)
