@@ -431,29 +431,12 @@ def check_step_count(breakpoints: np.ndarray, duration: float, dt: float) -> Non
         )
 
 
-def time_grid(breakpoints: np.ndarray, duration: float, dt: float) -> np.ndarray:
-    """Step boundaries (s) from 0 to ``duration`` with every breakpoint on a boundary.
-
-    Each interval between consecutive breakpoints is split into equal steps no longer than
-    ``dt`` (s), so the steps are ``dt`` except for a slight shortening next to breakpoints.
-
-    Returns
-    -------
-    ndarray, shape (n_steps + 1,)
-
-    Raises
-    ------
-    ScenarioError
-        If the run would take more than :data:`MAX_STEPS` steps.
-    """
-    grid = TimeGrid.build(breakpoints, duration, dt)
-    return grid.points(0, grid.n_steps + 1)
-
-
 @dataclass(frozen=True)
 class TimeGrid:
-    """The time grid of :func:`time_grid` without its points: any slice of them on demand,
-    so a long run never holds all of its step boundaries at once.
+    """Step boundaries from 0 to the duration with every breakpoint on a boundary, each
+    interval between breakpoints split into equal steps no longer than ``dt``. The points are
+    not stored: any slice of them is made on demand, so a long run never holds all of its step
+    boundaries at once.
 
     Attributes
     ----------
