@@ -7,7 +7,7 @@
 The scenario is the representative QD-300t/31m crane (examples/qd300t31m.toml, assumed
 parameters): pendulum model, N = 10, dt = 1 ms, the full 69.8 s move. Sections:
 
-1. kernel vs the reference integrator (cranedyn.newmark, NumPy/LAPACK per step);
+1. kernel vs the reference integrator (cranedyn.solve.reference, NumPy/LAPACK per step);
 2. kernel vs a dense compiled Newmark-Newton step (benchmarks/dense_newmark.py: numba,
    np.linalg.solve of the full tangent each iteration, O(N³));
 3. kernel vs scipy solve_ivp (DOP853 and Radau, rtol = 1e-9) at equal accuracy, on the first
@@ -322,7 +322,7 @@ def section_cold(scenario, quick: bool) -> None:
             import json, time
             t0 = time.perf_counter()
             from cranedyn.cli import main
-            from cranedyn import kernels
+            from cranedyn.solve import kernel as kernels
             try:
                 main(["run", {str(EXAMPLE)!r}, "--json"])
             except SystemExit:
@@ -368,7 +368,7 @@ def section_cold(scenario, quick: bool) -> None:
 
             reset_peak()
             import cranedyn
-            from cranedyn import kernels
+            from cranedyn.solve import kernel as kernels
             cranedyn.simulate({str(path)!r}.replace("hour", "short"))  # load the kernel
             loaded = peak_mb()
             misses = sum(kernels._run.stats.cache_misses.values())

@@ -34,7 +34,7 @@ def wall(args: list[str]) -> float:
 
 def stages() -> dict[str, float]:
     """Seconds spent in the runs, the table and the figures of a full reproduce."""
-    from cranedyn import report, studies
+    from cranedyn.paper import report, studies
 
     out: dict[str, float] = {}
     t0 = time.perf_counter()

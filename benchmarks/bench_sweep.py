@@ -32,7 +32,8 @@ from pathlib import Path
 import numpy as np
 
 import cranedyn
-from cranedyn.sweep import default_batch_size, load_sweep, run_sweep
+from cranedyn.sweep.run import run_sweep
+from cranedyn.sweep.spec import default_batch_size, load_sweep
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
 

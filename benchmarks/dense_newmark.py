@@ -1,7 +1,7 @@
 """A straightforward dense compiled Newmark-Newton integrator of the pendulum model.
 
 For comparison only: the same equations, predictors, Newton test and breakpoint restarts as
-:mod:`cranedyn.newmark`, compiled with numba, but each Newton iteration builds the full
+:mod:`cranedyn.solve.reference`, compiled with numba, but each Newton iteration builds the full
 (N + 1) x (N + 1) tangent from ``models.Pendulum.jacobians`` and solves it with LAPACK
 (``np.linalg.solve``, O(N³)), as one would write it without exploiting the structure.
 """

@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 import cranedyn
-from cranedyn.sweep import numeric_metrics
+from cranedyn.sweep.run import numeric_metrics
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
 BASE = str(EXAMPLES / "qd300t31m.toml")

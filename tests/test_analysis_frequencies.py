@@ -20,7 +20,7 @@ from cranedyn.analysis import (
     resonance_warning,
 )
 from cranedyn.cli import main
-from cranedyn.girder import ModalGirder
+from cranedyn.model.girder import ModalGirder
 
 EXAMPLES = Path(cranedyn.__file__).parent / "examples"
 

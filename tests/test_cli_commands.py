@@ -24,7 +24,7 @@ from cranedyn.cli import main
 def short_file(tmp_path_factory) -> Path:
     """A short, coarse QD-300t/31m move as a TOML file."""
     import cranedyn
-    from cranedyn.studies import example_path
+    from cranedyn.paper.studies import example_path
 
     scenario = cranedyn.load_scenario(example_path("qd300t31m.toml")).replace(
         {

@@ -10,7 +10,7 @@ import pytest
 from beams import EI, MU, L, P, fryba_crossing
 
 import cranedyn
-from cranedyn.design import (
+from cranedyn.model.design import (
     corrected_moment,
     design_histories,
     modal_static_moment,
@@ -18,7 +18,7 @@ from cranedyn.design import (
     static_midspan_deflection,
     static_moment,
 )
-from cranedyn.girder import ModalGirder
+from cranedyn.model.girder import ModalGirder
 
 
 # The moving-force beam of Frýba's tables (Vibration of Solids and Structures under Moving

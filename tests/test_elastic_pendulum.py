@@ -10,11 +10,11 @@ import sympy as sp
 from scipy.integrate import solve_ivp
 
 import cranedyn
-from cranedyn.girder import ModalGirder
-from cranedyn.models import ElasticPendulum, build_model
+from cranedyn.model.crane import ElasticPendulum, build_model
+from cranedyn.model.girder import ModalGirder
 from cranedyn.motion import trolley_motion
-from cranedyn.newmark import integrate
-from cranedyn.runner import prepare
+from cranedyn.solve.reference import integrate
+from cranedyn.solve.simulate import prepare
 
 N_SYM = 2  # modes of the symbolic derivation
 

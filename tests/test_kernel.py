@@ -1,7 +1,7 @@
 """The compiled kernel against the readable reference integrator, and output decimation.
 
-The reference (:mod:`cranedyn.newmark`) is the independent answer here: it builds the dense
-Jacobians of :mod:`cranedyn.models` and solves them with LAPACK, while the kernel never forms a
+The reference (:mod:`cranedyn.solve.reference`) is the independent answer here: it builds the dense
+Jacobians of :mod:`cranedyn.model.crane` and solves them with LAPACK, while the kernel never forms a
 matrix (Sherman–Morrison and a Schur complement, mode shapes by recurrence). Both integrate the
 same discrete equations, so they must agree to round-off.
 
@@ -27,9 +27,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import cranedyn
-from cranedyn import newmark
 from cranedyn.result import STEP_EXTREMES
-from cranedyn.runner import INTEGRATORS, prepare
+from cranedyn.solve import reference as newmark
+from cranedyn.solve.simulate import INTEGRATORS, prepare
 
 RTOL = 1e-10
 KERNEL_MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
@@ -304,7 +304,7 @@ def run_python(code: str, **env: str) -> str:
 def test_import_does_not_load_numba():
     out = run_python(
         """
-        import sys, cranedyn, cranedyn.cli, cranedyn.runner
+        import sys, cranedyn, cranedyn.cli, cranedyn.solve.simulate
         print("numba" in sys.modules)
         """
     )
@@ -314,17 +314,17 @@ def test_import_does_not_load_numba():
 def test_second_run_uses_the_compiled_cache(tmp_path, short_qd300):
     """The kernel is compiled once per machine: after this process has run it, a new process
     loads it from numba's cache (written where the user can write) instead of compiling."""
-    from cranedyn import kernels
+    from cranedyn.solve import kernel as kernels
 
     cranedyn.simulate(short_qd300)
     cache = Path(kernels._run.stats.cache_path)
-    assert os.access(cache, os.W_OK) and list(cache.glob("kernels._run-*.nbi"))
+    assert os.access(cache, os.W_OK) and list(cache.glob("kernel._run-*.nbi"))
     path = tmp_path / "s.toml"
     path.write_text(short_qd300.to_toml())
     out = run_python(
         f"""
         import json, cranedyn
-        from cranedyn import kernels
+        from cranedyn.solve import kernel as kernels
         cranedyn.simulate({str(path)!r})
         stats = kernels._run.stats
         print(json.dumps([sum(stats.cache_hits.values()), sum(stats.cache_misses.values())]))

@@ -17,10 +17,15 @@ from cranedyn.analysis import (
     residual_swing_of_motion,
     swing_zero_times,
 )
+from cranedyn.analysis.motion_design import design_options, residual_swing_map, sensitivity_curve
 from cranedyn.cli import main
-from cranedyn.motion import SymmetricMove, trolley_motion
-from cranedyn.motion_design import design_options, residual_swing_map, sensitivity_curve
-from cranedyn.shaping import ShapedMotion, shaper_gain, shaper_impulses
+from cranedyn.motion import (
+    ShapedMotion,
+    SymmetricMove,
+    shaper_gain,
+    shaper_impulses,
+    trolley_motion,
+)
 
 G, L_CABLE = 9.81, 8.0
 OMEGA = math.sqrt(G / L_CABLE)

@@ -12,17 +12,17 @@ import pytest
 from PIL import Image
 
 import cranedyn
-from cranedyn import plots
-from cranedyn.animate import build_scene, frame_indices, nice_factor, write_animation
+from cranedyn.cli.progress import ProgressBar
 from cranedyn.errors import CranedynError
-from cranedyn.progress import ProgressBar
+from cranedyn.viz import plots
+from cranedyn.viz.animate import build_scene, frame_indices, nice_factor, write_animation
 
 UNIT = re.compile(r"\((mm|m|s|rad|rad/s|m/s|m/s²|kN|MN m|mm, downward \+)\)")
 
 
 @pytest.fixture(scope="module")
 def result():
-    from cranedyn.studies import example_path
+    from cranedyn.paper.studies import example_path
 
     scenario = cranedyn.load_scenario(example_path("qd300t31m_swing_period.toml")).replace(
         {"simulation.dt": 0.05, "simulation.modes": 3, "motion.profile": "sine"}
@@ -90,11 +90,11 @@ def test_motion_profile_figure_peaks(result):
 
 def test_plotting_never_uses_pyplot_and_import_stays_light():
     code = (
-        "import sys, cranedyn, cranedyn.studies, cranedyn.report, cranedyn.plots, "
-        "cranedyn.animate, cranedyn.study_cli\n"
+        "import sys, cranedyn, cranedyn.paper.studies, cranedyn.paper.report, cranedyn.viz.plots, "
+        "cranedyn.viz.animate, cranedyn.cli.study\n"
         "heavy = [m for m in ('matplotlib', 'xarray', 'rich') if m in sys.modules]\n"
         "assert not heavy, heavy\n"
-        "from cranedyn.plots import _figure\n"
+        "from cranedyn.viz.plots import _figure\n"
         "_figure()\n"
         "assert 'matplotlib.pyplot' not in sys.modules\n"
     )

@@ -20,9 +20,9 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import cranedyn
-from cranedyn import report, studies
 from cranedyn.cli import main
 from cranedyn.motion import trolley_motion
+from cranedyn.paper import report, studies
 
 
 @pytest.fixture(scope="module")

@@ -14,8 +14,8 @@ import numpy as np
 import tomli_w
 from sweep_helpers import assert_case_matches, direct_metrics, dt_for_case_seconds, sweep_dict
 
-from cranedyn.sweep import load_sweep
-from cranedyn.sweepstore import open_sweep
+from cranedyn.sweep.spec import load_sweep
+from cranedyn.sweep.store import open_sweep
 
 CLI = [sys.executable, "-m", "cranedyn.cli"]
 

@@ -19,9 +19,10 @@ from sweep_helpers import (
 
 import cranedyn
 from cranedyn import CranedynError
-from cranedyn.sweep import load_sweep, run_sweep
-from cranedyn.sweepplot import plot_sweep
-from cranedyn.sweepstore import export_summary, open_sweep
+from cranedyn.sweep.plot import plot_sweep
+from cranedyn.sweep.run import run_sweep
+from cranedyn.sweep.spec import load_sweep
+from cranedyn.sweep.store import export_summary, open_sweep
 
 
 @pytest.fixture(scope="module")

@@ -10,8 +10,9 @@ import numpy as np
 import pytest
 
 from cranedyn import CranedynError, ScenarioError
-from cranedyn.sweep import load_sweep, run_sweep
-from cranedyn.sweepstore import metric_unit
+from cranedyn.sweep.run import run_sweep
+from cranedyn.sweep.spec import load_sweep
+from cranedyn.sweep.store import metric_unit
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
 BASE = str(EXAMPLES / "qd300t31m.toml")
@@ -217,7 +218,7 @@ def test_progress_bar_shows_done_failed_rate_and_eta_on_a_terminal_only():
 
     from rich.console import Console
 
-    from cranedyn.sweep import SweepProgress
+    from cranedyn.sweep.run import SweepProgress
 
     screen = io.StringIO()
     terminal = Console(file=screen, force_terminal=True, width=120)

@@ -16,19 +16,19 @@ import numpy as np  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 import cranedyn  # noqa: E402
-from cranedyn.analysis_plots import (  # noqa: E402
+from cranedyn.model.design import (  # noqa: E402
+    design_histories,
+    modal_static_moment,
+    static_moment,
+)
+from cranedyn.model.girder import ModalGirder  # noqa: E402
+from cranedyn.motion import trolley_motion  # noqa: E402
+from cranedyn.viz.analysis import (  # noqa: E402
     plot_frequencies,
     plot_residual_swing_map,
     plot_shaped_moves,
     plot_shaper_sensitivity,
 )
-from cranedyn.design import (  # noqa: E402
-    design_histories,
-    modal_static_moment,
-    static_moment,
-)
-from cranedyn.girder import ModalGirder  # noqa: E402
-from cranedyn.motion import trolley_motion  # noqa: E402
 
 OUT = Path(__file__).resolve().parents[1] / "images"
 EXAMPLE = Path(cranedyn.__file__).parent / "examples" / "qd300t31m.toml"

@@ -7,8 +7,9 @@ planes as ``cranedyn reproduce`` does, at a lower resolution.
 
 from pathlib import Path
 
-from cranedyn import plots, studies
-from cranedyn.runner import simulate
+from cranedyn.paper import studies
+from cranedyn.solve.simulate import simulate
+from cranedyn.viz import plots
 
 runs = studies.plan()
 results = {}

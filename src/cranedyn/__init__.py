@@ -14,15 +14,15 @@ from .errors import CranedynError, ScenarioError, SimulationError
 
 if TYPE_CHECKING:
     from .result import Result, open_result
-    from .runner import simulate
     from .scenario import Scenario, load_scenario
+    from .solve.simulate import simulate
 
 # The rest of the API is imported on first use (PEP 562), so that ``import cranedyn.cli`` and
 # with it ``cranedyn --help`` do not pay for numpy, scipy and pydantic.
 _LAZY = {
     "Result": "result",
     "open_result": "result",
-    "simulate": "runner",
+    "simulate": "solve.simulate",
     "Scenario": "scenario",
     "load_scenario": "scenario",
 }

@@ -175,7 +175,9 @@ class Result:
             "trolley_stop_time_s": self.stop_time,
         }
         out.update(self.extremes)
-        from .design import design_summary  # DAF, stress, deflection limit (needs the scenario)
+        from .model.design import (
+            design_summary,  # DAF, stress, deflection limit (needs the scenario)
+        )
 
         out.update(design_summary(self, out))
         out["steps"] = int(self.stats.get("steps", len(t) - 1))

@@ -19,9 +19,9 @@ import numpy as np
 import pytest
 
 import cranedyn
-from cranedyn.models import build_model
+from cranedyn.model.crane import build_model
 from cranedyn.motion import trolley_motion
-from cranedyn.newmark import Drive, NewmarkSettings, integrate
+from cranedyn.solve.reference import Drive, NewmarkSettings, integrate
 
 DTS = (0.04, 0.02, 0.01, 0.005)
 
@@ -91,7 +91,7 @@ def _uniform_grid_run(dt: float, scenario):
 def test_a_grid_blind_to_the_breakpoints_is_first_order():
     """Same crane, breakpoints (2.0013, 3.0024, 5.0037 s) off every grid: the jump of a(t)
     inside a step makes the trapezoidal velocity update first order, as the module docstring
-    of cranedyn.newmark says; the breakpoint-aligned grid above is second order."""
+    of cranedyn.solve.reference says; the breakpoint-aligned grid above is second order."""
     scenario = crane("constant", accel_time=2.0013, cruise_time=1.0011).replace(
         {"simulation.duration": 8.0}
     )
@@ -103,7 +103,7 @@ def test_a_grid_blind_to_the_breakpoints_is_first_order():
 def test_static_midspan_deflection_converges_with_modes():
     """N-mode static midspan deflection under P at midspan vs PL³/48EI: the error never
     grows as modes are added, equals the series tail exactly, and falls like N⁻³."""
-    from cranedyn.girder import ModalGirder
+    from cranedyn.model.girder import ModalGirder
 
     length, ei, force = 31.0, 2.06e11 * 0.3238, 3.724e6
     exact = force * length**3 / (48 * ei)

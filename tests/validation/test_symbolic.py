@@ -20,8 +20,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from cranedyn.girder import ModalGirder
-from cranedyn.models import ElasticPendulum, MovingForce, MovingMass, Pendulum
+from cranedyn.model.crane import ElasticPendulum, MovingForce, MovingMass, Pendulum
+from cranedyn.model.girder import ModalGirder
 
 N = 2
 # A small crane with unequal magnitudes, so that a misplaced factor cannot hide.

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import typer
 
-from .errors import CranedynError
-from .result import atomic_write
+from ..errors import CranedynError
+from ..result import atomic_write
 
 #: summary keys the demo prints, with a unit conversion and a label
 DEMO_NUMBERS = (
@@ -74,11 +74,11 @@ def _writing(what: str):
 
 def demo_command(out: Path, scenario: Path | None, quiet: bool) -> None:
     """Run the representative crane (or ``scenario``) and write its figures and summary."""
-    from .plots import run_figures
+    from ..paper.studies import example_path
+    from ..scenario import load_scenario
+    from ..solve.simulate import simulate
+    from ..viz.plots import run_figures
     from .progress import ProgressBar
-    from .runner import simulate
-    from .scenario import load_scenario
-    from .studies import example_path
 
     source = scenario if scenario is not None else example_path("qd300t31m.toml")
     loaded = load_scenario(source)
@@ -118,9 +118,9 @@ def demo_command(out: Path, scenario: Path | None, quiet: bool) -> None:
 
 def reproduce_command(out: Path, quick: bool, crane: Path | None, quiet: bool) -> None:
     """Rerun the paper's studies and write the figures, the table and the report."""
+    from ..paper.report import reproduce
+    from ..scenario import load_scenario
     from .progress import ProgressBar
-    from .report import reproduce
-    from .scenario import load_scenario
 
     crane_scenario = load_scenario(crane) if crane is not None else None
     out = output_folder(out)
@@ -143,8 +143,8 @@ def reproduce_command(out: Path, quick: bool, crane: Path | None, quiet: bool) -
 
 def plot_command(results: Path, out: Path | None) -> None:
     """Figures of a saved run: time histories and the phase plane."""
-    from .plots import run_figures
-    from .result import open_result
+    from ..result import open_result
+    from ..viz.plots import run_figures
 
     result = open_result(results)
     folder = output_folder(out if out is not None else results.parent)
@@ -166,9 +166,9 @@ def animate_command(
     quiet: bool,
 ) -> None:
     """An animated GIF of a saved run."""
-    from .animate import FORMATS, write_animation
+    from ..result import open_result
+    from ..viz.animate import FORMATS, write_animation
     from .progress import ProgressBar
-    from .result import open_result
 
     output_file(output, "--output", FORMATS)
     if frames < 2:

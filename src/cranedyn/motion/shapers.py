@@ -21,7 +21,8 @@ import math
 
 import numpy as np
 
-from .motion import Kinematics, TrolleyMotion
+from .profiles import Kinematics, TrolleyMotion
+from .swing import pendulum_frequency, swing_length
 
 
 def shaper_impulses(kind: str, frequency: float, damping: float = 0.0):
@@ -126,8 +127,6 @@ def shaped_motion(base: TrolleyMotion, kind: str, frequency: float, damping: flo
 def design_frequency(scenario) -> float:
     """The swing frequency (rad/s) a scenario's shaper is designed for:
     ``motion.shaper_frequency``, or ``√(g/l)`` from the cable length."""
-    from .analysis import pendulum_frequency, swing_length
-
     m = scenario.motion
     if m.shaper_frequency is not None:
         return m.shaper_frequency

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import SimulationError
-from .models import CraneModel
+from ..errors import SimulationError
+from ..model.crane import CraneModel
 
 
 @dataclass(frozen=True)

@@ -60,10 +60,10 @@ def run(
     ] = False,
 ) -> None:
     """Simulate one scenario and print its summary."""
+    from ..scenario import load_scenario
+    from ..solve.simulate import simulate
     from .progress import ProgressBar
-    from .runner import simulate
-    from .scenario import load_scenario
-    from .study_cli import output_file
+    from .study import output_file
 
     loaded = load_scenario(scenario)
     # --out writes netCDF whatever the name, so a name that says otherwise is a mistake.
@@ -100,7 +100,7 @@ def demo(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> None:
     """Run the representative QD-300t/31m crane move; write its figures and summary."""
-    from .study_cli import demo_command
+    from .study import demo_command
 
     demo_command(out, scenario, quiet)
 
@@ -124,7 +124,7 @@ def reproduce(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> None:
     """Rerun every numerical study of the source paper; write figures, table and report."""
-    from .study_cli import reproduce_command
+    from .study import reproduce_command
 
     reproduce_command(out, quick, crane, quiet)
 
@@ -137,7 +137,7 @@ def plot(
     ] = None,
 ) -> None:
     """Time histories and the swing phase plane of a saved run."""
-    from .study_cli import plot_command
+    from .study import plot_command
 
     plot_command(results, out)
 
@@ -159,7 +159,7 @@ def animate(
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
 ) -> None:
     """Animate a saved run: deflected girder (exaggerated), trolley and swinging payload."""
-    from .study_cli import animate_command
+    from .study import animate_command
 
     animate_command(results, output, frames, fps, scale, swing_scale, quiet)
 
@@ -186,7 +186,7 @@ def sweep(
     ] = False,
 ) -> None:
     """Run a parameter study on dask.distributed into a resumable Zarr store."""
-    from .sweep import sweep_command
+    from ..sweep.run import sweep_command
 
     sweep_command(sweep_file, out, scheduler, workers, save_histories, overwrite, retry_failed)
 
@@ -200,7 +200,7 @@ def sweep_export(
     ] = None,
 ) -> None:
     """Export the per-case summary metrics of a sweep to CSV or Parquet."""
-    from .sweepstore import export_summary
+    from ..sweep.store import export_summary
 
     typer.echo(f"summary written to {export_summary(store, out, format_)}")
 
@@ -223,7 +223,7 @@ def sweep_plot(
     ] = None,
 ) -> None:
     """Plot a metric of a sweep: lines over one axis, or a heatmap over two."""
-    from .sweepplot import plot_command
+    from ..sweep.plot import plot_command
 
     typer.echo(f"figure written to {plot_command(store, metric, x, hue, y, select or [], out)}")
 
@@ -232,8 +232,8 @@ def _warn_resonance(scenario) -> None:
     """One line on stderr when the cable length is near the swing-girder resonance."""
     import numpy as np
 
-    from .analysis import resonance_warning
-    from .errors import CranedynError
+    from ..analysis.frequencies import resonance_warning
+    from ..errors import CranedynError
 
     try:
         with np.errstate(all="ignore"):
@@ -261,7 +261,7 @@ def modes(
     json_: Annotated[bool, typer.Option("--json", help="Print the table as JSON.")] = False,
 ) -> None:
     """Girder frequencies (unloaded and loaded), pendulum frequency and resonance lengths."""
-    from .analysis_cli import modes_command
+    from .analysis import modes_command
 
     modes_command(scenario, position, plot, json_)
 
@@ -279,14 +279,14 @@ def design_motion(
     json_: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
 ) -> None:
     """Compare acceleration profiles and ZV/ZVD input shapers for residual swing."""
-    from .analysis_cli import design_motion_command
+    from .analysis import design_motion_command
 
     design_motion_command(scenario, simulate, plot, json_)
 
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning every cranedyn error into one line and exit code 2."""
-    from .errors import CranedynError
+    from ..errors import CranedynError
 
     args = sys.argv[1:] if argv is None else list(argv)
     try:

@@ -26,7 +26,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from .errors import ScenarioError, did_you_mean
+from ..errors import ScenarioError, did_you_mean
 
 PROFILES = ("constant", "ramp", "sine", "uniform", "table")
 MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
@@ -441,7 +441,7 @@ def _check_consistency(s: Scenario) -> None:
         )
     # Building the motion reads and checks a table file and the number of steps, so every
     # input error surfaces here, when the scenario is loaded, not in the middle of a run.
-    from .motion import check_step_count, trolley_motion
+    from ..motion import check_step_count, trolley_motion
 
     motion = trolley_motion(s)
     duration = s.simulation.duration if s.simulation.duration is not None else motion.end_time

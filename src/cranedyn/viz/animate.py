@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import CranedynError
-from .result import Result, atomic_write
+from ..errors import CranedynError
+from ..result import Result, atomic_write
 
 #: file extensions the pillow writer handles as animations
 FORMATS = (".gif",)
@@ -68,7 +68,7 @@ def build_scene(
     from matplotlib.figure import Figure
     from matplotlib.patches import Circle, Rectangle
 
-    from .girder import ModalGirder
+    from ..model.girder import ModalGirder
 
     s = result.scenario
     girder = ModalGirder.from_scenario(s)

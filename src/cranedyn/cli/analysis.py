@@ -12,11 +12,11 @@ from pathlib import Path
 import numpy as np
 import typer
 
-from .errors import CranedynError
+from ..errors import CranedynError
 
 
 def _save_figure(fig, path: Path) -> Path:
-    from .result import atomic_write
+    from ..result import atomic_write
 
     suffix = path.suffix.lstrip(".").lower() or "png"
     if suffix not in ("png", "pdf", "svg"):
@@ -29,8 +29,8 @@ def _save_figure(fig, path: Path) -> Path:
 def modes_command(scenario_path: Path, position: float | None, plot: Path | None, json_: bool):
     """Print the frequency table of a scenario's crane (trolley at ``position``, default
     midspan), the pendulum frequency and the resonance cable lengths."""
-    from .analysis import frequency_table, resonance_band, swing_length
-    from .scenario import load_scenario
+    from ..analysis.frequencies import frequency_table, resonance_band, swing_length
+    from ..scenario import load_scenario
 
     scenario = load_scenario(scenario_path)
     span = scenario.girder.length
@@ -53,7 +53,7 @@ def modes_command(scenario_path: Path, position: float | None, plot: Path | None
         "distance_from_resonance_band": band.distance(length),
     }
     if plot is not None:
-        from .analysis_plots import plot_frequencies
+        from ..viz.analysis import plot_frequencies
 
         data["plot"] = str(_save_figure(plot_frequencies(scenario), plot))
     if json_:
@@ -96,8 +96,8 @@ def design_motion_command(
     scenario_path: Path, simulate: bool, plot_dir: Path | None, json_: bool
 ) -> None:
     """Print the profile × shaper comparison, the residual-swing minima, and write figures."""
-    from .motion_design import design_options, residual_swing_map, sensitivity_curve
-    from .scenario import load_scenario
+    from ..analysis.motion_design import design_options, residual_swing_map, sensitivity_curve
+    from ..scenario import load_scenario
 
     scenario = load_scenario(scenario_path)
     if scenario.motion.profile == "uniform":
@@ -126,7 +126,7 @@ def design_motion_command(
             for p in ("constant", "ramp", "sine")
         }
     if plot_dir is not None:
-        from .analysis_plots import plot_residual_swing_map, plot_shaper_sensitivity
+        from ..viz.analysis import plot_residual_swing_map, plot_shaper_sensitivity
 
         files = []
         if swing_map is not None:

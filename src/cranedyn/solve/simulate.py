@@ -12,18 +12,18 @@ from typing import Any
 
 import numpy as np
 
-from .errors import numerical_failures_as_errors
-from .girder import ModalGirder
-from .models import build_model
-from .motion import TimeGrid, trolley_motion
-from .newmark import Drive, NewmarkSettings, Trajectory, integrate, output_rows
-from .result import STEP_EXTREMES, Result
-from .scenario import Scenario, load_scenario
+from ..errors import numerical_failures_as_errors
+from ..model.crane import build_model
+from ..model.girder import ModalGirder
+from ..motion import TimeGrid, trolley_motion
+from ..result import STEP_EXTREMES, Result
+from ..scenario import Scenario, load_scenario
+from .reference import Drive, NewmarkSettings, Trajectory, integrate, output_rows
 
 
 def kernel_integrate(model, drive: Drive, u0, v0, settings: NewmarkSettings) -> Trajectory:
-    """The compiled kernel behind the :func:`~cranedyn.newmark.integrate` signature."""
-    from .kernels import integrate as compiled  # numba is imported only when asked for
+    """The compiled kernel behind the :func:`~cranedyn.solve.reference.integrate` signature."""
+    from .kernel import integrate as compiled  # numba is imported only when asked for
 
     return compiled(model, drive, u0, v0, settings)
 
@@ -149,7 +149,7 @@ def simulate(
 def _simulate_streamed(scenario: Scenario, progress) -> Result:
     """The kernel path: the motion is sampled chunk by chunk and only the kept rows are
     stored, so memory does not grow with the duration when ``output_every`` > 1."""
-    from . import kernels  # numba is imported only when a kernel run is asked for
+    from . import kernel as kernels  # numba is imported only when a kernel run is asked for
 
     model, motion, grid, u0, v0, settings = _setup(scenario)
     run = kernels.run(

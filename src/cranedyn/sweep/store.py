@@ -34,8 +34,8 @@ from typing import Any
 
 import numpy as np
 
-from .errors import CranedynError, did_you_mean
-from .result import VARIABLES, atomic_write
+from ..errors import CranedynError, did_you_mean
+from ..result import VARIABLES, atomic_write
 
 FORMAT = "cranedyn-sweep"
 FORMAT_VERSION = 1
@@ -65,7 +65,7 @@ def metric_unit(name: str) -> str | None:
 
 def _field_info(key: str) -> tuple[str, str]:
     """(unit, description) of a dotted scenario key, from the schema."""
-    from .sweep import field_info, field_unit
+    from ..scenario.keys import field_info, field_unit
 
     info = field_info(key)
     return field_unit(key), (info.description or "") if info is not None else ""
@@ -242,7 +242,7 @@ class SweepStore:
         import xarray as xr
         import zarr
 
-        from . import __version__
+        from .. import __version__
 
         n = len(sweep)
         chunk = max(1, min(chunk, n))

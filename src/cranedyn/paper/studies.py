@@ -32,9 +32,9 @@ from typing import Any
 
 import numpy as np
 
-from .analysis import resonance_cable_length  # the paper's resonance statement, 4.2.3
-from .result import Result
-from .scenario import Scenario, load_scenario
+from ..analysis.frequencies import resonance_cable_length  # the paper's resonance statement, 4.2.3
+from ..result import Result
+from ..scenario import Scenario, load_scenario
 
 #: the paper's order of the acceleration curves in section 4.2.2 (Fig. 6 (a)-(c))
 PROFILES = ("constant", "sine", "ramp")
@@ -161,7 +161,7 @@ def plan(quick: bool = False, crane: Scenario | None = None) -> dict[str, Scenar
 
 
 def _move_end(scenario: Scenario) -> float:
-    from .motion import trolley_motion
+    from ..motion import trolley_motion
 
     return float(trolley_motion(scenario).end_time)
 
@@ -234,7 +234,7 @@ def run_studies(
     quick, crane
         Recorded in the output (the runs already carry their settings).
     """
-    from .runner import simulate
+    from ..solve.simulate import simulate
 
     out = StudyResults(runs={}, quick=quick, crane=crane)
     without: dict[str, np.ndarray] = {}
@@ -376,7 +376,7 @@ def rigid_pendulum_swing(
 
 def run_swing_reference(result: Result) -> np.ndarray:
     """:func:`rigid_pendulum_swing` at a run's output times, for the run's own scenario."""
-    from .motion import trolley_motion
+    from ..motion import trolley_motion
 
     s = result.scenario
     return rigid_pendulum_swing(
@@ -435,8 +435,8 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
     Each row: ``study``, ``quantity``, ``case``, ``value``, ``unit``, ``paper`` (None if the
     paper gives no number) and ``note`` (where the parameters come from).
     """
-    from .girder import ModalGirder
-    from .motion import trolley_motion
+    from ..model.girder import ModalGirder
+    from ..motion import trolley_motion
 
     rows: list[dict[str, Any]] = []
     runs = res.runs

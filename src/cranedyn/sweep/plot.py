@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from .errors import CranedynError, did_you_mean
+from ..errors import CranedynError, did_you_mean
 
 
 def _pick(name: str, allowed: Sequence[str], what: str, option: str) -> str:
@@ -69,7 +69,7 @@ def plot_sweep(
     Parameters
     ----------
     ds : xarray.Dataset
-        From :func:`cranedyn.sweepstore.open_sweep`.
+        From :func:`cranedyn.sweep.store.open_sweep`.
     metric
         A summary metric of the store, e.g. ``max_midspan_deflection_m``.
     x
@@ -88,7 +88,7 @@ def plot_sweep(
     """
     from matplotlib.figure import Figure
 
-    from .sweepstore import summary_table
+    from .store import summary_table
 
     axes = list(ds.attrs.get("axes", []))
     metrics = list(ds.attrs.get("metrics", []))
@@ -197,8 +197,8 @@ def plot_command(
     out: str | Path | None,
 ) -> Path:
     """``cranedyn sweep-plot``: draw and save the figure (format from the suffix)."""
-    from .result import atomic_write
-    from .sweepstore import open_sweep
+    from ..result import atomic_write
+    from .store import open_sweep
 
     fixed = {}
     for item in select:

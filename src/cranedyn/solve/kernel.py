@@ -1,7 +1,7 @@
 """The compiled Newmark-Newton step loop: O(N) work per step, no allocation in the loop.
 
 This is the fast path of :func:`cranedyn.simulate` (``simulation.integrator = "kernel"``). It
-integrates exactly the equations and the step sequence of :mod:`cranedyn.newmark` (the same
+integrates exactly the equations and the step sequence of :mod:`cranedyn.solve.reference` (the same
 predictors, the same exact Newton tangent, the same stopping test, the same restarts at motion
 breakpoints) and is tested against it to round-off.
 
@@ -48,9 +48,9 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .errors import CranedynError, SimulationError
-from .newmark import Drive, NewmarkSettings, Trajectory, output_rows
-from .result import STEP_EXTREMES
+from ..errors import CranedynError, SimulationError
+from ..result import STEP_EXTREMES
+from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 
 #: model name -> integer id used by the compiled dispatchers
 MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2, "elastic_pendulum": 3}
@@ -463,7 +463,7 @@ BORDER = {0: 0, 1: 0, 2: 1, 3: 2}
 
 
 def _parameters(model):
-    """Id, border size, linearity and constant arrays of a :class:`~cranedyn.models.CraneModel`."""
+    """Id, border size, linearity and constant arrays of a crane model (:mod:`cranedyn.model`)."""
     if model.name not in MODEL_IDS:
         raise CranedynError(
             f"simulation.model = {model.name!r} has no compiled kernel yet (kernels exist for "
@@ -581,7 +581,7 @@ def run(
     Raises
     ------
     SimulationError
-        As :func:`cranedyn.newmark.integrate`, with the same message.
+        As :func:`cranedyn.solve.reference.integrate`, with the same message.
     """
     model_id, nb, linear, par, tz, w2, k, s_mid, c_mid = _parameters(model)
     n = grid.n_steps
@@ -636,7 +636,7 @@ def run(
 def integrate(
     model, drive: Drive, u0: np.ndarray, v0: np.ndarray, settings: NewmarkSettings
 ) -> Trajectory:
-    """Drop-in replacement of :func:`cranedyn.newmark.integrate` on a pre-sampled drive.
+    """Drop-in replacement of :func:`cranedyn.solve.reference.integrate` on a pre-sampled drive.
 
     Returns every step, like the reference; :func:`run` is the memory-lean path.
     """

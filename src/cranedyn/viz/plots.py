@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .result import Result, atomic_write
+from ..result import Result, atomic_write
 
 MM = 1e3  # m -> mm
 #: the paper's labels of the motion phases in its Fig. 6
@@ -49,7 +49,7 @@ def phase_times(scenario) -> dict[str, float]:
     m = scenario.motion
     if m.profile not in ("constant", "ramp", "sine"):
         return {}
-    from .motion import trolley_motion
+    from ..motion import trolley_motion
 
     motion = trolley_motion(scenario)
     return {"A": 0.0, "B": motion.accel_time, "C": motion.accel_time + motion.cruise_time}
@@ -154,7 +154,7 @@ def motion_profiles(
     ``scenarios`` maps a legend label to a scenario; the kinematics come from the motion
     alone (no simulation).
     """
-    from .motion import trolley_motion
+    from ..motion import trolley_motion
 
     fig, axes = _figure(3, 1, size=(8.0, 8.0), sharex=True)
     for i, (label, scenario) in enumerate(scenarios.items()):

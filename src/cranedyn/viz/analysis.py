@@ -20,7 +20,7 @@ def _figure(width: float = 7.0, height: float = 4.2, ncols: int = 1, nrows: int 
 def plot_frequencies(scenario, modes: int = 3, samples: int = 61):
     """Loaded girder frequencies (Hz) against the trolley position, with the unloaded ones,
     the pendulum frequency and twice it (the resonance criterion)."""
-    from .analysis import frequencies_along_span, frequency_table
+    from ..analysis.frequencies import frequencies_along_span, frequency_table
 
     table = frequency_table(scenario)
     span = scenario.girder.length
@@ -48,7 +48,7 @@ def plot_frequencies(scenario, modes: int = 3, samples: int = 61):
 def plot_residual_swing_map(scenario, swing_map: dict | None = None):
     """Residual swing (mrad) against the acceleration time (in swing periods) per profile,
     with the theoretical zeros marked."""
-    from .motion_design import SYMMETRIC, residual_swing_map
+    from ..analysis.motion_design import SYMMETRIC, residual_swing_map
 
     data = residual_swing_map(scenario) if swing_map is None else swing_map
     period = data["period"]
@@ -76,7 +76,7 @@ def plot_residual_swing_map(scenario, swing_map: dict | None = None):
 def plot_shaper_sensitivity(scenario, curve: dict | None = None, simulated: dict | None = None):
     """Residual swing fraction |H| of ZV and ZVD shapers against the real / design cable
     length, with optional simulated points ``{shaper: (ratios, fractions)}``."""
-    from .motion_design import sensitivity_curve
+    from ..analysis.motion_design import sensitivity_curve
 
     data = sensitivity_curve(scenario) if curve is None else curve
     ratio = data["length_ratio"]

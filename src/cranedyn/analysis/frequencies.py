@@ -20,7 +20,7 @@ Residual swing
     starts from rest leaves the residual amplitude ``(ω/g) |∫ a(t) e^{iωt} dt|`` with
     ``ω = √(g/l)``. For the symmetric profiles the integral has closed forms
     (:func:`phase_swing_amplitude`); an input shaper multiplies it by ``|H(ω)|``
-    (:mod:`cranedyn.shaping`).
+    (:mod:`cranedyn.motion.shapers`).
 """
 
 from __future__ import annotations
@@ -30,7 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .girder import ModalGirder
+from ..model.girder import ModalGirder
+from ..motion.swing import pendulum_frequency, rope_stiffness, swing_length
 
 # -- frequencies ---------------------------------------------------------------------------
 
@@ -84,16 +85,6 @@ def loaded_frequencies(
     return np.sqrt(np.clip(eigenvalues, 0.0, None))
 
 
-def rope_stiffness(scenario) -> float | None:
-    """Axial rope stiffness k (N/m) of an ``elastic_pendulum`` scenario, else None."""
-    p = scenario.payload
-    if scenario.simulation.model != "elastic_pendulum":
-        return None
-    if p.rope_stiffness is not None:
-        return p.rope_stiffness
-    return p.rope_EA / p.cable_length
-
-
 def scenario_frequencies(scenario, position: float) -> np.ndarray:
     """Loaded natural frequencies (rad/s) of a scenario's crane with the trolley at ``position``.
 
@@ -108,18 +99,6 @@ def scenario_frequencies(scenario, position: float) -> np.ndarray:
     if k is not None:
         return loaded_frequencies(girder, position, m_c, k, m_p)
     return loaded_frequencies(girder, position, m_c + m_p)
-
-
-def pendulum_frequency(gravity: float, cable_length: float) -> float:
-    """Small-angle swing frequency ``√(g/l)`` (rad/s) for g (m/s²) and l (m)."""
-    return math.sqrt(gravity / cable_length)
-
-
-def swing_length(scenario) -> float:
-    """Pendulum length (m) at rest: the cable length plus the static stretch of an elastic rope."""
-    k = rope_stiffness(scenario)
-    stretch = 0.0 if k is None else scenario.payload.mass * scenario.simulation.gravity / k
-    return scenario.payload.cable_length + stretch
 
 
 def resonance_cable_length(girder_frequency: float, gravity: float) -> float:
@@ -167,7 +146,7 @@ class ResonanceBand:
 
 def resonance_band(scenario, samples: int = 41) -> ResonanceBand:
     """Resonant cable lengths over the trolley positions the scenario's move visits on the span."""
-    from .motion import trolley_motion
+    from ..motion import trolley_motion
 
     motion = trolley_motion(scenario)
     span = scenario.girder.length
@@ -332,7 +311,7 @@ def residual_swing_closed_form(
     ``θ_res = phase amplitude × 2 |sin(ω D / (2 v_max))|``, times ``|H(ω)|`` of the shaper
     designed for ``shaper_frequency`` (rad/s, default ``omega``).
     """
-    from .shaping import shaper_gain
+    from ..motion.shapers import shaper_gain
 
     phase = phase_swing_amplitude(profile, max_speed, accel_time, omega, gravity)
     factor = 2 * abs(math.sin(omega * distance / (2 * max_speed)))

@@ -1,6 +1,6 @@
 """The paper's study as files: figures, the table of key numbers, and an HTML report.
 
-:func:`reproduce` runs every study of :mod:`cranedyn.studies` and writes into one folder::
+:func:`reproduce` runs every study of :mod:`cranedyn.paper.studies` and writes into one folder::
 
     index.html          the report: every figure, the table, a paragraph per study
     fig02_*.png ...     the figures, named after the paper's figure numbers
@@ -25,8 +25,8 @@ from typing import Any
 
 import numpy as np
 
+from ..result import atomic_write
 from . import studies
-from .result import atomic_write
 
 #: file stem -> (paper's figure, study id, caption)
 FIGURES: dict[str, tuple[str, str, str]] = {
@@ -99,8 +99,8 @@ TABLE_COLUMNS = ("study", "quantity", "case", "value", "unit", "paper", "note")
 
 def study_figures(res: studies.StudyResults):
     """Yield ``(stem, Figure)`` for every figure of :data:`FIGURES`, one at a time."""
-    from . import plots
-    from .girder import ModalGirder
+    from ..model.girder import ModalGirder
+    from ..viz import plots
 
     runs = res.runs
     yield (
@@ -384,7 +384,7 @@ def reproduce(
     out : path
         Output folder (created if needed; files in it are replaced).
     quick : bool
-        Coarse settings for a preview (see :func:`cranedyn.studies.plan`).
+        Coarse settings for a preview (see :func:`cranedyn.paper.studies.plan`).
     crane : Scenario, optional
         Run the crane studies on this crane instead of the representative set.
     progress : callable, optional
@@ -407,7 +407,7 @@ def reproduce(
     res = studies.run_studies(runs, progress=on_run, quick=quick, crane=label)
     rows = studies.table_rows(res)
     names = []
-    from .plots import save_figure
+    from ..viz.plots import save_figure
 
     for i, (stem, fig) in enumerate(study_figures(res)):
         if progress is not None:

@@ -1,0 +1,44 @@
+"""Analyses built on the model: frequencies and resonance, and anti-sway motion design.
+
+``cranedyn.analysis`` keeps the names it had as a module (the frequency and resonance
+functions of :mod:`cranedyn.analysis.frequencies`)."""
+
+from .frequencies import (
+    FrequencyTable,
+    ResonanceBand,
+    frequencies_along_span,
+    frequency_table,
+    loaded_frequencies,
+    local_minima,
+    pendulum_frequency,
+    phase_swing_amplitude,
+    residual_swing_closed_form,
+    residual_swing_of_motion,
+    resonance_band,
+    resonance_cable_length,
+    resonance_warning,
+    rope_stiffness,
+    scenario_frequencies,
+    swing_length,
+    swing_zero_times,
+)
+
+__all__ = [
+    "FrequencyTable",
+    "ResonanceBand",
+    "frequencies_along_span",
+    "frequency_table",
+    "loaded_frequencies",
+    "local_minima",
+    "pendulum_frequency",
+    "phase_swing_amplitude",
+    "resonance_band",
+    "resonance_cable_length",
+    "resonance_warning",
+    "residual_swing_closed_form",
+    "residual_swing_of_motion",
+    "rope_stiffness",
+    "scenario_frequencies",
+    "swing_length",
+    "swing_zero_times",
+]

@@ -1,0 +1,5 @@
+"""``python -m cranedyn.cli``: the same as the ``cranedyn`` command."""
+
+from .app import main
+
+main()

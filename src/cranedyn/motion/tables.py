@@ -1,0 +1,172 @@
+"""Time tables of trolley positions: reading the CSV file and checking the table and its
+spline against the span."""
+
+from __future__ import annotations
+
+import csv
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import ScenarioError
+from .profiles import TableMotion
+
+_TABLE_FORMAT = "a CSV file with a header row naming the columns time (s) and position (m)"
+
+
+def _column_name(header: str) -> str:
+    """``" Time (s)"`` -> ``time``: case, spaces and a unit in brackets do not matter."""
+    return re.sub(r"\s*[\(\[].*$", "", header.strip().lower())
+
+
+def read_table(path: str | Path) -> tuple[np.ndarray, np.ndarray, list[str]]:
+    """Read a CSV time table.
+
+    The first row that is not blank and not a ``#`` comment is the header; it names the
+    columns ``time`` (s) and ``position`` (m), in any order and case, optionally with a unit in
+    brackets (``time (s)``). Other columns are ignored.
+
+    Returns
+    -------
+    times, positions : ndarray, shape (n,)
+        Times (s) and positions (m).
+    lines : list of str, length n
+        Where each row came from (``"line 3"``), for error messages.
+    """
+    path = Path(path)
+    field = f"motion.file = '{path}'"
+    if path.is_dir():
+        raise ScenarioError(f"{field} is a directory; expected {_TABLE_FORMAT}")
+    if not path.is_file():
+        raise ScenarioError(
+            f"{field}: file not found; expected {_TABLE_FORMAT} (a relative path is taken "
+            "from the scenario file's folder)"
+        )
+    rows: list[tuple[int, list[str]]] = []
+    try:
+        # utf-8-sig: spreadsheet programs often start a CSV file with a byte-order mark.
+        with path.open(newline="", encoding="utf-8-sig") as fh:
+            reader = csv.reader(fh)
+            for row in reader:
+                if any(cell.strip() for cell in row) and not row[0].lstrip().startswith("#"):
+                    rows.append((reader.line_num, row))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise ScenarioError(f"{field} cannot be read ({exc}); expected {_TABLE_FORMAT}") from None
+    if not rows:
+        raise ScenarioError(f"{field} is empty; expected {_TABLE_FORMAT}")
+    line, header = rows[0]
+    names = [_column_name(h) for h in header]
+    if "time" not in names or "position" not in names:
+        raise ScenarioError(
+            f"{field}: header {_short(','.join(header))!r} on line {line} is not allowed: must "
+            "name the columns 'time' (s) and 'position' (m), e.g. 'time,position'"
+        )
+    it, ix = names.index("time"), names.index("position")
+    times, positions, lines = [], [], []
+    for line, row in rows[1:]:
+        try:
+            times.append(float(row[it]))
+            positions.append(float(row[ix]))
+        except (ValueError, IndexError):
+            raise ScenarioError(
+                f"{field}: line {line} {_short(','.join(row))!r} is not allowed: must hold two "
+                "numbers, time (s) and position (m)"
+            ) from None
+        lines.append(f"line {line}")
+    return np.array(times), np.array(positions), lines
+
+
+def _short(text: str, limit: int = 40) -> str:
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def check_table(
+    times: np.ndarray,
+    positions: np.ndarray,
+    span: float,
+    where: str,
+    rows: list[str] | None = None,
+) -> None:
+    """Raise ScenarioError unless the time table is usable.
+
+    Parameters
+    ----------
+    times, positions : ndarray, shape (n,)
+        Times (s) and positions (m).
+    span : float
+        Girder length L (m). Only the table's own positions are checked here; the spline
+        between the rows is checked by :func:`trolley_motion`.
+    where : str
+        The table's name in messages, e.g. ``motion.file = 'path'``.
+    rows : list of str, optional
+        Each row's name in messages (default ``row 1``, ``row 2``, ...).
+    """
+    times, positions = np.asarray(times, float), np.asarray(positions, float)
+    if len(times) != len(positions):
+        raise ScenarioError(
+            f"{where}: {len(times)} times and {len(positions)} positions is not allowed: must "
+            "have one position (m) for every time (s)"
+        )
+    if len(times) < 2:
+        raise ScenarioError(
+            f"{where}: {len(times)} row(s) is not allowed: must have at least 2 rows of time (s) "
+            "and position (m)"
+        )
+    name = rows if rows is not None else [f"row {k + 1}" for k in range(len(times))]
+    bad = ~np.isfinite(times) | ~np.isfinite(positions)
+    if bad.any():
+        k = int(np.argmax(bad))
+        raise ScenarioError(
+            f"{where}: {name[k]} (time {float(times[k])!r} s, position {float(positions[k])!r} m) "
+            "is not allowed: must be finite numbers"
+        )
+    if times[0] < 0:
+        raise ScenarioError(
+            f"{where}: time {float(times[0])!r} on {name[0]} is not allowed: must be >= 0 (unit: s)"
+        )
+    steps = np.diff(times)
+    if (steps <= 0).any():
+        k = int(np.argmax(steps <= 0))
+        raise ScenarioError(
+            f"{where}: time {float(times[k + 1])!r} on {name[k + 1]} after "
+            f"{float(times[k])!r} on {name[k]} is not allowed: times must be strictly "
+            "increasing (unit: s)"
+        )
+    outside = (positions < 0) | (positions > span)
+    if outside.any():
+        k = int(np.argmax(outside))
+        raise ScenarioError(
+            f"{where}: position {float(positions[k])!r} on {name[k]} is not allowed: must lie "
+            f"on the span [0, {span:g}] (unit: m)"
+        )
+
+
+def _check_table_path(motion: TableMotion, span: float, where: str, duration: float | None):
+    """The spline between the rows must stay on the span, and must not jump at rest."""
+    # Between rows the position's extremes are where the spline's speed is zero.
+    turns = motion._v.roots(extrapolate=False)
+    t = np.concatenate([motion.times, turns[np.isfinite(turns)]])
+    x = motion._x(t)
+    k = int(np.argmin(x)) if x.min() < 0 else int(np.argmax(x))
+    if x[k] < 0 or x[k] > span:
+        raise ScenarioError(
+            f"{where}: the spline through the rows reaches x = {x[k]:.6g} m at t = {t[k]:.6g} s, "
+            f"which is not allowed: the path must stay on the span [0, {span:g}] (unit: m); add "
+            "rows where it overshoots"
+        )
+    # The trolley rests before the first and after the last row; arriving there with speed
+    # would stop it dead (an unbounded acceleration).
+    t0, t1 = float(motion.times[0]), float(motion.times[-1])
+    edges = [t0] if t0 > 0 else []
+    if duration is not None and duration > t1:
+        edges.append(t1)
+    scale = max(float(np.ptp(motion.positions)) / (t1 - t0), 1e-300)
+    for edge in edges:
+        speed = float(motion._v(edge))
+        if abs(speed) > 1e-9 * scale:
+            raise ScenarioError(
+                f"motion.spline = '{motion.spline}' is not allowed for this table: the spline's "
+                f"speed at t = {edge:.6g} s is {speed:.3g} m/s, but the trolley rests before the "
+                "first and after the last row; use spline = 'clamped' (unit: m/s)"
+            )

@@ -1,0 +1,1 @@
+"""Figures (matplotlib) and the animation of a run, and the analysis figures."""
