@@ -165,7 +165,51 @@ def test_unknown_key_with_a_newline_stays_on_one_line():
 
 def test_several_problems_are_counted_on_one_line():
     text = message(changed(("trolley.mass", -1.0), ("payload.mass", -1.0)))
-    assert_mentions(text, "trolley.mass", "(and 1 more problem(s))")
+    assert_mentions(text, "trolley.mass = -1.0", "(and 1 more: payload.mass)")
+
+
+def test_every_problem_is_on_the_line_and_in_problems():
+    bad = [
+        ("girder.length", -1.0),
+        ("girder.youngs_modulus", "x"),
+        ("girder.density", 0.0),
+        ("girder.area", -2.0),
+        ("girder.second_moment", math.nan),
+        ("trolley.mass", True),
+        ("payload.mass", -5.0),
+    ]
+    with pytest.raises(ScenarioError) as info:
+        cranedyn.load_scenario(changed(*bad))
+    error = info.value
+    text = str(error)
+    first, _, rest = text.partition(" (and ")
+    assert first == "girder.length = -1.0 is not allowed: must be a finite number > 0 (unit: m)"
+    # the first problem in full, then the keys of the others, three named
+    assert rest == "6 more: girder.youngs_modulus, girder.density, girder.area, …)"
+    assert len(error.problems) == 7
+    assert error.keys == [k for k, _ in bad]
+    assert error.problems[0] == first
+    assert "trolley.mass = True is not allowed" in error.problems[5]
+    # every problem survives pickling (errors travel between dask processes)
+    import pickle
+
+    again = pickle.loads(pickle.dumps(error))
+    assert again.problems == error.problems and str(again) == text
+
+
+def test_consistency_problems_are_all_reported():
+    with pytest.raises(ScenarioError) as info:
+        cranedyn.load_scenario(
+            changed(
+                ("motion.start", 40.0),
+                ("motion.shaper", "zv"),
+                ("motion.profile", "uniform"),
+                ("payload.rope_EA", 1e9),
+                ("payload.rope_stiffness", 1e8),
+            )
+        )
+    assert info.value.keys == ["motion.start", "motion.shaper", "payload.rope_stiffness"]
+    assert str(info.value).endswith("(and 2 more: motion.shaper, payload.rope_stiffness)")
 
 
 @pytest.mark.parametrize(

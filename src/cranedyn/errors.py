@@ -17,7 +17,39 @@ class CranedynError(Exception):
 
 
 class ScenarioError(CranedynError, ValueError):
-    """The scenario (file, dictionary or table) is invalid."""
+    """The scenario (file, dictionary or table) is invalid.
+
+    Attributes
+    ----------
+    problems : list of str
+        Every problem found, each a full one-line message; the message of the exception is
+        the first of them, followed by the keys of the others.
+    keys : list of str
+        The dotted key each problem is about (``""`` where a problem names no single key).
+    """
+
+    def __init__(self, message: str, problems: Iterable[str] | None = None, keys=None):
+        super().__init__(message)
+        self.problems = list(problems) if problems else [message]
+        self.keys = list(keys) if keys else [""] * len(self.problems)
+
+    def __reduce__(self):
+        # Keep every problem across pickling (dask sends errors between processes).
+        return (type(self), (str(self), self.problems, self.keys))
+
+    @classmethod
+    def of(cls, problems: list[tuple[str, str]], listed: int = 3) -> ScenarioError:
+        """One error for several ``(key, message)`` problems: the first in full, then
+        ``(and 6 more: girder.youngs_modulus, girder.density, …)`` naming up to ``listed``
+        keys of the others."""
+        keys = [k for k, _ in problems]
+        messages = [" ".join(m.split()) for _, m in problems]
+        line = messages[0]
+        rest = [k or "(no key)" for k in keys[1:]]
+        if rest:
+            names = ", ".join(rest[:listed]) + (", …" if len(rest) > listed else "")
+            line += f" (and {len(rest)} more: {names})"
+        return cls(line, messages, keys)
 
 
 class OutputError(CranedynError, OSError):

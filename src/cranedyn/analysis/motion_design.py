@@ -66,7 +66,7 @@ def _theory(scenario, omega: float) -> float:
                 m.profile,
                 m.max_speed,
                 m.accel_time,
-                m.distance,
+                abs(m.distance),
                 omega,
                 g,
                 m.shaper,
@@ -144,14 +144,14 @@ def residual_swing_map(scenario, accel_times: np.ndarray | None = None) -> dict:
     m, g = scenario.motion, scenario.simulation.gravity
     omega = pendulum_frequency(g, swing_length(scenario))
     period = 2 * np.pi / omega
-    longest = m.distance / m.max_speed
+    longest = abs(m.distance) / m.max_speed
     if accel_times is None:
         accel_times = np.linspace(period / 50, min(longest, 6 * period), 400)
     accel_times = np.asarray(accel_times, dtype=float)
     out: dict = {"accel_time": accel_times, "period": period}
     for profile in SYMMETRIC:
         residual = residual_swing_closed_form(
-            profile, m.max_speed, accel_times, m.distance, omega, g
+            profile, m.max_speed, accel_times, abs(m.distance), omega, g
         )
         zeros = swing_zero_times(profile, omega, count=6)
         out[profile] = {
@@ -173,7 +173,7 @@ def _refine(profile, m, omega, g, accel_times, residual) -> np.ndarray:
         lo, hi = max(accel_times[0], guess - 1.5 * step), min(accel_times[-1], guess + 1.5 * step)
         found = minimize_scalar(
             lambda t: float(
-                residual_swing_closed_form(profile, m.max_speed, t, m.distance, omega, g)
+                residual_swing_closed_form(profile, m.max_speed, t, abs(m.distance), omega, g)
             ),
             bounds=(lo, hi),
             method="bounded",

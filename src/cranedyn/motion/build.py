@@ -6,9 +6,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .profiles import SymmetricMove, TableMotion, TrolleyMotion, UniformMotion
+from .profiles import SymmetricMove, TrolleyMotion, UniformMotion
 from .shapers import design_frequency, shaped_motion
-from .tables import _check_table_path, check_table, read_table
+from .tables import _check_table_path, check_table, read_table, table_motion
 
 if TYPE_CHECKING:
     from ..scenario import Scenario
@@ -43,7 +43,7 @@ def _base_motion(scenario: Scenario) -> TrolleyMotion:
         rows = [f"row {k + 1}" for k in range(len(times))]
         where = "motion.times/positions"
     check_table(times, positions, span, where, rows)
-    motion = TableMotion(times, positions, m.spline)
+    motion = table_motion(times, positions, m.spline, where)
     _check_table_path(motion, span, where, scenario.simulation.duration)
     return motion
 

@@ -93,7 +93,8 @@ class SymmetricMove(TrolleyMotion):
     accel_time : float
         Duration t_a of the acceleration (and of the deceleration) phase (s).
     distance : float
-        Travel D (m); must be >= v_max t_a.
+        Travel D (m), |D| >= v_max t_a; negative for a move toward x = 0 (the mirror image:
+        position, speed and acceleration change sign, the times do not).
     """
 
     def __init__(
@@ -103,6 +104,8 @@ class SymmetricMove(TrolleyMotion):
         self.start = start
         self.max_speed = max_speed
         self.accel_time = accel_time
+        self.direction = -1.0 if distance < 0 else 1.0
+        distance = abs(distance)
         self.cruise_time = max(distance / max_speed - accel_time, 0.0)
         self.distance = distance
         t_a, t_c = accel_time, self.cruise_time
@@ -143,19 +146,22 @@ class SymmetricMove(TrolleyMotion):
                 alpha, nu, xi = _accel_shape(self.profile, s)
                 x[here] = x_cruise + v_max * t_c + v_max * t_a * (s - xi)
                 v[here], a[here] = v_max * (1 - nu), -a0 * alpha
-        return Kinematics(self.start + x, v, a)
+        d = self.direction
+        return Kinematics(self.start + d * x, d * v, d * a)
 
 
 class UniformMotion(TrolleyMotion):
     """Constant speed from ``start`` for all time; the load may run off the span.
 
-    The default duration ends when ``start + distance`` is reached. ``span`` (m) is used
-    only to place breakpoints where the trolley enters or leaves the girder.
+    The default duration ends when ``start + distance`` is reached; a negative distance runs
+    toward x = 0 (at the speed -|speed|). ``span`` (m) is used only to place breakpoints where
+    the trolley enters or leaves the girder.
     """
 
     def __init__(self, start: float, speed: float, distance: float, span: float):
+        speed = -abs(speed) if distance < 0 else abs(speed)
         self.start, self.speed = start, speed
-        self.end_time = distance / speed
+        self.end_time = abs(distance) / abs(speed)
         self.stop_time = None
         self.peak_acceleration = 0.0
         crossings = [(edge - start) / speed for edge in (0.0, span)]

@@ -35,10 +35,23 @@ def read_table(path: str | Path) -> tuple[np.ndarray, np.ndarray, list[str]]:
         Where each row came from (``"line 3"``), for error messages.
     """
     path = Path(path)
-    field = f"motion.file = '{path}'"
-    if path.is_dir():
+    field = f"motion.file = {_short(repr(str(path)), 300)}"
+    if "\x00" in str(path):
+        raise ScenarioError(
+            f"{field} is not allowed: a file name cannot hold a null (NUL) character; expected "
+            f"{_TABLE_FORMAT}"
+        )
+    try:
+        is_dir, is_file = path.is_dir(), path.is_file()
+    except (OSError, ValueError) as exc:
+        # A name too long for the file system.
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise ScenarioError(
+            f"{field} cannot be read ({reason}); expected {_TABLE_FORMAT}"
+        ) from None
+    if is_dir:
         raise ScenarioError(f"{field} is a directory; expected {_TABLE_FORMAT}")
-    if not path.is_file():
+    if not is_file:
         raise ScenarioError(
             f"{field}: file not found; expected {_TABLE_FORMAT} (a relative path is taken "
             "from the scenario file's folder)"
@@ -140,6 +153,26 @@ def check_table(
             f"{where}: position {float(positions[k])!r} on {name[k]} is not allowed: must lie "
             f"on the span [0, {span:g}] (unit: m)"
         )
+
+
+def table_motion(times, positions, spline: str, where: str) -> TableMotion:
+    """The TableMotion of a checked table; a spline that is not finite (times so close
+    together that its slopes overflow) is a ScenarioError naming the closest rows."""
+    try:
+        with np.errstate(all="ignore"):
+            motion = TableMotion(times, positions, spline)
+            finite = bool(np.isfinite(motion._x.c).all())
+    except ValueError:
+        finite = False
+    if not finite:
+        steps = np.diff(np.asarray(times, float))
+        k = int(np.argmin(steps))
+        raise ScenarioError(
+            f"{where}: times {float(times[k])!r} and {float(times[k + 1])!r} s (rows {k + 1} and "
+            f"{k + 2}) are {float(steps[k]):.3g} s apart, too close for the cubic spline (its "
+            "speed would not be finite); must be farther apart (unit: s)"
+        )
+    return motion
 
 
 def _check_table_path(motion: TableMotion, span: float, where: str, duration: float | None):

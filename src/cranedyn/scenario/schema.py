@@ -9,6 +9,7 @@ naming the field, the bad value, what is allowed and the unit.
 from __future__ import annotations
 
 import difflib
+import reprlib
 import tomllib
 import typing
 from collections.abc import Mapping
@@ -27,6 +28,7 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from ..errors import ScenarioError, did_you_mean
+from ..motion.grid import MAX_STEPS
 
 PROFILES = ("constant", "ramp", "sine", "uniform", "table")
 MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
@@ -46,8 +48,12 @@ class _Section(BaseModel):
     @field_validator("*", mode="before")
     @classmethod
     def _numbers_are_numbers(cls, value: Any, info: ValidationInfo) -> Any:
-        if _expects_number(cls.model_fields[info.field_name].annotation):
+        annotation = cls.model_fields[info.field_name].annotation
+        if _expects_number(annotation):
             return _no_text(value)
+        if annotation is bool and not isinstance(value, bool):
+            # pydantic's lax mode reads "yes", 1 and 1.0 as true; a switch is true or false.
+            raise PydanticCustomError("bool_type", "Input should be true or false")
         return value
 
 
@@ -127,7 +133,9 @@ class Motion(_Section):
     start: float | None = _field(None, "m", "trolley position at t = 0 (default 0)", ge=0)
     max_speed: float | None = _field(None, "m/s", "cruise speed (the speed, for uniform)", gt=0)
     accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
-    distance: float | None = _field(None, "m", "distance travelled", gt=0)
+    distance: float | None = _field(
+        None, "m", "distance travelled (negative: a move toward x = 0), not 0"
+    )
     file: str | None = _field(None, "-", "CSV time table with columns time (s), position (m)")
     times: tuple[_Number, ...] | None = _field(None, "s", "inline time table: times")
     positions: tuple[_Number, ...] | None = _field(None, "m", "inline time table: positions")
@@ -141,6 +149,13 @@ class Motion(_Section):
     shaper_frequency: float | None = _field(
         None, "rad/s", "swing frequency the shaper cancels (default sqrt(g / cable_length))", gt=0
     )
+
+    @field_validator("distance")
+    @classmethod
+    def _distance_is_not_zero(cls, value: float | None) -> float | None:
+        if value == 0:
+            raise PydanticCustomError("non_zero", "Input should not be 0")
+        return value
 
 
 class Simulation(_Section):
@@ -175,6 +190,8 @@ class Simulation(_Section):
         "keep every k-th step in the time histories (the last step always; the summary still "
         "covers every step)",
         ge=1,
+        # no run has more steps (motion.MAX_STEPS): a larger k keeps the first and last row
+        le=MAX_STEPS,
     )
     resonance_margin: float = _field(
         0.1,
@@ -274,9 +291,17 @@ def _dotted(loc: tuple[Any, ...]) -> str:
     return text
 
 
+def _key_of(loc: tuple[Any, ...]) -> str:
+    """The dotted scenario key an error location points into (``motion.times`` for
+    ``("motion", "times", 3)``)."""
+    return ".".join(str(part) for part in loc if not isinstance(part, int))
+
+
 def _show(value: Any, limit: int = 40) -> str:
     """A short, single-line repr of a bad value."""
-    text = repr(value)
+    # reprlib bounds the depth and length of containers (a value nested thousands deep
+    # would exhaust the recursion limit of repr).
+    text = reprlib.repr(value) if isinstance(value, (dict, list, tuple)) else repr(value)
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
@@ -292,6 +317,8 @@ def _number_rule(info: Any) -> str:
     args = typing.get_args(info.annotation) if info is not None else ()
     whole = info is not None and (info.annotation is int or int in args)
     kind = "a whole number" if whole else "a finite number"
+    if info is not None and "not 0" in (info.description or ""):
+        bounds.append("not 0 (negative: a move toward x = 0)")
     return " ".join([kind, " and ".join(bounds)]).strip()
 
 
@@ -314,6 +341,7 @@ _NUMBER_ERRORS = {
     "int_type",
     "int_from_float",
     "number_type",
+    "non_zero",
 }
 
 #: what other pydantic error types ask for
@@ -363,82 +391,113 @@ def _describe(error: Mapping[str, Any]) -> str:
     return f"{name} = {_show(value)} is not allowed: {allowed}{unit}"
 
 
-def _check_consistency(s: Scenario) -> None:
-    """Checks that involve several fields, after each field is valid on its own."""
+def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
+    """Checks that involve several fields, after each field is valid on its own: a list of
+    ``(key, message)`` problems, empty when the scenario is consistent."""
+    problems: list[tuple[str, str]] = []
+
+    def problem(key: str, message: str) -> None:
+        problems.append((key, message))
+
     m, L = s.motion, s.girder.length
     if m.profile in ("constant", "ramp", "sine", "uniform"):
         for key in ("max_speed", "distance") + (() if m.profile == "uniform" else ("accel_time",)):
             if getattr(m, key) is None:
                 unit = _unit_of(Scenario, ("motion", key))
-                raise ScenarioError(
+                sign = "non-zero" if key == "distance" else "> 0"
+                problem(
+                    f"motion.{key}",
                     f"motion.{key}: missing required value for profile '{m.profile}'; must be a "
-                    f"finite number > 0 (unit: {unit})"
+                    f"finite number {sign} (unit: {unit})",
                 )
     start = m.start or 0.0
     if start > L:
-        raise ScenarioError(
-            f"motion.start = {start!r} is not allowed: must lie on the span [0, {L}] (unit: m)"
+        problem(
+            "motion.start",
+            f"motion.start = {start!r} is not allowed: must lie on the span [0, {L}] (unit: m)",
         )
-    if m.profile in ("constant", "ramp", "sine"):
+    if m.profile in ("constant", "ramp", "sine") and not problems:
         reach = m.max_speed * m.accel_time
-        if m.distance < reach:
-            raise ScenarioError(
+        if abs(m.distance) < reach:
+            problem(
+                "motion.distance",
                 f"motion.distance = {m.distance!r} is too short to reach motion.max_speed = "
-                f"{m.max_speed!r} m/s in motion.accel_time = {m.accel_time!r} s: must be >= "
-                f"max_speed * accel_time = {reach:.6g} (unit: m)"
+                f"{m.max_speed!r} m/s in motion.accel_time = {m.accel_time!r} s: |distance| must "
+                f"be >= max_speed * accel_time = {reach:.6g} (unit: m)",
             )
-        if start + m.distance > L:
-            raise ScenarioError(
+        end = start + m.distance
+        if end > L or end < 0:
+            allowed = f"<= {L - start:.6g}" if end > L else f">= {-start:.6g}"
+            problem(
+                "motion.distance",
                 f"motion.distance = {m.distance!r} is not allowed: the trolley would run off the "
-                f"span (start + distance = {start + m.distance:.6g} > length = {L}); must be <= "
-                f"{L - start:.6g} (unit: m)"
+                f"span (start + distance = {end:.6g}, outside [0, {L}]); must be {allowed} "
+                "(negative: a move toward x = 0) (unit: m)",
             )
     if m.profile == "table":
         has_inline = m.times is not None or m.positions is not None
         if (m.file is None) == (not has_inline):
-            raise ScenarioError(
+            problem(
+                "motion.file",
                 "motion.file: profile 'table' needs either motion.file (a CSV path) or both "
-                "motion.times and motion.positions, not both or neither"
+                "motion.times and motion.positions, not both or neither",
             )
-        if has_inline and (m.times is None or m.positions is None):
+        elif has_inline and (m.times is None or m.positions is None):
             given, absent = ("positions", "times") if m.times is None else ("times", "positions")
-            raise ScenarioError(
+            problem(
+                f"motion.{absent}",
                 f"motion.{absent}: missing required value; motion.{given} needs motion.{absent}, "
-                "a list of the same length (times in s, positions in m)"
+                "a list of the same length (times in s, positions in m)",
             )
         for key in ("start", "max_speed", "accel_time", "distance"):
             if getattr(m, key) is not None:
-                raise ScenarioError(
-                    f"motion.{key} = {getattr(m, key)!r} is not used by profile 'table' (the table "
-                    "gives the positions); remove it"
+                problem(
+                    f"motion.{key}",
+                    f"motion.{key} = {getattr(m, key)!r} is not used by profile 'table' (the "
+                    "table gives the positions); remove it",
                 )
     elif m.file is not None or m.times is not None or m.positions is not None:
-        raise ScenarioError(
-            f"motion.file/times/positions are only used by profile 'table', not '{m.profile}'"
+        key = next(k for k in ("file", "times", "positions") if getattr(m, k) is not None)
+        problem(
+            f"motion.{key}",
+            f"motion.file/times/positions are only used by profile 'table', not '{m.profile}'",
         )
     if m.shaper != "none" and m.profile == "uniform":
-        raise ScenarioError(
+        problem(
+            "motion.shaper",
             f"motion.shaper = {m.shaper!r} is not allowed with profile 'uniform' (it never stops, "
-            "so there is no swing to cancel); allowed: constant, ramp, sine, table"
+            "so there is no swing to cancel); allowed: constant, ramp, sine, table",
         )
     p = s.payload
     if p.rope_EA is not None and p.rope_stiffness is not None:
-        raise ScenarioError(
+        problem(
+            "payload.rope_stiffness",
             f"payload.rope_stiffness = {p.rope_stiffness!r} conflicts with payload.rope_EA = "
-            f"{p.rope_EA!r}: give one of them (k = EA / cable_length), not both"
+            f"{p.rope_EA!r}: give one of them (k = EA / cable_length), not both",
         )
     if s.simulation.model == "elastic_pendulum" and p.rope_EA is None and p.rope_stiffness is None:
-        raise ScenarioError(
+        problem(
+            "payload.rope_EA",
             "payload.rope_EA: missing required value for model 'elastic_pendulum' (unit: N); "
-            "or give payload.rope_stiffness (unit: N/m)"
+            "or give payload.rope_stiffness (unit: N/m)",
         )
     if s.simulation.newmark_beta < s.simulation.newmark_gamma / 2 - 1e-15:
         # Conditionally stable Newmark variants are legal but worth knowing about; the
         # nonlinear pendulum makes them easy to blow up, so we refuse them outright.
-        raise ScenarioError(
+        problem(
+            "simulation.newmark_beta",
             f"simulation.newmark_beta = {s.simulation.newmark_beta!r} is not allowed: must be >= "
-            f"newmark_gamma / 2 = {s.simulation.newmark_gamma / 2:.6g} for unconditional stability"
+            f"newmark_gamma / 2 = {s.simulation.newmark_gamma / 2:.6g} for unconditional "
+            "stability",
         )
+    return problems
+
+
+def _check_consistency(s: Scenario) -> None:
+    """Raise one ScenarioError naming every consistency problem, then build the motion."""
+    problems = _consistency_problems(s)
+    if problems:
+        raise ScenarioError.of(problems)
     # Building the motion reads and checks a table file and the number of steps, so every
     # input error surfaces here, when the scenario is loaded, not in the middle of a run.
     from ..motion import check_step_count, trolley_motion
@@ -448,18 +507,32 @@ def _check_consistency(s: Scenario) -> None:
     check_step_count(motion.breakpoints, duration, s.simulation.dt)
 
 
-def _read_toml(path: Path) -> dict[str, Any]:
-    if not path.exists():
-        raise ScenarioError(f"scenario: file '{path}' not found")
-    if path.is_dir():
-        raise ScenarioError(f"scenario: '{path}' is a directory, expected a .toml file")
+def read_toml_file(path: Path, what: str = "scenario") -> dict[str, Any]:
+    """The TOML document in ``path`` as a dict; every failure is a one-line ScenarioError
+    starting with ``what``. A UTF-8 byte-order mark (which editors on Windows write) is
+    skipped, as it is in CSV tables."""
     try:
-        with path.open("rb") as fh:
-            return tomllib.load(fh)
+        if "\x00" in str(path):
+            raise ValueError("a file name cannot hold a null (NUL) character")
+        if not path.exists():
+            raise ScenarioError(f"{what}: file '{path}' not found")
+        if path.is_dir():
+            raise ScenarioError(f"{what}: '{path}' is a directory, expected a .toml file")
+        text = path.read_bytes().decode("utf-8-sig")
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"scenario: '{path}' is not valid TOML: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(f"scenario: cannot read '{path}': {exc}") from None
+        raise ScenarioError(f"{what}: '{path}' is not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ScenarioError(
+            f"{what}: '{path}' is not valid TOML for cranedyn: its brackets are nested too deeply"
+        ) from None
+    except (OSError, UnicodeDecodeError, ValueError) as exc:
+        # ValueError: a path holding a NUL byte; OSError: unreadable, or a name too long.
+        reason = getattr(exc, "strerror", None) or str(exc)
+        raise ScenarioError(f"{what}: cannot read {_show(str(path), 300)}: {reason}") from None
+
+
+_read_toml = read_toml_file
 
 
 def load_scenario(source: str | Path | Mapping[str, Any] | Scenario) -> Scenario:
@@ -491,7 +564,12 @@ def load_scenario(source: str | Path | Mapping[str, Any] | Scenario) -> Scenario
         if isinstance(motion, dict) and isinstance(motion.get("file"), str):
             table = Path(motion["file"])
             if not table.is_absolute():
-                motion["file"] = str((path.parent / table).resolve())
+                try:
+                    motion["file"] = str((path.parent / table).resolve())
+                except (OSError, ValueError):
+                    # A name no file system accepts (NUL byte, too long): reading the table
+                    # reports it, naming motion.file.
+                    motion["file"] = str(path.parent / table)
     elif isinstance(source, Mapping):
         data = dict(source)
     else:
@@ -504,8 +582,12 @@ def load_scenario(source: str | Path | Mapping[str, Any] | Scenario) -> Scenario
         # An unknown key first: a misspelt key or section also makes the real one "missing",
         # and the did-you-mean explains both.
         errors = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")
-        more = f" (and {len(errors) - 1} more problem(s))" if len(errors) > 1 else ""
         # One line, whatever a key or value holds: the CLI prints the message verbatim.
-        raise ScenarioError(" ".join((_describe(errors[0]) + more).splitlines())) from None
+        raise ScenarioError.of([(_key_of(e["loc"]), _describe(e)) for e in errors]) from None
+    except RecursionError:
+        raise ScenarioError(
+            "scenario: the tables are nested too deeply; a scenario has sections "
+            "girder, trolley, payload, motion and simulation holding values"
+        ) from None
     _check_consistency(scenario)
     return scenario

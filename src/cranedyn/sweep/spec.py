@@ -20,7 +20,6 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -32,6 +31,7 @@ from ..errors import ScenarioError, did_you_mean
 from ..result import VARIABLES
 from ..scenario import Scenario, load_scenario
 from ..scenario.keys import _is_int_field, check_key
+from ..scenario.schema import read_toml_file
 
 #: the keys a sweep file may hold at its top level
 SWEEP_KEYS = ("title", "base", "combine", "axes", "overrides", "batch_size", "histories")
@@ -301,13 +301,7 @@ def load_sweep(source: str | Path | Mapping[str, Any], base_dir: str | Path | No
     path: Path | None = None
     if isinstance(source, (str, Path)):
         path = Path(source)
-        if not path.is_file():
-            raise ScenarioError(f"sweep: file '{path}' not found")
-        try:
-            with path.open("rb") as fh:
-                data = tomllib.load(fh)
-        except tomllib.TOMLDecodeError as exc:
-            raise ScenarioError(f"sweep: '{path}' is not valid TOML: {exc}") from None
+        data = read_toml_file(path, "sweep")
         folder = path.resolve().parent
     else:
         data = dict(source)
