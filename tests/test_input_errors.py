@@ -190,8 +190,13 @@ def test_every_problem_is_on_the_line_and_in_problems():
     assert error.keys == [k for k, _ in bad]
     assert error.problems[0] == first
     assert "trolley.mass = True is not allowed" in error.problems[5]
-    # every problem survives pickling (errors travel between dask processes)
+    # every problem survives pickling, also as dask pickles errors (with tblib, which
+    # pickles the context too)
     import pickle
+
+    import tblib.pickling_support
+
+    tblib.pickling_support.install()
 
     again = pickle.loads(pickle.dumps(error))
     assert again.problems == error.problems and str(again) == text

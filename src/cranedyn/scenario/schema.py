@@ -576,18 +576,22 @@ def load_scenario(source: str | Path | Mapping[str, Any] | Scenario) -> Scenario
         raise ScenarioError(
             f"scenario: expected a path, a mapping or a Scenario, got {type(source).__name__}"
         )
+    errors = None
     try:
         scenario = Scenario.model_validate(data)
     except ValidationError as exc:
         # An unknown key first: a misspelt key or section also makes the real one "missing",
         # and the did-you-mean explains both.
         errors = sorted(exc.errors(), key=lambda e: e["type"] != "extra_forbidden")
-        # One line, whatever a key or value holds: the CLI prints the message verbatim.
-        raise ScenarioError.of([(_key_of(e["loc"]), _describe(e)) for e in errors]) from None
     except RecursionError:
         raise ScenarioError(
             "scenario: the tables are nested too deeply; a scenario has sections "
             "girder, trolley, payload, motion and simulation holding values"
         ) from None
+    if errors is not None:
+        # Raised outside the except block, so that the error carries no pydantic error as its
+        # context: one with a custom error type cannot be unpickled (dask sends errors between
+        # processes). One line, whatever a key or value holds: the CLI prints it verbatim.
+        raise ScenarioError.of([(_key_of(e["loc"]), _describe(e)) for e in errors])
     _check_consistency(scenario)
     return scenario
