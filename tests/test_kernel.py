@@ -27,6 +27,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import cranedyn
+from cranedyn.model.girder import ModalGirder
 from cranedyn.result import STEP_EXTREMES
 from cranedyn.solve import reference as newmark
 from cranedyn.solve.simulate import INTEGRATORS, prepare
@@ -102,8 +103,14 @@ def assert_same_run(kernel: cranedyn.Result, reference: cranedyn.Result) -> None
     assert np.all(err <= RTOL * np.max(np.abs(q_ref), axis=0))
     ks, rs = kernel.summary(), reference.summary()
     assert ks.keys() == rs.keys()
+    # The girder's speed at the stop can be a near-cancellation (a girder almost at rest):
+    # compare it on the scale of the speeds the run has, deflection times the top frequency.
+    omega = ModalGirder.from_scenario(reference.scenario).omega
+    speed_scale = np.max(np.abs(reference.trolley_deflection)) * omega[-1]
     for key, ref in rs.items():
-        if isinstance(ref, float):
+        if key == "trolley_deflection_rate_at_stop_m_s" and ref is not None:
+            assert ks[key] == pytest.approx(ref, rel=RTOL, abs=RTOL * speed_scale), key
+        elif isinstance(ref, float):
             assert ks[key] == pytest.approx(ref, rel=RTOL, abs=1e-300), key
         else:
             assert ks[key] == ref, key
@@ -264,7 +271,7 @@ def test_output_every_keeps_rows_and_exact_extremes(qd300, integrator):
     # ... which the kept rows alone would miss (so the check above can fail).
     assert np.max(thin.rope_tension) < full.summary()["max_rope_tension_N"]
     after = full.time >= full.stop_time
-    assert thin.summary()["residual_swing_amplitude_rad"] == np.max(np.abs(full.swing_angle[after]))
+    assert thin.summary()["max_abs_swing_after_stop_rad"] == np.max(np.abs(full.swing_angle[after]))
 
 
 def test_decimated_extremes_survive_netcdf(short_qd300, tmp_path):

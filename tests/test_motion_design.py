@@ -166,9 +166,8 @@ def _crane(qd300, **changes):
 
 
 def _residual(scenario):
-    motion = trolley_motion(scenario)
-    run = cranedyn.simulate(scenario.replace({"simulation.duration": motion.stop_time + PERIOD}))
-    return run.summary()["residual_swing_amplitude_rad"]
+    # the run ends at the stop: the amplitude comes from the state there
+    return cranedyn.simulate(scenario).summary()["residual_swing_amplitude_rad"]
 
 
 @pytest.mark.parametrize("profile", ["constant", "ramp", "sine"])

@@ -16,6 +16,8 @@ from typing import Any
 
 import numpy as np
 
+from .motion.swing import free_swing_amplitude, swing_length
+
 #: name -> (unit, long name) of every time history a Result carries
 VARIABLES: dict[str, tuple[str, str]] = {
     "trolley_position": ("m", "trolley position x_c"),
@@ -30,20 +32,36 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "midspan_moment": ("N m", "bending moment at midspan (sagging positive)"),
 }
 
+#: summary keys of the state at the trolley's stop (the first grid point at or after it): swing
+#: angle, swing rate, and the girder's vertical speed under the trolley; the residual swing
+#: amplitude is computed from them. None when the trolley does not stop within the run.
+STOP_STATE = (
+    "swing_angle_at_stop_rad",
+    "swing_rate_at_stop_rad_s",
+    "trolley_deflection_rate_at_stop_m_s",
+)
+
 #: summary keys that the integrators take over every step (``Result.extremes``), so that they
 #: stay exact when the stored time histories are decimated (``simulation.output_every``)
 STEP_EXTREMES = (
     "max_midspan_deflection_m",
     "time_of_max_midspan_deflection_s",
     "max_abs_swing_angle_rad",
-    "residual_swing_amplitude_rad",
+    "max_abs_swing_after_stop_rad",
     "max_abs_trolley_acceleration_m_s2",
     "max_wheel_load_N",
     "min_wheel_load_N",
     "max_rope_tension_N",
     "max_trolley_deflection_m",
     "max_midspan_moment_Nm",
+    *STOP_STATE,
 )
+
+
+def stop_threshold(stop_time: float, duration: float) -> float:
+    """Grid points at or after this time (s) count as "after the stop" at ``stop_time`` (s):
+    a round-off below it, so that the grid point on the stop itself is included."""
+    return stop_time - 1e-9 * max(1.0, duration)
 
 
 # The process's umask, read once at import (reading it means setting it, which is not
@@ -138,9 +156,13 @@ class Result:
     def summary(self) -> dict[str, Any]:
         """Key numbers of the run (SI units, JSON-serialisable).
 
-        ``residual_swing_amplitude_rad`` is the largest |θ| after the trolley has stopped, or
-        None if it never stops within the duration. Computed once per Result (a Result is
-        not changed after the run); each call returns a fresh copy.
+        ``residual_swing_amplitude_rad`` is the amplitude of the free swing after the trolley
+        has stopped, from the state at the stop
+        (:func:`~cranedyn.motion.swing.free_swing_amplitude`), whatever the duration;
+        ``max_abs_swing_after_stop_rad`` is the largest |θ| seen after the stop within the
+        duration. Both are None if the trolley does not stop within the duration. Computed
+        once per Result (a Result is not changed after the run); each call returns a fresh
+        copy.
         """
         cached = self.__dict__.get("_summary")
         if cached is None:
@@ -153,11 +175,21 @@ class Result:
         k = int(np.argmax(w))
         theta = np.abs(h["swing_angle"])
         duration = float(t[-1])
-        if self.stop_time is None or self.stop_time > duration:
-            residual = None
-        else:
-            after = t >= self.stop_time - 1e-9 * max(1.0, duration)
-            residual = float(theta[after].max())
+        stops = self.stop_time is not None and self.stop_time <= duration
+        after_stop = dict.fromkeys(("max_abs_swing_after_stop_rad", *STOP_STATE))
+        if stops:
+            after = t >= stop_threshold(self.stop_time, duration)
+            first = int(np.argmax(after))
+            # The stored row at the stop; the integrators record the state there (with the
+            # girder's speed, which no history holds) in ``extremes``, which override these.
+            after_stop.update(
+                {
+                    "max_abs_swing_after_stop_rad": float(theta[after].max()),
+                    "swing_angle_at_stop_rad": float(h["swing_angle"][first]),
+                    "swing_rate_at_stop_rad_s": float(h["swing_rate"][first]),
+                    "trolley_deflection_rate_at_stop_m_s": 0.0,
+                }
+            )
         out = {
             "model": self.scenario.simulation.model,
             "modes": self.scenario.simulation.modes,
@@ -165,7 +197,8 @@ class Result:
             "max_midspan_deflection_m": float(w[k]),
             "time_of_max_midspan_deflection_s": float(t[k]),
             "max_abs_swing_angle_rad": float(theta.max()),
-            "residual_swing_amplitude_rad": residual,
+            "residual_swing_amplitude_rad": None,  # from the state at the stop, below
+            **after_stop,
             "max_abs_trolley_acceleration_m_s2": float(np.abs(h["trolley_acceleration"]).max()),
             "max_wheel_load_N": float(h["wheel_load"].max()),
             "min_wheel_load_N": float(h["wheel_load"].min()),
@@ -175,6 +208,14 @@ class Result:
             "trolley_stop_time_s": self.stop_time,
         }
         out.update(self.extremes)
+        if stops:
+            out["residual_swing_amplitude_rad"] = free_swing_amplitude(
+                out["swing_angle_at_stop_rad"],
+                out["swing_rate_at_stop_rad_s"],
+                swing_length(self.scenario),
+                self.scenario.simulation.gravity,
+                out["trolley_deflection_rate_at_stop_m_s"],
+            )
         from .model.design import (
             design_summary,  # DAF, stress, deflection limit (needs the scenario)
         )

@@ -194,25 +194,7 @@ def test_newton_iteration_cap_is_used(integrator):
     assert "2 iterations" in str(info.value)
 
 
-# -- residual swing: null unless the trolley stops within the run --------------------------------
-
-
-@pytest.mark.parametrize("integrator", INTEGRATORS)
-def test_residual_swing_is_null_when_the_run_ends_before_the_stop(integrator):
-    """``residual_swing_amplitude_rad`` is None for a duration shorter than the move, and the
-    largest |θ| from the stop on for a duration beyond it."""
-    move = swinging_move(integrator).replace({"payload.initial_angle": 0.0})
-    stop = 2 * 2.0 + 3.0  # 2 m at 0.4 m/s: 2 s accelerating, 3 s cruising, 2 s braking
-    short = cranedyn.simulate(move.replace({"simulation.duration": stop - 1.0})).summary()
-    assert short["trolley_stop_time_s"] == pytest.approx(stop)
-    assert short["residual_swing_amplitude_rad"] is None
-    long_run = cranedyn.simulate(move.replace({"simulation.duration": stop + 4.0}))
-    summary = long_run.summary()
-    after = long_run.time >= stop - 1e-9
-    assert summary["residual_swing_amplitude_rad"] == pytest.approx(
-        np.max(np.abs(long_run.swing_angle[after])), rel=1e-12
-    )
-    assert summary["residual_swing_amplitude_rad"] > 0
+# -- residual swing: null unless the trolley stops (tests/validation/test_residual_swing.py) ------
 
 
 @pytest.mark.parametrize("integrator", INTEGRATORS)
@@ -221,6 +203,7 @@ def test_residual_swing_is_null_for_a_uniform_load(integrator):
     summary = cranedyn.simulate(crane(**{"simulation.integrator": integrator})).summary()
     assert summary["trolley_stop_time_s"] is None
     assert summary["residual_swing_amplitude_rad"] is None
+    assert summary["max_abs_swing_after_stop_rad"] is None
 
 
 # -- initial swing angle and rate --------------------------------------------------------------

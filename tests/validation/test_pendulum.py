@@ -36,8 +36,8 @@ V_MAX = 0.05  # m/s
 
 
 def run(accel_time: float, cruise_time: float, dt: float = 0.02, integrator: str = "kernel"):
-    """The QD-300t/31m crane made rigid, on a constant-acceleration move, one swing period
-    beyond the stop."""
+    """The QD-300t/31m crane made rigid, on a constant-acceleration move; the run ends at the
+    stop (the residual swing amplitude comes from the state there)."""
     base = cranedyn.load_scenario(
         {
             "girder": {
@@ -60,7 +60,6 @@ def run(accel_time: float, cruise_time: float, dt: float = 0.02, integrator: str
                 "model": "pendulum",
                 "modes": 2,
                 "dt": dt,
-                "duration": 2 * accel_time + cruise_time + PERIOD,
                 "gravity": G,
                 "integrator": integrator,
             },
@@ -88,7 +87,10 @@ def test_residual_swing_after_the_whole_move(integrator):
     summary = run(t_a, t_c, integrator=integrator).summary()
     expected = 4 * a0 / G * abs(np.sin(OMEGA * t_a / 2) * np.sin(OMEGA * (t_a + t_c) / 2))
     assert expected > 0.5 * a0 / G  # a case with a clearly non-zero residual swing
-    assert summary["residual_swing_amplitude_rad"] == pytest.approx(expected, rel=2e-3)
+    # The amplitude comes from the state at the stop (exact for the pendulum on a support at
+    # rest), so what is left is Newmark's phase error, second order in dt: 6.5e-4 at
+    # dt = 0.02 s, 1.6e-4 at 0.01 s, 4.0e-5 at 0.005 s (measured). θ²/16 < 2e-7 is nonlinear.
+    assert summary["residual_swing_amplitude_rad"] == pytest.approx(expected, rel=1e-3)
 
 
 @pytest.mark.parametrize("periods", [1, 2])

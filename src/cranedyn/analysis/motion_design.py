@@ -39,7 +39,8 @@ class MotionOption:
     residual_swing_theory_rad : float
         Linear theory on a rigid girder (closed form for the symmetric profiles).
     residual_swing_simulated_rad : float or None
-        Largest |θ| after the stop in the scenario's own model (None if not simulated).
+        Amplitude of the free swing after the stop in the scenario's own model
+        (``residual_swing_amplitude_rad``; None if not simulated).
     peak_acceleration_m_s2 : float
         Largest |a| of the trolley.
     move_time_s : float
@@ -77,7 +78,7 @@ def _theory(scenario, omega: float) -> float:
     return residual_swing_of_motion(trolley_motion(scenario), omega, g)
 
 
-def design_options(scenario, simulate: bool = True, settle: float | None = None):
+def design_options(scenario, simulate: bool = True, settle: float = 0.0):
     """Every profile × shaper option for the scenario's crane and move.
 
     Parameters
@@ -88,16 +89,15 @@ def design_options(scenario, simulate: bool = True, settle: float | None = None)
     simulate : bool
         Also run each option in the scenario's model (the nonlinear check); models without
         swing (``force``, ``mass``) are checked with ``pendulum`` instead.
-    settle : float, optional
-        Simulated time after the stop (s) over which the residual swing is taken; default two
-        swing periods.
+    settle : float
+        Extra simulated time after the stop (s); none is needed, since the residual swing
+        amplitude comes from the state at the stop.
 
     Returns
     -------
     list of MotionOption
     """
     omega = pendulum_frequency(scenario.simulation.gravity, swing_length(scenario))
-    settle = 2 * (2 * np.pi / omega) if settle is None else settle
     profiles = SYMMETRIC if scenario.motion.profile in SYMMETRIC else (scenario.motion.profile,)
     if scenario.simulation.model not in ("pendulum", "elastic_pendulum"):
         scenario = scenario.replace({"simulation.model": "pendulum"})

@@ -156,8 +156,8 @@ def design_motion_command(
         )
     model = scenario.simulation.model
     model = model if model in ("pendulum", "elastic_pendulum") else "pendulum"
-    typer.echo("  (residual swing: small-angle theory on a rigid girder; simulated: largest")
-    typer.echo(f"   |theta| after the stop in the coupled '{model}' model)")
+    typer.echo("  (residual swing: small-angle theory on a rigid girder; simulated: amplitude")
+    typer.echo(f"   of the free swing after the stop in the coupled '{model}' model)")
     if swing_map is not None:
         typer.echo(
             f"  zero residual swing at acceleration times (s), swing period "

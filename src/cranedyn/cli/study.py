@@ -21,7 +21,7 @@ DEMO_NUMBERS = (
     ("max_midspan_deflection_m", 1e3, "mm", "max midspan deflection"),
     ("time_of_max_midspan_deflection_s", 1.0, "s", "  at time"),
     ("max_abs_swing_angle_rad", 1.0, "rad", "max |swing angle|"),
-    ("residual_swing_amplitude_rad", 1.0, "rad", "residual swing after the stop"),
+    ("residual_swing_amplitude_rad", 1.0, "rad", "residual swing amplitude"),
     ("max_abs_trolley_acceleration_m_s2", 1.0, "m/s^2", "max |trolley acceleration|"),
     ("max_wheel_load_N", 1e-3, "kN", "max wheel load"),
     ("max_rope_tension_N", 1e-3, "kN", "max rope tension"),

@@ -26,3 +26,28 @@ def swing_length(scenario) -> float:
     k = rope_stiffness(scenario)
     stretch = 0.0 if k is None else scenario.payload.mass * scenario.simulation.gravity / k
     return scenario.payload.cable_length + stretch
+
+
+def free_swing_amplitude(
+    angle: float, rate: float, length: float, gravity: float, support_rate: float = 0.0
+) -> float:
+    """Amplitude A (rad) of the free swing that follows the state ``(angle, rate)``.
+
+    From the energy of the nonlinear pendulum on a support at rest (exact there)::
+
+        1 − cos A = 1 − cos θ + l θ̇² / (2 g) − Ẇ θ̇ sin θ / g
+
+    with θ (rad), θ̇ (rad/s), l = ``length`` (m), g = ``gravity`` (m/s²) and Ẇ =
+    ``support_rate`` (m/s, downward positive) the vertical speed of the support: the girder
+    under the trolley. With the girder at rest Ẇ = 0. When it still vibrates, its vertical
+    motion exchanges energy with the swing at the girder's frequency; the Ẇ term is the
+    payload's kinetic-energy cross term ``−m_p l Ẇ θ̇ sin θ``, the part of that exchange which
+    oscillates with Ẇ, so what is left of it averages out over the girder's fast vibration.
+    A swing with the energy to go over the top (``1 − cos A > 2``) gets A = π.
+    """
+    energy = (
+        2.0 * math.sin(angle / 2) ** 2  # 1 − cos θ without cancellation at small angles
+        + length * rate**2 / (2.0 * gravity)
+        - support_rate * rate * math.sin(angle) / gravity
+    )
+    return 2.0 * math.asin(min(1.0, math.sqrt(max(energy, 0.0) / 2.0)))

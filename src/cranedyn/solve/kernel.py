@@ -49,7 +49,7 @@ import numpy as np
 from numba import njit
 
 from ..errors import CranedynError, SimulationError
-from ..result import STEP_EXTREMES
+from ..result import STEP_EXTREMES, STOP_STATE, stop_threshold
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 
 #: model name -> integer id used by the compiled dispatchers
@@ -76,6 +76,7 @@ HISTORY_COLUMNS = (
 # Layout of the running-extremes vector (every step, not only the kept rows).
 E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
 E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
+E_STOP_ANGLE, E_STOP_RATE, E_STOP_WDOT = range(10, 13)  # the state at the stop (not extremes)
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = STEP_EXTREMES
@@ -430,6 +431,13 @@ def _run(
             extremes[E_MAX_THETA] = max(extremes[E_MAX_THETA], theta)
             if rec >= stop_row:
                 extremes[E_RESIDUAL] = max(extremes[E_RESIDUAL], theta)
+            if rec == stop_row:
+                extremes[E_STOP_ANGLE] = angle
+                extremes[E_STOP_RATE] = rate
+                w_d = 0.0  # Ẇ = φᵀq̇ + v φ'ᵀq under the trolley
+                for i in range(n):
+                    w_d += phi[i] * vel[i] + vp * dphi[i] * u[i]
+                extremes[E_STOP_WDOT] = w_d
             extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(ap))
             extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
             extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
@@ -538,6 +546,7 @@ def _new_extremes() -> np.ndarray:
     e = np.full(len(EXTREME_KEYS), -np.inf)
     e[E_T_MAX_MID] = 0.0
     e[E_MIN_WHEEL] = np.inf
+    e[E_STOP_ANGLE : E_STOP_WDOT + 1] = np.nan
     return e
 
 
@@ -571,8 +580,9 @@ def run(
     output_every : int
         Keep every k-th grid point (and the last) in the output.
     stop_time : float or None
-        The trolley's stop time (s); the residual swing is the largest |θ| from there on.
-        None (or later than the run) makes ``residual_swing_amplitude_rad`` None.
+        The trolley's stop time (s): the state there is recorded (:data:`STOP_STATE`), and
+        ``max_abs_swing_after_stop_rad`` is the largest |θ| from there on. None (or later than
+        the run) makes them None.
     progress : callable, optional
         ``progress(done_steps, total_steps)``, called after each chunk.
     chunk_steps : int
@@ -590,7 +600,7 @@ def run(
     duration = grid.duration
     stops = stop_time is not None and stop_time <= duration
     # The same "after the stop" test as Result.summary; the row is found chunk by chunk.
-    threshold = stop_time - 1e-9 * max(1.0, duration) if stops else np.inf
+    threshold = stop_threshold(stop_time, duration) if stops else np.inf
     stop_row = n + 1
     rows_h = np.empty((len(rows), 1 + len(HISTORY_COLUMNS)))
     rows_state = np.empty((len(rows), 1, model.n_dof))
@@ -622,7 +632,8 @@ def run(
             progress(hi, n)
     summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes), strict=True))
     if not stops:
-        summary["residual_swing_amplitude_rad"] = None
+        for key in ("max_abs_swing_after_stop_rad", *STOP_STATE):
+            summary[key] = None
     return KernelRun(
         rows=rows,
         time=rows_h[:, 0],

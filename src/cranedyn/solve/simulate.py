@@ -16,7 +16,7 @@ from ..errors import numerical_failures_as_errors
 from ..model.crane import build_model
 from ..model.girder import ModalGirder
 from ..motion import TimeGrid, trolley_motion
-from ..result import STEP_EXTREMES, Result
+from ..result import STEP_EXTREMES, STOP_STATE, Result, stop_threshold
 from ..scenario import Scenario, load_scenario
 from .reference import Drive, NewmarkSettings, Trajectory, integrate, output_rows
 
@@ -84,6 +84,23 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
     }
 
 
+def stop_state(model, drive: Drive, traj: Trajectory, swing: dict, stop_time: float | None) -> dict:
+    """The summary's :data:`~cranedyn.result.STOP_STATE` from a full trajectory: swing angle,
+    swing rate and the girder's speed under the trolley ``Ẇ = φᵀq̇ + v φ'ᵀq`` at the first
+    grid point at or after ``stop_time``; empty if the trolley does not stop within the run.
+    ``swing`` holds the ``swing_angle`` and ``swing_rate`` histories (:func:`histories`)."""
+    duration = float(drive.t[-1])
+    if stop_time is None or stop_time > duration:
+        return {}
+    k = int(np.searchsorted(drive.t, stop_threshold(stop_time, duration), side="left"))
+    on = bool(drive.on_span[max(k - 1, 0)])
+    point = model.load_point(drive.x[k], drive.v[k], 0.0, on)
+    q, qd = traj.u[k, : model.N], traj.vel[k, : model.N]
+    girder_rate = point.phi @ qd + drive.v[k] * (point.dphi @ q)
+    values = (swing["swing_angle"][k], swing["swing_rate"][k], girder_rate)
+    return {key: float(value) for key, value in zip(STOP_STATE, values, strict=True)}
+
+
 @numerical_failures_as_errors
 def simulate(
     scenario: Scenario | Mapping[str, Any] | str | Path,
@@ -122,17 +139,19 @@ def simulate(
     traj = integrator(model, drive, u0, v0, settings, **extra)
     if progress is not None:
         progress(drive.n_steps, drive.n_steps)
+    hist = histories(model, drive, traj)
     result = Result(
         scenario=scenario,
         time=drive.t,
         modal_coordinates=traj.u[:, : model.N],
-        histories=histories(model, drive, traj),
+        histories=hist,
         stop_time=motion.stop_time,
         stats={
             "steps": drive.n_steps,
             "newton_iterations": int(traj.iterations.sum()),
             "integrator": scenario.simulation.integrator,
         },
+        extremes=stop_state(model, drive, traj, hist, motion.stop_time),
     )
     every = scenario.simulation.output_every
     if every > 1:
