@@ -13,7 +13,6 @@ from sweep_helpers import (
     assert_case_matches,
     direct_metrics,
     direct_result,
-    dt_for_case_seconds,
     sweep_dict,
 )
 
@@ -208,36 +207,50 @@ def test_plots_lines_and_heatmap(small):
 
 
 def test_a_worker_killed_mid_sweep_has_its_cases_retried(client, tmp_path):
-    dt = dt_for_case_seconds(0.2)
+    """A worker process dies (SIGKILL) while it runs a case; the scheduler retries the case
+    on another worker and the store ends complete and exact.
+
+    The kill is triggered by the case itself, not by timing: a worker plugin kills its own
+    process when the first case starts executing there (once, guarded by an exclusive file),
+    so the worker is mid-case however loaded the machine is.
+    """
+    from distributed.diagnostics.plugin import WorkerPlugin
+
+    flag = tmp_path / "killed-pid"
+
+    class KillOnFirstCase(WorkerPlugin):  # defined here: pickled by value to the workers
+        name = "kill-on-first-case"
+
+        def __init__(self, path: str):
+            self.path = path
+
+        def transition(self, key, start, finish, *args, **kwargs):
+            if finish != "executing" or not str(key).startswith("cranedyn-cases-"):
+                return
+            try:
+                fd = os.open(self.path, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
+            except FileExistsError:
+                return  # only the first case anywhere
+            os.write(fd, str(os.getpid()).encode())
+            os.close(fd)
+            os.kill(os.getpid(), signal.SIGKILL)
+
     sweep = load_sweep(
-        sweep_dict(
-            {"payload.mass": [1e5, 1.5e5, 2e5, 2.5e5, 3e5, 3.5e5, 4e5, 4.5e5]},
-            overrides={"simulation.dt": dt},
-            batch_size=1,
-        )
+        sweep_dict({"payload.mass": [1e5, 1.5e5, 2e5, 2.5e5, 3e5, 3.5e5]}, batch_size=1)
     )
-    killed = {}
-
-    def kill_a_busy_worker(report):
-        if killed:
-            return
-        busy = [w for w, keys in client.processing().items() if keys]
-        if not busy:
-            return
-        pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
-        os.kill(pid, signal.SIGKILL)
-        killed["pid"] = pid
-
-    path = tmp_path / "k.zarr"
-    report = run_sweep(sweep, path, client=client, progress=False, on_batch=kill_a_busy_worker)
-    assert killed, "no worker was busy when the first case finished"
-    assert (report.done, report.failed) == (8, 0)
-    ds = open_sweep(path).load()
-    assert list(ds["status"].values) == ["done"] * 8
+    client.register_plugin(KillOnFirstCase(str(flag)))
+    try:
+        report = run_sweep(sweep, tmp_path / "k.zarr", client=client, progress=False)
+    finally:
+        client.unregister_worker_plugin(KillOnFirstCase.name)
+    killed = int(flag.read_text())  # a worker did die in a case
+    assert (report.done, report.failed) == (6, 0)
+    ds = open_sweep(tmp_path / "k.zarr").load()
+    assert list(ds["status"].values) == ["done"] * 6
     for case in sweep.cases:
         assert_case_matches(ds, case.index, direct_metrics(case.scenario))
     client.wait_for_workers(2, timeout=60)
-    assert killed["pid"] not in client.run(os.getpid).values()
+    assert killed not in client.run(os.getpid).values()
 
 
 def test_cli_export_and_plot_write_their_files(small, tmp_path):
