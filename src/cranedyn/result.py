@@ -57,6 +57,17 @@ STEP_EXTREMES = (
     *STOP_STATE,
 )
 
+#: name -> (unit, long name) of the histories at the girder sections, shape (time, section)
+SECTION_VARIABLES: dict[str, tuple[str, str]] = {
+    "section_moment": (
+        "N m",
+        "bending moment at the section, with the static correction of the truncated modes "
+        "(sagging positive)",
+    ),
+    "section_stress": ("Pa", "bending stress M / W at the section (tension positive)"),
+    "section_deflection": ("m", "girder deflection at the section (downward positive)"),
+}
+
 
 def stop_threshold(stop_time: float, duration: float) -> float:
     """Grid points at or after this time (s) count as "after the stop" at ``stop_time`` (s):
@@ -139,18 +150,46 @@ class Result:
     extremes: dict[str, Any] = field(default_factory=dict)
 
     def __setattr__(self, name: str, value: Any) -> None:
-        # Replacing any of the run's data makes a cached summary stale.
+        # Replacing any of the run's data makes a cached summary and section histories stale.
         self.__dict__.pop("_summary", None)
+        self.__dict__.pop("_sections", None)
         object.__setattr__(self, name, value)
 
     def __getitem__(self, name: str) -> np.ndarray:
+        if name in SECTION_VARIABLES and name not in self.histories:
+            return self.section_histories()[name]
         return self.histories[name]
 
     def __getattr__(self, name: str) -> np.ndarray:
         histories = self.__dict__.get("histories", {})
         if name in histories:
             return histories[name]
+        if name in SECTION_VARIABLES and "scenario" in self.__dict__:
+            found = self.section_histories()
+            if name in found:
+                return found[name]
         raise AttributeError(name)
+
+    # -- girder sections ------------------------------------------------------------------
+    @property
+    def sections(self) -> np.ndarray:
+        """The sections x (m) of :meth:`section_histories`: ``outputs.sections`` or midspan."""
+        return np.asarray(self.scenario.sections, dtype=float)
+
+    def section_histories(self) -> dict[str, np.ndarray]:
+        """``section_moment`` (N m), ``section_stress`` (Pa, only with a section modulus) and
+        ``section_deflection`` (m) at :attr:`sections`, each shape (time, section).
+
+        The moment has the static correction of the truncated modes; moment and deflection
+        include the girder's self weight when ``girder.include_self_weight`` is set. Computed
+        once per Result from the kept rows.
+        """
+        cached = self.__dict__.get("_sections")
+        if cached is None:
+            from .model.design import section_histories
+
+            cached = self.__dict__["_sections"] = section_histories(self)
+        return dict(cached)
 
     # -- summary --------------------------------------------------------------------------
     def summary(self) -> dict[str, Any]:
@@ -221,6 +260,9 @@ class Result:
         )
 
         out.update(design_summary(self, out))
+        from .model.fatigue import fatigue_summary
+
+        out.update(fatigue_summary(self))
         out["steps"] = int(self.stats.get("steps", len(t) - 1))
         return out
 
@@ -228,8 +270,9 @@ class Result:
     def to_xarray(self):
         """The run as an :class:`xarray.Dataset` with ``units`` and ``long_name`` attributes.
 
-        Dimensions: ``time`` (s) and ``mode`` (1..N). The scenario and the summary are stored
-        as JSON in the attributes ``scenario`` and ``summary``.
+        Dimensions: ``time`` (s), ``mode`` (1..N) and ``section`` (m, the positions of the
+        section histories). The scenario and the summary are stored as JSON in the attributes
+        ``scenario`` and ``summary``.
         """
         import xarray as xr
 
@@ -238,6 +281,9 @@ class Result:
             name: ("time", self.histories[name], {"units": unit, "long_name": long})
             for name, (unit, long) in VARIABLES.items()
         }
+        for name, values in self.section_histories().items():
+            unit, long = SECTION_VARIABLES[name]
+            data_vars[name] = (("time", "section"), values, {"units": unit, "long_name": long})
         data_vars["modal_coordinates"] = (
             ("time", "mode"),
             self.modal_coordinates,
@@ -249,6 +295,11 @@ class Result:
             coords={
                 "time": ("time", self.time, {"units": "s", "long_name": "time"}),
                 "mode": ("mode", np.arange(1, n_modes + 1), {"long_name": "mode number i"}),
+                "section": (
+                    "section",
+                    self.sections,
+                    {"units": "m", "long_name": "girder section x from the left support"},
+                ),
             },
             attrs={
                 "title": self.scenario.title or "cranedyn simulation",

@@ -109,6 +109,101 @@ def corrected_moment(
     return modal + missing
 
 
+def sine_table(girder: ModalGirder, a) -> np.ndarray:
+    """``sin(k_i a)`` for every mode, shape (N, n): the mode shapes at positions ``a`` (m),
+    zero off the span. Built by the recurrence sin((i+1)θ) = 2 cos θ sin(iθ) − sin((i−1)θ),
+    one contiguous row per mode."""
+    a = np.asarray(a, dtype=float)
+    theta = np.pi * a / girder.length
+    table = np.empty((girder.modes, a.size))
+    two_c = 2 * np.cos(theta)
+    table[0] = np.sin(theta)
+    if girder.modes > 1:
+        table[1] = two_c * table[0]
+    for i in range(2, girder.modes):
+        np.multiply(two_c, table[i - 1], out=table[i])
+        table[i] -= table[i - 2]
+    table[:, (a < 0) | (a > girder.length)] = 0.0
+    return table
+
+
+def section_moments(
+    girder: ModalGirder, q: np.ndarray, sections, wheel_load, trolley_position
+) -> np.ndarray:
+    """:func:`corrected_moment` at several fixed sections at once, shape (n, S) in N m.
+
+    ``M(x) = Σ_i sin(k_i x) [EI k_i² q_i − P 2 sin(k_i a) / (L k_i²)] + P M_exact(x; a)``:
+    the modal moment plus the static part the N modes miss, regrouped so that every section
+    costs one column of a matrix product.
+
+    Parameters
+    ----------
+    q : ndarray, shape (n, N)
+        Modal coordinates (m).
+    sections : sequence of float, length S
+        Positions x (m) on the span.
+    wheel_load, trolley_position : ndarray, shape (n,)
+        P (N) and x_c (m).
+    """
+    x = np.asarray(sections, dtype=float)
+    k, L = girder.wavenumbers, girder.length
+    a = np.asarray(trolley_position, dtype=float)
+    load = np.where((a >= 0) & (a <= L), np.asarray(wheel_load, dtype=float), 0.0)
+    # (N, n): mode by mode, each row contiguous
+    weights = (girder.flexural_rigidity * k**2)[:, None] * np.asarray(q, dtype=float).T
+    static = sine_table(girder, a)
+    static *= load
+    static *= (2.0 / (L * k**2))[:, None]
+    weights -= static
+    moment = weights.T @ np.sin(np.multiply.outer(k, x))
+    # The exact static moment P a (L − x) / L left of the section, P x (L − a) / L right of it.
+    load_a = load * a / L
+    for j, xj in enumerate(x):
+        moment[:, j] += np.where(a <= xj, load_a * (L - xj), xj * (load - load_a))
+    return moment
+
+
+def self_weight_at(scenario, x) -> tuple[np.ndarray, np.ndarray]:
+    """Deflection (m) and moment (N m) of the girder under its own weight at ``x`` (m).
+
+    ``w x (L³ − 2 L x² + x³) / (24 EI)`` and ``w x (L − x) / 2`` with ``w = ρ A g``
+    (Roark, table 8.1, case 2e).
+    """
+    gd = scenario.girder
+    x = np.asarray(x, dtype=float)
+    w = gd.density * gd.area * scenario.simulation.gravity
+    ei = gd.youngs_modulus * gd.second_moment
+    L = gd.length
+    return w * x * (L**3 - 2 * L * x**2 + x**3) / (24 * ei), w * x * (L - x) / 2
+
+
+def section_histories(result) -> dict[str, np.ndarray]:
+    """Moment, stress and deflection at the scenario's sections, each shape (n, S).
+
+    ``section_moment`` (N m) has the static correction of the truncated modes;
+    ``section_deflection`` (m) is the modal sum; both add the girder's self weight when
+    ``girder.include_self_weight`` is set. ``section_stress`` (Pa) is the moment over each
+    section's modulus W, and is absent without ``girder.section_modulus``.
+    """
+    sc = result.scenario
+    girder = ModalGirder.from_scenario(sc)
+    h = result.histories
+    sections = np.asarray(sc.sections, dtype=float)
+    moment = section_moments(
+        girder, result.modal_coordinates, sections, h["wheel_load"], h["trolley_position"]
+    )
+    deflection = girder.deflection(result.modal_coordinates, sections)
+    if sc.girder.include_self_weight:
+        sw_deflection, sw_moment = self_weight_at(sc, sections)
+        moment += sw_moment
+        deflection = deflection + sw_deflection
+    out = {"section_moment": moment, "section_deflection": deflection}
+    moduli = sc.section_moduli()
+    if moduli is not None:
+        out["section_stress"] = moment / np.asarray(moduli)
+    return out
+
+
 def self_weight_midspan(scenario) -> tuple[float, float]:
     """Midspan deflection (m) and moment (N m) of the girder under its own weight."""
     gd = scenario.girder
@@ -171,6 +266,7 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     # deflections peak, coincides with them.
     total_deflection = max(dynamic, float(summary["max_trolley_deflection_m"])) + sw_deflection
     total_moment = moment + sw_moment
+    midspan_modulus = _midspan_modulus(sc)
     ratio = gd.length / total_deflection if total_deflection > 0 else None
     limit = gd.deflection_limit_ratio
     return {
@@ -182,7 +278,7 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
         "max_design_deflection_m": total_deflection,
         "max_design_midspan_moment_Nm": total_moment,
         "max_midspan_bending_stress_Pa": (
-            total_moment / gd.section_modulus if gd.section_modulus is not None else None
+            total_moment / midspan_modulus if midspan_modulus is not None else None
         ),
         "deflection_ratio": ratio,
         "deflection_limit_ratio": limit,
@@ -190,3 +286,17 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
             None if limit is None else bool(ratio is not None and ratio < limit)
         ),
     }
+
+
+def _midspan_modulus(scenario) -> float | None:
+    """W (m^3) at midspan: the single ``girder.section_modulus``, or the entry of a list for a
+    section at midspan (None if no listed section is there, or without a modulus)."""
+    moduli = scenario.section_moduli()
+    if moduli is None:
+        return None
+    if not isinstance(scenario.girder.section_modulus, tuple):
+        return moduli[0]
+    for x, w in zip(scenario.sections, moduli, strict=True):
+        if abs(x - scenario.girder.length / 2) <= 1e-9 * scenario.girder.length:
+            return w
+    return None

@@ -33,6 +33,9 @@ from ..motion.grid import MAX_STEPS
 PROFILES = ("constant", "ramp", "sine", "uniform", "table")
 MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
 SHAPERS = ("none", "zv", "zvd")
+#: EN 1993-1-9 detail categories: the stress range (MPa) a detail survives 2e6 times
+DETAIL_CATEGORIES = (160, 140, 125, 112, 100, 90, 80, 71, 63, 56, 50, 45, 40, 36)
+FATIGUE_CURVES = ("en1993", "single_slope")
 
 
 def _field(default: Any, unit: str, description: str, **constraints: Any) -> Any:
@@ -85,8 +88,11 @@ class Girder(_Section):
     area: float = _field(..., "m^2", "cross-section area A", gt=0)
     second_moment: float = _field(..., "m^4", "second moment of area I", gt=0)
     damping_ratio: float = _field(0.0, "1", "modal damping ratio, same for every mode", ge=0, lt=1)
-    section_modulus: float | None = _field(
-        None, "m^3", "elastic section modulus W = I / z_max, for the midspan bending stress", gt=0
+    section_modulus: float | tuple[float, ...] | None = _field(
+        None,
+        "m^3",
+        "elastic section modulus W = I / z_max for the bending stress: one value, or a list "
+        "with one per section of outputs.sections",
     )
     deflection_limit_ratio: float | None = _field(
         None, "1", "allowed span-to-deflection ratio L / delta_max (e.g. 700)", gt=0
@@ -94,6 +100,26 @@ class Girder(_Section):
     include_self_weight: bool = _field(
         False, "-", "add the girder's self-weight as a static offset to the design quantities"
     )
+
+    @field_validator("section_modulus", mode="before")
+    @classmethod
+    def _positive_moduli(cls, value: Any) -> Any:
+        # One rule for both forms, so a bad list entry names the rule rather than the two
+        # branches of the union (pydantic would report one error per branch).
+        rule = "must be a finite number > 0, or a non-empty list of them (one per section)"
+        entries = value if isinstance(value, (list, tuple)) else [value]
+        if value is None:
+            return value
+        if isinstance(value, (list, tuple)) and not value:
+            raise PydanticCustomError("section_modulus", rule)
+        for entry in entries:
+            if (
+                isinstance(entry, bool)
+                or not isinstance(entry, (int, float))
+                or not (0 < entry < float("inf"))
+            ):
+                raise PydanticCustomError("section_modulus", rule)
+        return tuple(float(v) for v in value) if isinstance(value, (list, tuple)) else value
 
 
 class Trolley(_Section):
@@ -158,6 +184,38 @@ class Motion(_Section):
         return value
 
 
+class Outputs(_Section):
+    """Extra outputs of a run: the girder sections with moment, stress and deflection histories."""
+
+    sections: tuple[_Number, ...] | None = _field(
+        None, "m", "girder sections x, from the left support, for the section histories [midspan]"
+    )
+
+
+class Fatigue(_Section):
+    """The S-N curve of the girder's fatigue check (EN 1993-1-9)."""
+
+    detail_category: float = _field(
+        71, "MPa", "EN 1993-1-9 detail category: the stress range survived 2e6 times"
+    )
+    gamma_Ff: float = _field(1.0, "1", "partial factor on the stress ranges", ge=1)
+    gamma_Mf: float = _field(1.0, "1", "partial factor on the fatigue strength", ge=1)
+    curve: Literal["en1993", "single_slope"] = _field(
+        "en1993",
+        "-",
+        "en1993: m = 3, m = 5 below the 5e6-cycle limit, cut-off at 1e8; single_slope: m = 3, "
+        "no endurance limit",
+    )
+
+    @field_validator("detail_category")
+    @classmethod
+    def _known_category(cls, value: float) -> float:
+        if value not in DETAIL_CATEGORIES:
+            allowed = ", ".join(str(c) for c in DETAIL_CATEGORIES)
+            raise PydanticCustomError("detail_category", "allowed: {allowed}", {"allowed": allowed})
+        return value
+
+
 class Simulation(_Section):
     """Model choice, discretisation and solver settings."""
 
@@ -210,6 +268,26 @@ class Scenario(_Section):
     payload: Payload
     motion: Motion
     simulation: Simulation = Simulation()
+    outputs: Outputs | None = None
+    fatigue: Fatigue | None = None
+
+    @property
+    def sections(self) -> tuple[float, ...]:
+        """The girder sections (m) of the section histories: ``outputs.sections`` or midspan."""
+        given = self.outputs.sections if self.outputs is not None else None
+        return tuple(given) if given else (self.girder.length / 2,)
+
+    @property
+    def fatigue_settings(self) -> Fatigue:
+        """The ``[fatigue]`` settings, or their defaults when the section is absent."""
+        return self.fatigue if self.fatigue is not None else Fatigue()
+
+    def section_moduli(self) -> tuple[float, ...] | None:
+        """W (m^3) at each of :attr:`sections`, or None without ``girder.section_modulus``."""
+        w = self.girder.section_modulus
+        if w is None:
+            return None
+        return tuple(w) if isinstance(w, tuple) else (float(w),) * len(self.sections)
 
     def to_dict(self) -> dict[str, Any]:
         """The scenario as a plain nested dictionary (TOML-compatible, no None values)."""
@@ -233,6 +311,14 @@ class Scenario(_Section):
         return load_scenario(data)
 
 
+def _section_of(annotation: Any) -> type[BaseModel] | None:
+    """The section class behind a field annotation (also inside ``Section | None``)."""
+    for candidate in (annotation, *typing.get_args(annotation)):
+        if isinstance(candidate, type) and issubclass(candidate, BaseModel):
+            return candidate
+    return None
+
+
 def _drop_none(value: Any) -> Any:
     if isinstance(value, dict):
         return {k: _drop_none(v) for k, v in value.items() if v is not None}
@@ -253,7 +339,7 @@ def _info_at(model: type[BaseModel], loc: tuple[Any, ...]) -> Any:
         info = current.model_fields.get(str(part))
         if info is None:
             return None
-        current = info.annotation
+        current = _section_of(info.annotation) or info.annotation
     return info
 
 
@@ -275,11 +361,10 @@ def _fields_at(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
     current: Any = model
     for part in loc[:-1]:
         info = current.model_fields.get(str(part))
-        if info is None or not (
-            isinstance(info.annotation, type) and issubclass(info.annotation, BaseModel)
-        ):
+        section = _section_of(info.annotation) if info is not None else None
+        if section is None:
             return []
-        current = info.annotation
+        current = section
     return list(current.model_fields)
 
 
@@ -383,10 +468,10 @@ def _describe(error: Mapping[str, Any]) -> str:
     if kind == "missing":
         numeric = info is not None and _expects_number(info.annotation)
         rule = "; must be " + _number_rule(info) if numeric else ""
-        if info is not None and isinstance(info.annotation, type):
-            if issubclass(info.annotation, BaseModel):
-                keys = ", ".join(info.annotation.model_fields)
-                rule = f"; must be a table [{name}] with keys {keys}"
+        section = _section_of(info.annotation) if info is not None else None
+        if section is not None:
+            keys = ", ".join(section.model_fields)
+            rule = f"; must be a table [{name}] with keys {keys}"
         return f"{name}: missing required value{rule}{unit}"
     return f"{name} = {_show(value)} is not allowed: {allowed}{unit}"
 
@@ -468,6 +553,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
             f"motion.shaper = {m.shaper!r} is not allowed with profile 'uniform' (it never stops, "
             "so there is no swing to cancel); allowed: constant, ramp, sine, table",
         )
+    problems.extend(_section_problems(s))
     p = s.payload
     if p.rope_EA is not None and p.rope_stiffness is not None:
         problem(
@@ -505,6 +591,51 @@ def _check_consistency(s: Scenario) -> None:
     motion = trolley_motion(s)
     duration = s.simulation.duration if s.simulation.duration is not None else motion.end_time
     check_step_count(motion.breakpoints, duration, s.simulation.dt)
+
+
+def _section_problems(s: Scenario) -> list[tuple[str, str]]:
+    """The output sections lie on the span, once each; a list of section moduli matches them.
+    ``(key, message)`` problems, as :func:`_consistency_problems`."""
+    problems: list[tuple[str, str]] = []
+    L = s.girder.length
+    given = s.outputs.sections if s.outputs is not None else None
+    if given is not None:
+        if not given:
+            problems.append(
+                (
+                    "outputs.sections",
+                    "outputs.sections = [] is not allowed: give at least one section, e.g. "
+                    f"[{L / 2:g}] (unit: m)",
+                )
+            )
+        for k, x in enumerate(given):
+            if not 0 <= x <= L:
+                problems.append(
+                    (
+                        "outputs.sections",
+                        f"outputs.sections[{k}] = {x!r} is not allowed: a section off the span; "
+                        f"must lie on [0, {L}] (unit: m)",
+                    )
+                )
+            elif x in given[:k]:
+                problems.append(
+                    (
+                        "outputs.sections",
+                        f"outputs.sections[{k}] = {x!r} is listed twice; give each section once "
+                        "(unit: m)",
+                    )
+                )
+    w = s.girder.section_modulus
+    if isinstance(w, tuple) and given != () and len(w) != len(s.sections):
+        problems.append(
+            (
+                "girder.section_modulus",
+                f"girder.section_modulus has {len(w)} values but there are {len(s.sections)} "
+                f"section(s) ({'outputs.sections' if given else 'midspan by default'}): give "
+                "one number for all, or one per section (unit: m^3)",
+            )
+        )
+    return problems
 
 
 def read_toml_file(path: Path, what: str = "scenario") -> dict[str, Any]:
