@@ -499,3 +499,17 @@ def test_random_bad_scenarios_never_crash_the_loader(data):
         assert text and "\n" not in text and "\r" not in text, text
     else:
         assert isinstance(loaded, cranedyn.Scenario)
+
+
+def test_tolerance_and_dt_are_exclusive():
+    text = message(changed(("simulation.tolerance", 1e-4)))  # the example gives dt
+    assert_mentions(text, "simulation.dt = 0.001", "simulation.tolerance = 0.0001", "not both")
+
+
+def test_a_tolerance_scenario_round_trips():
+    data = changed(("simulation.dt", ...), ("simulation.tolerance", 1e-4))
+    scenario = cranedyn.load_scenario(data)
+    assert "dt" not in scenario.to_dict()["simulation"]
+    again = scenario.replace({"payload.mass": 2e5})
+    assert again.simulation.tolerance == 1e-4
+    assert "dt =" in message(again.to_dict() | {"simulation": {"tolerance": 1e-4, "dt": 1e-3}})

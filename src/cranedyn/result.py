@@ -75,6 +75,18 @@ def stop_threshold(stop_time: float, duration: float) -> float:
     return stop_time - 1e-9 * max(1.0, duration)
 
 
+def run_summary(stats: dict[str, Any]) -> dict[str, Any]:
+    """The summary keys that describe the integration rather than the crane: ``dt_s``, the
+    step (s), and ``estimated_error``, the estimated relative error of the max midspan
+    deflection and the residual swing amplitude (None unless simulation.tolerance or
+    simulation.error_estimate asked for it)."""
+    dt = stats.get("dt")
+    return {
+        "dt_s": None if dt is None else float(dt),
+        "estimated_error": stats.get("estimated_error"),
+    }
+
+
 # The process's umask, read once at import (reading it means setting it, which is not
 # thread-safe): files written through a private temporary file get the usual mode from it.
 _UMASK = os.umask(0o022)
@@ -264,6 +276,7 @@ class Result:
 
         out.update(fatigue_summary(self))
         out["steps"] = int(self.stats.get("steps", len(t) - 1))
+        out.update(run_summary(self.stats))
         return out
 
     # -- conversion and output ------------------------------------------------------------
@@ -345,7 +358,11 @@ class Result:
             modal_coordinates=ds["modal_coordinates"].values,
             histories={name: ds[name].values for name in VARIABLES},
             stop_time=None if stop < 0 else stop,
-            stats={"steps": summary.get("steps")},
+            stats={
+                "steps": summary.get("steps"),
+                "dt": summary.get("dt_s"),
+                "estimated_error": summary.get("estimated_error"),
+            },
             # Extremes over every step survive a decimated file.
             extremes={key: summary[key] for key in STEP_EXTREMES if key in summary},
         )

@@ -223,7 +223,24 @@ class Simulation(_Section):
         "pendulum", "-", "physical model"
     )
     modes: int = _field(10, "1", "number of girder sine modes N", ge=1, le=500)
-    dt: float = _field(0.001, "s", "time step", gt=0)
+    dt: float = _field(
+        0.001, "s", "time step (default 1 ms; not with simulation.tolerance)", gt=0
+    )
+    tolerance: float | None = _field(
+        None,
+        "1",
+        "relative accuracy wanted of the max midspan deflection and the residual swing "
+        "amplitude: cranedyn picks the step (instead of simulation.dt); below 1e-8 Newton's "
+        "tolerance and round-off would dominate",
+        ge=1e-8,
+        lt=1,
+    )
+    error_estimate: bool = _field(
+        False,
+        "-",
+        "also estimate the relative error of a run with the given dt (summary key "
+        "estimated_error; two extra runs at 2 dt and 4 dt)",
+    )
     duration: float | None = _field(
         None, "s", "simulated time (default: until the move ends)", gt=0
     )
@@ -291,7 +308,12 @@ class Scenario(_Section):
 
     def to_dict(self) -> dict[str, Any]:
         """The scenario as a plain nested dictionary (TOML-compatible, no None values)."""
-        return _drop_none(self.model_dump(mode="json"))
+        data = _drop_none(self.model_dump(mode="json"))
+        if self.simulation.tolerance is not None:
+            # The step is chosen by the tolerance; the unused default dt would conflict with it
+            # when the dictionary is loaded again.
+            data["simulation"].pop("dt", None)
+        return data
 
     def to_toml(self) -> str:
         """The scenario as TOML text that :func:`load_scenario` reads back unchanged."""
@@ -575,6 +597,13 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
             f"simulation.newmark_beta = {s.simulation.newmark_beta!r} is not allowed: must be >= "
             f"newmark_gamma / 2 = {s.simulation.newmark_gamma / 2:.6g} for unconditional "
             "stability",
+        )
+    sim = s.simulation
+    if sim.tolerance is not None and "dt" in sim.model_fields_set:
+        problem(
+            "simulation.dt",
+            f"simulation.dt = {sim.dt!r} conflicts with simulation.tolerance = "
+            f"{sim.tolerance!r}: give one of them (the tolerance chooses the step), not both",
         )
     return problems
 

@@ -35,12 +35,18 @@ INTEGRATORS: dict[str, Callable[..., Trajectory]] = {
 }
 
 
-def _setup(scenario: Scenario):
-    """``(model, motion, grid, u0, v0, settings)``: everything but the sampled motion."""
+def _duration(scenario: Scenario, motion) -> float:
+    """The simulated time (s): ``simulation.duration``, or until the move ends."""
+    sim = scenario.simulation
+    return sim.duration if sim.duration is not None else motion.end_time
+
+
+def _setup(scenario: Scenario, dt: float | None = None):
+    """``(model, motion, grid, u0, v0, settings)``: everything but the sampled motion, on a
+    grid of step ``dt`` (s; default ``simulation.dt``)."""
     sim = scenario.simulation
     motion = trolley_motion(scenario)
-    duration = sim.duration if sim.duration is not None else motion.end_time
-    grid = TimeGrid.build(motion.breakpoints, duration, sim.dt)
+    grid = TimeGrid.build(motion.breakpoints, _duration(scenario, motion), dt or sim.dt)
     model = build_model(scenario)
     u0, v0 = model.initial_state(
         float(motion.evaluate(grid.points(0, 1), side=-1).x[0]),
@@ -54,9 +60,10 @@ def _setup(scenario: Scenario):
     return model, motion, grid, u0, v0, settings
 
 
-def prepare(scenario: Scenario):
-    """Everything an integrator needs: ``(model, drive, u0, v0, settings, motion)``."""
-    model, motion, grid, u0, v0, settings = _setup(scenario)
+def prepare(scenario: Scenario, dt: float | None = None):
+    """Everything an integrator needs: ``(model, drive, u0, v0, settings, motion)``, at step
+    ``dt`` (s; default ``simulation.dt``)."""
+    model, motion, grid, u0, v0, settings = _setup(scenario, dt)
     drive = Drive.sample(motion, grid.points(0, grid.n_steps + 1), scenario.girder.length)
     return model, drive, u0, v0, settings, motion
 
@@ -116,6 +123,11 @@ def simulate(
         Optional ``progress(done_steps, total_steps)``, called from time to time while the
         integrator runs (if it reports progress) and once at the end.
 
+    With ``simulation.tolerance`` the step is chosen by step doubling until the estimated
+    relative error of the max midspan deflection and the residual swing amplitude is within
+    it (:mod:`cranedyn.solve.accuracy`); ``simulation.error_estimate`` estimates that error
+    for the given dt. Both report ``estimated_error`` in the summary; ``dt_s`` is the step.
+
     Returns
     -------
     Result
@@ -129,9 +141,33 @@ def simulate(
         The integration diverged or Newton failed; the message says at what time.
     """
     scenario = load_scenario(scenario)
+    sim = scenario.simulation
+
+    def run(dt: float) -> Result:
+        return _simulate_at(scenario, dt, progress)
+
+    if sim.tolerance is not None:
+        from . import accuracy
+
+        motion = trolley_motion(scenario)
+        duration = _duration(scenario, motion)
+
+        def steps_at(dt: float) -> int:
+            return TimeGrid.build(motion.breakpoints, duration, dt).n_steps
+
+        return accuracy.run_to_tolerance(scenario, duration, run, steps_at)
+    if sim.error_estimate:
+        from . import accuracy
+
+        return accuracy.run_with_estimate(scenario, run)
+    return run(sim.dt)
+
+
+def _simulate_at(scenario: Scenario, dt: float, progress) -> Result:
+    """One run of the scenario at step ``dt`` (s)."""
     if scenario.simulation.integrator == "kernel":
-        return _simulate_streamed(scenario, progress)
-    model, drive, u0, v0, settings, motion = prepare(scenario)
+        return _simulate_streamed(scenario, dt, progress)
+    model, drive, u0, v0, settings, motion = prepare(scenario, dt)
     integrator = INTEGRATORS[scenario.simulation.integrator]
     # Integrators that report progress take a ``progress`` keyword; others run silently.
     reports = progress is not None and "progress" in inspect.signature(integrator).parameters
@@ -150,6 +186,7 @@ def simulate(
             "steps": drive.n_steps,
             "newton_iterations": int(traj.iterations.sum()),
             "integrator": scenario.simulation.integrator,
+            "dt": dt,
         },
         extremes=stop_state(model, drive, traj, hist, motion.stop_time),
     )
@@ -165,12 +202,14 @@ def simulate(
     return result
 
 
-def _simulate_streamed(scenario: Scenario, progress) -> Result:
-    """The kernel path: the motion is sampled chunk by chunk and only the kept rows are
-    stored, so memory does not grow with the duration when ``output_every`` > 1."""
+def _simulate_streamed(scenario: Scenario, dt: float | None = None, progress=None) -> Result:
+    """The kernel path at step ``dt`` (s; default ``simulation.dt``): the motion is sampled
+    chunk by chunk and only the kept rows are stored, so memory does not grow with the
+    duration when ``output_every`` > 1."""
     from . import kernel as kernels  # numba is imported only when a kernel run is asked for
 
-    model, motion, grid, u0, v0, settings = _setup(scenario)
+    dt = dt or scenario.simulation.dt
+    model, motion, grid, u0, v0, settings = _setup(scenario, dt)
     run = kernels.run(
         model,
         motion,
@@ -193,6 +232,7 @@ def _simulate_streamed(scenario: Scenario, progress) -> Result:
             "steps": grid.n_steps,
             "newton_iterations": run.newton_iterations,
             "integrator": "kernel",
+            "dt": dt,
         },
         extremes=run.extremes,
     )
