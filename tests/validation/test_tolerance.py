@@ -27,9 +27,9 @@ from scipy.optimize import minimize_scalar
 import cranedyn
 
 from .test_moving_force import fryba_midspan
-from .test_moving_mass import L as MASS_SPAN
 from .test_moving_mass import MODES as MASS_MODES
 from .test_moving_mass import SPEED as MASS_SPEED
+from .test_moving_mass import L as MASS_SPAN
 from .test_moving_mass import reference_modal_coordinates, simulate_mass
 
 
@@ -106,9 +106,10 @@ def test_error_estimate_of_a_given_dt_is_not_below_the_true_error(alpha, steps_p
     assert summary["dt_s"] == data["simulation"]["dt"]
     # The run itself is the one at the given dt, not one of the coarser runs of the estimate.
     plain = {**data, "simulation": {**data["simulation"], "error_estimate": False}}
-    assert summary["max_midspan_deflection_m"] == cranedyn.simulate(plain).summary()[
-        "max_midspan_deflection_m"
-    ]
+    assert (
+        summary["max_midspan_deflection_m"]
+        == cranedyn.simulate(plain).summary()["max_midspan_deflection_m"]
+    )
 
 
 def test_the_chosen_step_reproduces_the_run(short_qd300):

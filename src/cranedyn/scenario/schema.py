@@ -223,9 +223,7 @@ class Simulation(_Section):
         "pendulum", "-", "physical model"
     )
     modes: int = _field(10, "1", "number of girder sine modes N", ge=1, le=500)
-    dt: float = _field(
-        0.001, "s", "time step (default 1 ms; not with simulation.tolerance)", gt=0
-    )
+    dt: float = _field(0.001, "s", "time step (default 1 ms; not with simulation.tolerance)", gt=0)
     tolerance: float | None = _field(
         None,
         "1",
