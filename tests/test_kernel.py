@@ -218,8 +218,10 @@ def test_kernel_matches_reference_generated(
     "changes",
     [
         {"simulation.max_newton_iter": 1},  # Newton cannot converge in one iteration
-        {"simulation.max_newton_iter": 3, "payload.initial_angle": 3.0, "simulation.dt": 0.2},
-        {"payload.initial_rate": 1e160},  # overflows: a non-finite acceleration
+        {"simulation.max_newton_iter": 3, "payload.initial_angle": 3.0, "simulation.dt": 0.25},
+        # overflows in the first step: a non-finite acceleration (on a girder at rest, since
+        # the static girder under a payload released at this rate would already be infinite)
+        {"payload.initial_rate": 1e160, "simulation.initial_girder": "rest"},
     ],
     ids=["newton-first-step", "newton-later", "diverged"],
 )
@@ -237,7 +239,7 @@ def test_failures_are_the_same(short_qd300, changes):
 def test_newton_failure_names_a_later_time(short_qd300):
     """The failing case above fails after the start, so "when" is really checked."""
     scenario = short_qd300.replace(
-        {"simulation.max_newton_iter": 3, "payload.initial_angle": 3.0, "simulation.dt": 0.2}
+        {"simulation.max_newton_iter": 3, "payload.initial_angle": 3.0, "simulation.dt": 0.25}
     )
     with pytest.raises(cranedyn.SimulationError) as info:
         cranedyn.simulate(scenario)

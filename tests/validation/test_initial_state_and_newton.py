@@ -69,6 +69,55 @@ def test_static_initial_girder_stays_in_equilibrium(model, integrator):
     assert np.max(np.abs(result.swing_angle)) < 1e-12
 
 
+#: a payload released at θ₀ = 0.5 rad with θ̇₀ = 0.3 rad/s, on an elastic rope of k = 2e8 N/m
+RELEASE = {"payload.initial_angle": 0.5, "payload.initial_rate": 0.3, "payload.rope_stiffness": 2e8}
+
+
+def release_load(model: str) -> float:
+    """The wheel load (N) at the release, trolley at rest and girder still (Ẅ = 0): the
+    payload's radial balance gives the rope tension T = m_p (g cos θ₀ + ρ θ̇₀²) (ρ = l for a
+    rigid cable, l + s for the elastic rope with k s = T), and the trolley carries m_c g and
+    the vertical part T cos θ₀. Without swing (force, mass) it is the weight."""
+    th, rate, k, cable = 0.5, 0.3, 2e8, 10.0
+    if model in ("force", "mass"):
+        return (M_C + M_P) * G
+    if model == "pendulum":
+        tension = M_P * (G * math.cos(th) + cable * rate**2)
+    else:  # k s = m_p (g cos θ + (l + s) θ̇²), linear in s
+        stretch = M_P * (G * math.cos(th) + cable * rate**2) / (k - M_P * rate**2)
+        tension = k * stretch
+    return M_C * G + tension * math.cos(th)
+
+
+@pytest.mark.parametrize("integrator", INTEGRATORS)
+@pytest.mark.parametrize("model", ["force", "mass", "pendulum", "elastic_pendulum"])
+def test_static_girder_under_a_payload_released_at_an_angle(model, integrator):
+    """``initial_girder = "static"`` with θ₀ = 0.5 rad, θ̇₀ = 0.3 rad/s: the girder starts in
+    static equilibrium under the wheel load of the release, so the equations of motion give it
+    no acceleration at t = 0, and the wheel load there is that load."""
+    from cranedyn.solve.simulate import INTEGRATORS as RUNNERS
+    from cranedyn.solve.simulate import prepare
+
+    scenario = crane(**{"simulation.model": model, "simulation.integrator": integrator}, **RELEASE)
+    result = cranedyn.simulate(scenario)
+    load = release_load(model)
+    # the N-mode static deflection scales with the load (closed form, 1e-9 as above)
+    assert result.midspan_deflection[0] == pytest.approx(
+        static_midspan(3) * load / ((M_C + M_P) * G), rel=1e-9
+    )
+    assert result.wheel_load[0] == pytest.approx(load, rel=1e-9)
+    model_, drive, u0, v0, settings, _ = prepare(scenario)
+    traj = RUNNERS[integrator](model_, drive, u0, v0, settings)
+    # q̈(0) against the girder's own acceleration scale ω₁² q₁(0): zero to round-off; the
+    # weight m g would leave ω₁² (q_s(m g) − q_s(P)), 4 % of it at θ₀ = 0.5 for the pendulum
+    scale = model_.omega[0] ** 2 * abs(u0[0])
+    assert np.max(np.abs(traj.acc[0, : model_.N])) < 1e-9 * scale
+    if model != "force" and model != "mass":
+        # the payload starts as on a fixed support: l θ̈ = −g sin θ₀ (ρ for the elastic rope)
+        rho = 10.0 + (u0[model_.N] if model == "elastic_pendulum" else 0.0)
+        assert traj.acc[0, -1] == pytest.approx(-G * math.sin(0.5) / rho, rel=1e-9)
+
+
 @pytest.mark.parametrize("integrator", INTEGRATORS)
 def test_girder_at_rest_takes_the_step_load(integrator):
     """``initial_girder = "rest"``: undeformed at t = 0, then the step response

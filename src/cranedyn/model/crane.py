@@ -108,15 +108,26 @@ class CraneModel:
         v, a = np.asarray(p.v)[..., None], np.asarray(p.a)[..., None]
         return _dot(2 * v * p.dphi, qd) + _dot(a * p.dphi + v**2 * p.ddphi, q)
 
-    def initial_coordinates(self, x0: float, static: bool) -> np.ndarray:
-        """Girder coordinates q at t = 0 (m): static under the weight m g at ``x0``, or zero."""
+    def release_load(self, angle: float, rate: float) -> float:
+        """Wheel load P (N) at the release of the payload at ``angle`` θ₀ (rad) with ``rate``
+        θ̇₀ (rad/s), with the trolley at rest (the move starts at t = 0) and the girder still
+        (Ẅ = 0). The ``static`` initial girder is in equilibrium under it, so the equations of
+        motion give the girder no acceleration at t = 0. Here: the weight m g; a swinging
+        payload loads the girder through the vertical part of the rope tension instead."""
+        return self.m * self.g
+
+    def initial_coordinates(
+        self, x0: float, static: bool, angle: float = 0.0, rate: float = 0.0
+    ) -> np.ndarray:
+        """Girder coordinates q at t = 0 (m): static under :meth:`release_load` at ``x0``
+        (m), or zero."""
         if not static:
             return np.zeros(self.N)
-        return self.girder.static_coordinates(self.m * self.g, x0)
+        return self.girder.static_coordinates(self.release_load(angle, rate), x0)
 
     def initial_state(self, x0: float, static: bool, angle: float, rate: float):
         """``(u0, u̇0)`` at t = 0; the girder starts with zero velocity."""
-        q0 = self.initial_coordinates(x0, static)
+        q0 = self.initial_coordinates(x0, static, angle, rate)
         return q0, np.zeros(self.N)
 
     # -- the contract ----------------------------------------------------------------------
@@ -208,8 +219,14 @@ class Pendulum(CraneModel):
     def n_dof(self) -> int:
         return self.N + 1
 
+    def release_load(self, angle, rate):
+        """``m_c g + T₀ cos θ₀`` with the rope tension ``T₀ = m_p (g cos θ₀ + l θ̇₀²)`` of a
+        payload released at θ₀, θ̇₀ under a trolley and girder at rest."""
+        tension = self.m_p * (self.g * np.cos(angle) + self.l * rate**2)
+        return self.m_c * self.g + tension * np.cos(angle)
+
     def initial_state(self, x0, static, angle, rate):
-        q0 = self.initial_coordinates(x0, static)
+        q0 = self.initial_coordinates(x0, static, angle, rate)
         return np.append(q0, angle), np.append(np.zeros(self.N), rate)
 
     def residual(self, acc, u, vel, p):
@@ -312,15 +329,20 @@ class ElasticPendulum(CraneModel):
     def n_dof(self) -> int:
         return self.N + 2
 
-    def initial_state(self, x0, static, angle, rate):
-        """Static rope stretch for the initial angle and rate (radial balance
-        ``k s = m_p (g cosθ + (l + s) θ̇²)``); girder static under ``m_c g + T cosθ``."""
+    def release_stretch(self, angle: float, rate: float) -> float:
+        """Rope stretch s (m) in radial balance at the release, ``k s = m_p (g cosθ₀ +
+        (l + s) θ̇₀²)`` (no stretching acceleration, trolley and girder at rest)."""
         mp = self.m_p
-        stretch = mp * (self.g * np.cos(angle) + self.l * rate**2) / (self.k - mp * rate**2)
-        tension = self.k * stretch
-        q0 = np.zeros(self.N)
-        if static:
-            q0 = self.girder.static_coordinates(self.m_c * self.g + tension * np.cos(angle), x0)
+        return mp * (self.g * np.cos(angle) + self.l * rate**2) / (self.k - mp * rate**2)
+
+    def release_load(self, angle, rate):
+        """``m_c g + T₀ cos θ₀`` with the rope tension ``T₀ = k s`` of :meth:`release_stretch`."""
+        return self.m_c * self.g + self.k * self.release_stretch(angle, rate) * np.cos(angle)
+
+    def initial_state(self, x0, static, angle, rate):
+        """The stretch of :meth:`release_stretch`; girder static under :meth:`release_load`."""
+        q0 = self.initial_coordinates(x0, static, angle, rate)
+        stretch = self.release_stretch(angle, rate)
         return np.concatenate([q0, [stretch, angle]]), np.concatenate([np.zeros(self.N), [0, rate]])
 
     def _split(self, acc, u, vel):
