@@ -162,14 +162,15 @@ def resonance_band(scenario, samples: int = 41) -> ResonanceBand:
     return ResonanceBand(positions, omega1, resonance_cable_length(omega1, g))
 
 
-def resonance_warning(scenario) -> str | None:
+def resonance_warning(scenario, band: ResonanceBand | None = None) -> str | None:
     """A one-line warning when the cable length is within ``simulation.resonance_margin`` of
     the resonance band of the move, else None. A margin of 0 switches the check off, and the
-    models without swing (``force``, ``mass``) never warn."""
+    models without swing (``force``, ``mass``) never warn. ``band``: the scenario's
+    :func:`resonance_band`, if the caller has it already."""
     margin = scenario.simulation.resonance_margin
     if margin <= 0 or scenario.simulation.model not in ("pendulum", "elastic_pendulum"):
         return None  # models without swing cannot show the coupling
-    band = resonance_band(scenario)
+    band = resonance_band(scenario) if band is None else band
     length = swing_length(scenario)
     gap = band.distance(length)
     if gap > margin:

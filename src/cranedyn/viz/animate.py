@@ -38,6 +38,26 @@ def frame_indices(time: np.ndarray, frames: int) -> np.ndarray:
     return np.clip(np.searchsorted(time, targets), 0, len(time) - 1)
 
 
+def drawing_scales(result: Result, girder, x: np.ndarray) -> tuple[float, float]:
+    """Round exaggeration factors for drawing a run: ``(deflection, swing angle)``.
+
+    The deflection factor draws the largest deflection over ``x`` (m) at no more than 8 % of
+    the span; the swing factor is 1 unless the largest swing is below 5°, then it draws it at
+    up to 15° (only the pendulum model swings on a rigid cable of fixed length).
+    """
+    span = result.scenario.girder.length
+    q = result.modal_coordinates
+    w_max = float(np.max(np.abs(result.midspan_deflection))) or 1e-12
+    w_all = np.abs(girder.deflection(q[frame_indices(result.time, 200)], x)).max() or w_max
+    theta_max = float(np.max(np.abs(result.swing_angle)))
+    swings = result.scenario.simulation.model == "pendulum"
+    small = math.radians(5.0)
+    swing_scale = (
+        nice_factor(math.radians(15.0) / theta_max) if swings and 0 < theta_max < small else 1.0
+    )
+    return nice_factor(0.08 * span / w_all), swing_scale
+
+
 def build_scene(
     result: Result,
     frames: int = 120,
@@ -75,17 +95,10 @@ def build_scene(
     span, l = s.girder.length, s.payload.cable_length
     x = np.linspace(0.0, span, 201)
     q = result.modal_coordinates
-    w_max = float(np.max(np.abs(result.midspan_deflection))) or 1e-12
-    w_all = np.abs(girder.deflection(q[frame_indices(result.time, 200)], x)).max() or w_max
-    if scale is None:
-        scale = nice_factor(0.08 * span / w_all)
-    theta_max = float(np.max(np.abs(result.swing_angle)))
+    auto_scale, auto_swing_scale = drawing_scales(result, girder, x)
+    scale = auto_scale if scale is None else scale
+    swing_scale = auto_swing_scale if swing_scale is None else swing_scale
     swings = s.simulation.model == "pendulum"
-    if swing_scale is None:
-        small = math.radians(5.0)
-        swing_scale = (
-            nice_factor(math.radians(15.0) / theta_max) if swings and 0 < theta_max < small else 1.0
-        )
 
     margin = 0.06 * span
     depth = (l if swings else 0.0) + 0.12 * span
