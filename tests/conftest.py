@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
@@ -28,3 +29,14 @@ def short_qd300(qd300) -> cranedyn.Scenario:
             "motion.accel_time": 2.0,
         }
     )
+
+
+def pytest_terminal_summary(terminalreporter):
+    """Report the explorer's update latencies the browser test measured (no pass/fail)."""
+    module = sys.modules.get("test_explore_browser")
+    latencies = getattr(module, "LATENCIES", [])
+    if latencies:
+        shown = ", ".join(f"{ms:.0f} ms" for ms in latencies)
+        terminalreporter.write_line(
+            f"explorer update latency, slider release to redrawn readouts (QD-300t/31m): {shown}"
+        )

@@ -9,7 +9,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-HEAVY = ("matplotlib", "dask", "distributed", "numba", "zarr", "xarray")
+HEAVY = ("matplotlib", "dask", "distributed", "numba", "zarr", "xarray", "bokeh", "tornado")
 
 
 def test_import_and_load_scenario_load_no_heavy_library():

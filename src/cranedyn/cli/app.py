@@ -284,6 +284,36 @@ def design_motion(
     design_motion_command(scenario, simulate, plot, json_)
 
 
+@app.command()
+def explore(
+    scenario: Annotated[
+        Path | None, typer.Argument(help="Scenario to start from [the QD-300t/31m move].")
+    ] = None,
+    port: Annotated[int, typer.Option(help="TCP port; 0 picks a free one.")] = 5006,
+    host: Annotated[str, typer.Option(help="Address to listen on.")] = "127.0.0.1",
+    no_browser: Annotated[
+        bool, typer.Option("--no-browser", help="Do not open the page in a web browser.")
+    ] = False,
+) -> None:
+    """Serve the live explorer: change the move and the crane, watch the run answer."""
+    from .explore import explore_command
+
+    explore_command(scenario, port, host, not no_browser)
+
+
+@app.command("sweep-explore")
+def sweep_explore(
+    store: Annotated[Path, typer.Argument(help="Sweep store (.zarr).")],
+    out: Annotated[
+        Path, typer.Option("--out", "-o", help="HTML file to write (self-contained).")
+    ] = Path("explorer.html"),
+) -> None:
+    """Write one self-contained HTML page to explore a finished sweep, offline."""
+    from .explore import sweep_explore_command
+
+    sweep_explore_command(store, out)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning every cranedyn error into one line and exit code 2."""
     from ..errors import CranedynError

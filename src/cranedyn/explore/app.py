@@ -1,0 +1,563 @@
+"""The live explorer: a Bokeh server application, one :class:`Explorer` per browser tab.
+
+Why Bokeh server and not Panel: the page needs a handful of widgets, five plots and two
+buttons, all of which Bokeh has; Panel would add a second layer (and its own templates and
+extension resources) on top of the same Bokeh document. Bokeh alone serves BokehJS and its CSS
+from its own ``/static/`` route, so the page loads nothing from the internet, and the same
+library writes the self-contained HTML of ``cranedyn sweep-explore``.
+
+Every change of a control submits a run to a :class:`~.runner.LatestRunner`: the run happens
+on a worker thread, a newer change supersedes it (never queued behind it), and the finished
+run is drawn on the server's event loop with one document update.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from functools import partial
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import CranedynError
+from .controls import ChoiceControl, build_scenario, controls_for
+from .readouts import number, readouts, readouts_html
+from .runner import LatestRunner, Superseded
+
+log = logging.getLogger(__name__)
+
+#: points along the girder for the deflected shape
+SHAPE_POINTS = 101
+#: seconds between progress updates of a long run
+PROGRESS_EVERY = 0.25
+
+_DOWNLOAD_JS = """
+const blob = new Blob([source.text], {type: "application/toml"});
+const link = document.createElement("a");
+link.href = URL.createObjectURL(blob);
+link.download = filename;
+document.body.appendChild(link);
+link.click();
+link.remove();
+setTimeout(() => URL.revokeObjectURL(link.href), 1000);
+"""
+
+_COPY_JS = """
+const text = source.text;
+const fallback = () => {
+  const area = document.createElement("textarea");
+  area.value = text;
+  document.body.appendChild(area);
+  area.select();
+  document.execCommand("copy");
+  area.remove();
+};
+if (navigator.clipboard && window.isSecureContext) {
+  navigator.clipboard.writeText(text).catch(fallback);
+} else {
+  fallback();
+}
+button.label = "copied: cranedyn run command";
+setTimeout(() => { button.label = "copy the cranedyn run command"; }, 1500);
+"""
+
+
+def run_command(toml_text: str) -> str:
+    """A shell command (POSIX sh) that runs the scenario ``toml_text`` with no file around."""
+    return f"cranedyn run /dev/stdin --json <<'TOML'\n{toml_text.rstrip()}\nTOML\n"
+
+
+def _decimals(step: float, value: float | None) -> int:
+    """Decimals to show a slider value: those of the step, or of the value (up to 6)."""
+    places = max(0, -math.floor(math.log10(step)))
+    if value is not None and value != 0:
+        for extra in range(places, 7):
+            if abs(round(value, extra) - value) <= 1e-9 * abs(value):
+                return max(places, extra)
+        return 6
+    return places
+
+
+class Explorer:
+    """The widgets, plots and runner of one browser session.
+
+    Parameters
+    ----------
+    doc : bokeh.document.Document
+    base : Scenario
+        The starting scenario (the controls start at its values).
+    download_name : str
+        File name offered when the scenario is downloaded.
+    """
+
+    def __init__(self, doc, base, download_name: str = "scenario.toml"):
+        from bokeh.layouts import column, row
+        from bokeh.models import Button, CustomJS, Div, PreText, TabPanel, Tabs
+
+        self.doc = doc
+        self.base = base.to_dict()
+        self.controls = controls_for(base)
+        self.runner = LatestRunner()
+        self.runs = 0
+        self.shown = None  # the displayed run: dict with result, girder, scales
+        self.widgets = {c.name: self._widget(c) for c in self.controls}
+        self.status = Div(name="status", text="starting…", width=900)
+        self.error = Div(name="error", text="", width=900, styles={"color": "#b00020"})
+        self.readouts = Div(name="readouts", text="", width=900)
+        self.scenario_toml = PreText(name="scenario_toml", text="", width=900)
+        self.command = PreText(name="run_command", text="", width=900, height=60)
+        download = Button(label="download the scenario (TOML)", name="download", width=280)
+        download.js_on_click(
+            CustomJS(
+                args={"source": self.scenario_toml, "filename": download_name}, code=_DOWNLOAD_JS
+            )
+        )
+        copy = Button(label="copy the cranedyn run command", name="copy", width=280)
+        copy.js_on_click(CustomJS(args={"source": self.command, "button": copy}, code=_COPY_JS))
+        plots, self.time_slider = self._plots()
+        exported = column(
+            Div(text="<b>the equivalent command</b> (POSIX shell; prints the summary as JSON):"),
+            self.command,
+            Div(text="<b>the scenario of the numbers on screen</b>:"),
+            self.scenario_toml,
+        )
+        tabs = Tabs(
+            tabs=[
+                TabPanel(child=plots, title="plots"),
+                TabPanel(child=exported, title="scenario and command"),
+            ]
+        )
+        side = column(
+            Div(text="<h2 style='margin:0'>cranedyn explore</h2>"),
+            *self.widgets.values(),
+            download,
+            copy,
+            width=300,
+        )
+        main = column(self.status, self.error, self.readouts, tabs)
+        doc.add_root(row(side, main))
+        doc.title = "cranedyn explore"
+        doc.on_session_destroyed(lambda context: self.runner.close(timeout=0))
+        self.request()
+
+    # -- widgets ---------------------------------------------------------------------------
+    def _widget(self, control):
+        from bokeh.models import NumericInput, Select, Slider, Spinner
+
+        if isinstance(control, ChoiceControl):
+            widget = Select(
+                title=control.title,
+                value=control.value,
+                options=list(control.options),
+                name=control.name,
+                width=280,
+            )
+            widget.on_change("value", self._changed)
+        elif control.integer:
+            widget = Spinner(
+                title=control.title,
+                low=control.start,
+                high=control.end,
+                step=control.step,
+                value=control.value,
+                name=control.name,
+                width=280,
+            )
+            widget.on_change("value", self._changed)
+        elif control.optional:
+            widget = NumericInput(
+                title=control.title,
+                value=control.value,
+                mode="float",
+                placeholder="empty: " + ("the cable length" if control.key is None else "none"),
+                name=control.name,
+                width=280,
+            )
+            widget.on_change("value", self._changed)
+        else:
+            places = _decimals(control.step, control.value)
+            widget = Slider(
+                title=control.title,
+                start=control.start,
+                end=control.end,
+                step=control.step,
+                value=control.value,
+                format="0[.]" + "0" * places if places else "0",
+                name=control.name,
+                css_classes=[f"cd-{control.name}"],
+                width=280,
+            )
+            # the run starts when the slider is released, not on every pixel of a drag
+            widget.on_change("value_throttled", self._changed)
+        return widget
+
+    def values(self) -> dict:
+        """The shown value of every control, by control name."""
+        return {name: widget.value for name, widget in self.widgets.items()}
+
+    def _changed(self, attr, old, new) -> None:
+        self.request()
+
+    # -- running ---------------------------------------------------------------------------
+    def request(self) -> None:
+        """Submit a run of the controls' scenario (superseding any earlier one).
+
+        The status says "running" only from the first progress report of a long run: a
+        quick run is drawn before that, and a page relayout meanwhile would only slow it.
+        """
+        self.runner.submit(partial(self._job, self.values()))
+
+    def _push(self, method, *args) -> None:
+        self.doc.add_next_tick_callback(partial(method, *args))
+
+    def _job(self, values: dict, check) -> None:
+        """Worker thread: build, validate and run; hand the outcome to the event loop."""
+        from ..model.girder import ModalGirder
+        from ..solve.simulate import simulate
+        from ..viz.animate import drawing_scales
+
+        last = [time.perf_counter() - PROGRESS_EVERY / 2]  # first report after half the delay
+
+        def progress(done: int, total: int) -> None:
+            check()  # ends a superseded run here, at its next chunk of steps
+            now = time.perf_counter()
+            if now - last[0] >= PROGRESS_EVERY and done < total:
+                last[0] = now
+                self._push(self._show_progress, done / max(total, 1))
+
+        try:
+            scenario = build_scenario(self.base, values, self.controls)
+            check()
+            started = time.perf_counter()
+            result = simulate(scenario, progress=progress)
+            elapsed = time.perf_counter() - started
+            summary = result.summary()
+            rows = readouts(summary, scenario, elapsed)
+        except Superseded:
+            raise
+        except CranedynError as exc:
+            check()
+            self._push(self._show_error, " ".join(str(exc).split()))
+            return
+        except Exception as exc:  # a bug: say so in the page rather than go silent
+            log.exception("explorer run failed")
+            check()
+            self._push(self._show_error, f"unexpected error: {type(exc).__name__}: {exc}")
+            return
+        girder = ModalGirder.from_scenario(scenario)
+        x = np.linspace(0.0, scenario.girder.length, SHAPE_POINTS)
+        scale, swing_scale = drawing_scales(result, girder, x)
+        toml_text = scenario.to_toml()
+        shown = {
+            "result": result,
+            "summary": summary,
+            "girder": girder,
+            "x": x,
+            "scale": scale,
+            "swing_scale": swing_scale,
+            "readouts": rows,
+            "toml": toml_text,
+        }
+        check()
+        self._push(self._show_result, shown)
+
+    # -- drawing (event loop) --------------------------------------------------------------
+    def _show_progress(self, fraction: float) -> None:
+        self.status.text = f"running… {100 * fraction:.0f} %"
+
+    def _show_error(self, message: str) -> None:
+        kept = " (showing the last good result)" if self.shown is not None else ""
+        self.error.text = f"error: {message}{kept}"
+        self.status.text = "error: the last change was not run"
+
+    def _show_result(self, shown: dict) -> None:
+        self.doc.hold("combine")
+        try:
+            self.runs += 1
+            self.shown = shown
+            result = shown["result"]
+            h = result.histories
+            # float32 for the wire: 7 digits are more than a plot shows, half the bytes
+            self.histories.data = {
+                "t": result.time.astype(np.float32),
+                "midspan": (h["midspan_deflection"] * 1e3).astype(np.float32),
+                "trolley": (h["trolley_deflection"] * 1e3).astype(np.float32),
+                "theta": h["swing_angle"].astype(np.float32),
+                "rate": h["swing_rate"].astype(np.float32),
+                "wheel": (h["wheel_load"] * 1e-3).astype(np.float32),
+            }
+            end = float(result.time[-1])
+            self.time_slider.update(
+                end=end,
+                step=max(end / 1000.0, 1e-6),
+                value=float(shown["summary"]["time_of_max_midspan_deflection_s"]),
+            )
+            self._draw_shape(self.time_slider.value)
+            self.scenario_toml.text = shown["toml"]
+            self.command.text = run_command(shown["toml"])
+            self.error.text = ""
+            superseded = self.runner.superseded
+            self.status.text = (
+                f"run {self.runs} shown"
+                + (f"; {superseded} superseded run(s) dropped" if superseded else "")
+                + f"; time histories every {result.scenario.simulation.output_every} step(s)"
+            )
+            self.readouts.text = (
+                f'<div data-run="{self.runs}">' + readouts_html(shown["readouts"]) + "</div>"
+            )
+        finally:
+            self.doc.unhold()
+
+    def _draw_shape(self, t: float) -> None:
+        shown = self.shown
+        if shown is None:
+            return
+        result, girder, x = shown["result"], shown["girder"], shown["x"]
+        scenario = result.scenario
+        k = int(np.clip(np.searchsorted(result.time, t), 0, len(result.time) - 1))
+        q = result.modal_coordinates[k]
+        scale, swing_scale = shown["scale"], shown["swing_scale"]
+        w = girder.deflection(q, x)
+        self.shape.data = {"x": x, "y": -scale * w}
+        xc = float(result.trolley_position[k])
+        on_span = 0.0 <= xc <= scenario.girder.length
+        yc = -scale * float(girder.deflection(q, xc)) if on_span else 0.0
+        theta = float(result.swing_angle[k]) * swing_scale
+        l = scenario.payload.cable_length
+        xp, yp = xc + l * math.sin(theta), yc - l * math.cos(theta)
+        self.trolley.data = {"x": [xc], "y": [yc]}
+        self.cable.data = {"x": [xc, xp], "y": [yc, yp]}
+        self.payload.data = {"x": [xp], "y": [yp]}
+        self.phase_point.data = {
+            "theta": [float(result.swing_angle[k])],
+            "rate": [float(result.swing_rate[k])],
+        }
+        for span in self.time_markers:
+            span.location = float(result.time[k])
+        swing = f", swing angle drawn ×{swing_scale:g}" if swing_scale != 1 else ""
+        self.shape_figure.title.text = (
+            f"deflected girder at t = {number(float(result.time[k]), unit='s')} "
+            f"(deflection drawn ×{scale:g}{swing}); midspan deflection "
+            f"{number(float(result.midspan_deflection[k]), 1e3, 'mm')}"
+        )
+        margin = 0.06 * scenario.girder.length
+        self.shape_figure.x_range.update(start=-margin, end=scenario.girder.length + margin)
+        self.shape_figure.y_range.update(
+            start=-1.15 * l - 0.05 * scenario.girder.length, end=0.12 * scenario.girder.length
+        )
+
+    # -- plots -----------------------------------------------------------------------------
+    def _plots(self):
+        from bokeh.layouts import column, gridplot
+        from bokeh.models import ColumnDataSource, HoverTool, Range1d, Slider, Span
+        from bokeh.plotting import figure
+
+        empty = {"t": [], "midspan": [], "trolley": [], "theta": [], "rate": [], "wheel": []}
+        self.histories = ColumnDataSource(empty, name="histories")
+        size = {"width": 460, "height": 250}
+        tools = "pan,box_zoom,wheel_zoom,reset,save"
+        deflection = figure(
+            title="girder deflection",
+            x_axis_label="time t (s)",
+            y_axis_label="deflection (mm, downward +)",
+            tools=tools,
+            name="deflection_plot",
+            **size,
+        )
+        deflection.line("t", "midspan", source=self.histories, legend_label="midspan", line_width=2)
+        deflection.line(
+            "t",
+            "trolley",
+            source=self.histories,
+            color="#d95f02",
+            legend_label="under the trolley",
+            line_dash="dashed",
+        )
+        deflection.legend.location = "bottom_center"
+        deflection.y_range.flipped = False
+        wheel = figure(
+            title="wheel load",
+            x_axis_label="time t (s)",
+            y_axis_label="wheel load (kN)",
+            tools=tools,
+            x_range=deflection.x_range,
+            **size,
+        )
+        wheel.line("t", "wheel", source=self.histories, color="#7570b3", line_width=2)
+        swing = figure(
+            title="swing angle",
+            x_axis_label="time t (s)",
+            y_axis_label="swing angle θ (rad)",
+            tools=tools,
+            x_range=deflection.x_range,
+            **size,
+        )
+        swing.line("t", "theta", source=self.histories, color="#1b9e77", line_width=2)
+        phase = figure(
+            title="swing phase plane",
+            x_axis_label="swing angle θ (rad)",
+            y_axis_label="swing rate dθ/dt (rad/s)",
+            tools=tools,
+            **size,
+        )
+        phase.line("theta", "rate", source=self.histories, color="#1b9e77")
+        self.phase_point = ColumnDataSource({"theta": [], "rate": []})
+        phase.scatter("theta", "rate", source=self.phase_point, size=9, color="#e7298a")
+        for fig, fields in (
+            (deflection, ("midspan", "trolley")),
+            (wheel, ("wheel",)),
+            (swing, ("theta",)),
+        ):
+            fig.add_tools(
+                HoverTool(
+                    tooltips=[("t", "@t{0.000} s")] + [(f, f"@{f}{{0.00000}}") for f in fields]
+                )
+            )
+        self.time_markers = []
+        for fig in (deflection, wheel, swing):
+            span = Span(location=0.0, dimension="height", line_color="#e7298a", line_width=1)
+            fig.add_layout(span)
+            self.time_markers.append(span)
+        shape = figure(
+            title="deflected girder",
+            x_axis_label="position along the girder x (m)",
+            y_axis_label="height (m; deflection exaggerated)",
+            width=940,
+            height=300,
+            x_range=Range1d(0, 1),
+            y_range=Range1d(-1, 1),
+            tools=tools,
+            name="shape_plot",
+        )
+        self.shape = ColumnDataSource({"x": [], "y": []})
+        self.trolley = ColumnDataSource({"x": [], "y": []})
+        self.cable = ColumnDataSource({"x": [], "y": []})
+        self.payload = ColumnDataSource({"x": [], "y": []})
+        length = self.base["girder"]["length"]
+        shape.line(
+            [0, length],
+            [0, 0],
+            color="#bbbbbb",
+            line_dash="dashed",
+            legend_label="undeformed girder",
+        )
+        shape.scatter([0, length], [0, 0], marker="triangle", size=14, color="black")
+        shape.line("x", "y", source=self.shape, line_width=4, legend_label="deflected girder")
+        shape.line("x", "y", source=self.cable, color="#555555")
+        shape.scatter(
+            "x",
+            "y",
+            source=self.trolley,
+            marker="square",
+            size=16,
+            color="#d95f02",
+            legend_label="trolley",
+        )
+        shape.scatter(
+            "x", "y", source=self.payload, size=18, color="#e7298a", legend_label="payload"
+        )
+        shape.legend.orientation = "horizontal"
+        shape.add_layout(shape.legend[0], "above")  # the payload swings anywhere inside
+        self.shape_figure = shape
+        slider = Slider(
+            title="time (s)",
+            start=0.0,
+            end=1.0,
+            value=0.0,
+            step=0.001,
+            width=940,
+            name="time_slider",
+            format="0[.]000",
+        )
+        slider.on_change("value", lambda attr, old, new: self._draw_shape(new))
+        grid = gridplot([[deflection, wheel], [swing, phase]], toolbar_location="right")
+        return column(grid, shape, slider), slider
+
+
+def make_document(base, download_name: str):
+    """The Bokeh application handler: a fresh :class:`Explorer` for each session."""
+
+    def modify(doc) -> None:
+        Explorer(doc, base, download_name)
+
+    return modify
+
+
+def _check_address(host: str, port: int) -> None:
+    """A one-line error for an address that cannot be listened on (port in use, unknown
+    host), found with a socket of our own: tornado's binder leaks its socket on failure."""
+    import socket
+
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE)
+        family, kind, proto, _, address = infos[0]
+        with socket.socket(family, kind, proto) as probe:
+            probe.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as tornado binds
+            probe.bind(address)
+    except OSError as exc:
+        raise CranedynError(
+            f"--port {port}: cannot listen on {host}:{port} ({exc.strerror or exc})"
+        ) from None
+
+
+def serve(
+    scenario_path: Path | None,
+    host: str = "127.0.0.1",
+    port: int = 5006,
+    open_browser: bool = True,
+    echo=print,
+) -> None:
+    """Serve the explorer until interrupted; prints the URL first.
+
+    Parameters
+    ----------
+    scenario_path : Path or None
+        Scenario to start from (default: the representative QD-300t/31m move).
+    host : str
+        Address to listen on (default: loopback only).
+    port : int
+        TCP port; 0 picks a free one (the printed URL says which).
+    open_browser : bool
+        Open the page in the default web browser.
+    echo : callable
+        Prints a line (``typer.echo``).
+    """
+    from bokeh.application import Application
+    from bokeh.application.handlers.function import FunctionHandler
+    from bokeh.server.server import BaseServer
+    from bokeh.server.tornado import BokehTornado
+    from bokeh.server.util import bind_sockets
+    from tornado.httpserver import HTTPServer
+    from tornado.ioloop import IOLoop
+
+    from ..paper.studies import example_path
+    from ..scenario import load_scenario
+
+    source = scenario_path if scenario_path is not None else example_path("qd300t31m.toml")
+    base = load_scenario(source)
+    download_name = f"{Path(source).stem}-explore.toml"
+    _check_address(host, port)
+    sockets, port = bind_sockets(host, port)
+    origins = sorted({f"{host}:{port}", f"localhost:{port}", f"127.0.0.1:{port}"})
+    application = Application(FunctionHandler(make_document(base, download_name)))
+    tornado_app = BokehTornado({"/": application}, extra_websocket_origins=origins)
+    http_server = HTTPServer(tornado_app)
+    http_server.add_sockets(sockets)
+    io_loop = IOLoop.current()
+    server = BaseServer(io_loop, tornado_app, http_server)
+    server.start()
+    shown_host = f"[{host}]" if ":" in host else host
+    url = f"http://{shown_host}:{port}/"
+    echo(f"cranedyn explore: {url} (serving {source}; Ctrl+C stops)")
+    if open_browser:
+        import webbrowser
+
+        io_loop.add_callback(webbrowser.open, url)
+    try:
+        io_loop.start()
+    except KeyboardInterrupt:
+        echo("stopped")
+    finally:
+        server.stop()

@@ -1,0 +1,352 @@
+"""The explorer without a browser: controls -> scenario, the superseding runner, readouts, the
+server-side page logic, the sweep page's data, and the commands' input errors."""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+
+import pytest
+from test_cli_errors import assert_one_line_error, cli
+
+import cranedyn
+from cranedyn.errors import ScenarioError
+from cranedyn.explore.controls import MAX_ROWS, build_scenario, controls_for
+from cranedyn.explore.readouts import readouts, readouts_html
+from cranedyn.explore.runner import LatestRunner, Superseded
+
+
+@pytest.fixture
+def base(qd300):
+    return qd300.to_dict()
+
+
+def test_untouched_controls_give_the_starting_scenario(qd300, base):
+    built = build_scenario(base, {})
+    expected = qd300.to_dict()
+    # only the kept rows of the time histories differ: 69 795 steps -> every 35th
+    every = built.simulation.output_every
+    assert every == math.ceil(69795 / MAX_ROWS)
+    expected["simulation"]["output_every"] = every
+    assert built.to_dict() == expected
+
+
+def test_controls_write_si_values(base):
+    built = build_scenario(
+        base,
+        {
+            "payload_mass": 123.4,  # t
+            "trolley_mass": 55.5,  # t
+            "cable_length": 12.37,
+            "damping": 2.5,  # %
+            "modes": 7,
+            "profile": "sine",
+            "max_speed": 0.5,
+            "accel_time": 4.0,
+            "distance": 20.0,
+            "shaper": "zv",
+            "shaper_length": 7.5,
+            "deflection_limit": 700.0,
+        },
+    )
+    assert built.payload.mass == 123400.0  # exactly: no 123400.00000000001
+    assert built.trolley.mass == 55500.0
+    assert built.payload.cable_length == 12.37
+    assert built.girder.damping_ratio == 0.025
+    assert built.simulation.modes == 7
+    assert (built.motion.profile, built.motion.shaper) == ("sine", "zv")
+    assert (built.motion.max_speed, built.motion.accel_time, built.motion.distance) == (
+        0.5,
+        4.0,
+        20.0,
+    )
+    # the shaper is designed for the pendulum of 7.5 m: omega = sqrt(g / l), g = 9.8 here
+    assert built.motion.shaper_frequency == pytest.approx(math.sqrt(9.8 / 7.5), rel=1e-15)
+    assert built.girder.deflection_limit_ratio == 700.0
+    # an emptied box removes the key again
+    assert build_scenario(base, {"deflection_limit": None}).girder.deflection_limit_ratio is None
+
+
+def test_time_after_the_stop_sets_the_duration(base):
+    # constant acceleration: accelerate t_a, cruise (d - v t_a) / v, decelerate t_a
+    v, t_a, d = 0.4167, 5.0, 27.0
+    end = 2 * t_a + (d - v * t_a) / v
+    built = build_scenario(base, {"after_stop": 12.5})
+    assert built.simulation.duration == pytest.approx(end + 12.5, rel=1e-12)
+    assert build_scenario(base, {"after_stop": 0.0}).simulation.duration is None
+
+
+def test_slider_ranges_hold_the_values_and_step_finely(qd300):
+    for control in controls_for(qd300):
+        if getattr(control, "optional", True) or not hasattr(control, "step"):
+            continue
+        assert control.start <= control.value <= control.end, control
+        # at least 1,000 steps over the range: a drag moves the 4th significant digit
+        assert (control.end - control.start) / control.step >= 1000 or control.integer
+
+
+@pytest.mark.parametrize(
+    ("values", "parts"),
+    [
+        ({"distance": 0.5}, ["motion.distance = 0.5", "too short", "unit: m"]),
+        ({"shaper_length": -2.0}, ["shaper design cable length = -2.0", "> 0", "unit: m"]),
+        ({"after_stop": -1.0}, ["after the stop = -1.0", ">= 0", "unit: s"]),
+        ({"model": "elastic_pendulum"}, ["payload.rope_EA", "elastic_pendulum"]),
+        ({"payload_mass": math.nan}, ["payload.mass", "finite"]),
+    ],
+)
+def test_impossible_controls_are_one_line_scenario_errors(base, values, parts):
+    with pytest.raises(ScenarioError) as info:
+        build_scenario(base, values)
+    message = str(info.value)
+    assert "\n" not in message
+    for part in parts:
+        assert part in message
+
+
+# -- the runner ---------------------------------------------------------------------------
+def test_a_newer_request_stops_the_running_job_and_replaces_the_waiting_one():
+    runner = LatestRunner()
+    started, release = threading.Event(), threading.Event()
+    ran: list[str] = []
+
+    def slow(check):
+        started.set()
+        release.wait(10)
+        check()  # superseded meanwhile: raises here
+        ran.append("slow")
+
+    def job(name):
+        def run(check):
+            check()
+            ran.append(name)
+
+        return run
+
+    runner.submit(slow)
+    assert started.wait(10)
+    runner.submit(job("second"))  # waits, then is replaced: never runs
+    runner.submit(job("third"))
+    release.set()
+    deadline = time.monotonic() + 10
+    while not runner.idle and time.monotonic() < deadline:
+        time.sleep(0.01)
+    runner.close()
+    assert ran == ["third"]
+    assert runner.superseded == 2  # the running one, and the one that waited
+    assert runner.completed == 1
+
+
+def test_a_superseded_check_ends_a_real_run(qd300):
+    """simulate() passes the exception of a progress callback through: the run ends there."""
+    calls = []
+
+    def progress(done, total):
+        calls.append(done)
+        raise Superseded
+
+    with pytest.raises(Superseded):
+        cranedyn.simulate(qd300, progress=progress)
+    assert len(calls) == 1 and calls[0] < 69795  # stopped after its first chunk of steps
+
+
+# -- readouts -----------------------------------------------------------------------------
+def _summary(**changes):
+    summary = {
+        "max_midspan_deflection_m": 0.034643940971368345,
+        "time_of_max_midspan_deflection_s": 34.757908635642615,
+        "max_trolley_deflection_m": 0.03464372115282428,
+        "dynamic_amplification_factor": 0.9998108335871251,
+        "quasi_static_midspan_deflection_m": 0.03465049568134072,
+        "deflection_ratio": 894.8173657731406,
+        "deflection_limit_ratio": None,
+        "deflection_limit_exceeded": None,
+        "max_abs_swing_angle_rad": 0.022243824957717984,
+        "residual_swing_amplitude_rad": 0.0219836393190421,
+        "max_wheel_load_N": 3724678.4276674143,
+        "steps": 69795,
+    }
+    return summary | changes
+
+
+def _texts(rows):
+    return {row.key: row.text for row in rows}
+
+
+def test_readouts_show_five_significant_digits(qd300):
+    texts = _texts(readouts(_summary(), qd300, 0.0567))
+    assert texts["max_midspan_deflection_m"] == "34.644 mm at t = 34.758 s"
+    assert texts["max_trolley_deflection_m"] == "34.644 mm"
+    assert texts["dynamic_amplification_factor"] == "0.99981 (quasi-static 34.65 mm)"
+    assert texts["deflection_ratio"] == "894.82 (no limit set)"
+    assert texts["max_abs_swing_angle_rad"] == "0.022244 rad (1.2745 °)"
+    assert texts["max_wheel_load_N"] == "3724.7 kN"
+    assert texts["run_time"] == "56.7 ms (69795 steps of 1 ms)"
+    # the QD crane's resonance band is at centimetre cable lengths (a stiff girder)
+    assert texts["resonance"].startswith("none: cable length 10 m is ")
+
+
+def test_readouts_flag_the_limit_and_a_move_that_never_stops(qd300):
+    rows = readouts(
+        _summary(
+            deflection_limit_ratio=1000.0,
+            deflection_limit_exceeded=True,
+            residual_swing_amplitude_rad=None,
+        ),
+        qd300,
+        0.1,
+    )
+    by_key = {row.key: row for row in rows}
+    assert by_key["deflection_ratio"].text == "894.82 against L/1000: EXCEEDS the limit"
+    assert by_key["deflection_ratio"].alert
+    assert by_key["residual_swing_amplitude_rad"].text.startswith("n/a")
+    html = readouts_html(rows)
+    assert 'data-key="deflection_ratio" data-value="894.8173657731406"' in html
+
+
+def test_resonance_readout_is_the_run_warning(qd300):
+    from cranedyn.analysis.frequencies import resonance_cable_length, resonance_warning
+
+    # a cable at the loaded-fundamental resonance of the move (inside the band)
+    near = qd300.replace({"payload.cable_length": 0.1})
+    warning = resonance_warning(near)
+    assert warning is not None
+    texts = _texts(readouts(_summary(), near, 0.1))
+    assert texts["resonance"] == f"warning: {warning}"
+    assert resonance_cable_length(2.0, 9.8) > 0
+    mass = qd300.replace({"simulation.model": "mass"})
+    assert _texts(readouts(_summary(), mass, 0.1))["resonance"] == (
+        "none: the 'mass' model has no swing"
+    )
+
+
+# -- the page's logic, on the server side -------------------------------------------------
+class _Doc:
+    """A Bokeh Document that runs next-tick callbacks at once (there is no event loop)."""
+
+    def __init__(self):
+        from bokeh.document import Document
+
+        self.document = Document()
+        self.lock = threading.Lock()
+
+    def __getattr__(self, name):
+        return getattr(self.document, name)
+
+    def add_next_tick_callback(self, callback):
+        with self.lock:
+            callback()
+
+
+def _wait(explorer, runs: int) -> None:
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline:
+        if explorer.runs >= runs and explorer.runner.idle:
+            return
+        time.sleep(0.02)
+    raise AssertionError(f"no run {runs} within 60 s")
+
+
+def test_explorer_shows_the_run_and_keeps_it_on_bad_input(short_qd300):
+    from cranedyn.explore.app import Explorer
+
+    explorer = Explorer(_Doc(), short_qd300, "short.toml")
+    _wait(explorer, 1)
+    explorer.widgets["cable_length"].value = 12.5
+    explorer.request()
+    _wait(explorer, 2)
+    built = build_scenario(short_qd300.to_dict(), {"cable_length": 12.5})
+    summary = cranedyn.simulate(built).summary()
+    shown = explorer.readouts.text
+    assert f'data-value="{summary["max_midspan_deflection_m"]!r}"' in shown
+    assert (
+        cranedyn.load_scenario(__import__("tomllib").loads(explorer.scenario_toml.text)).to_dict()
+        == built.to_dict()
+    )
+    assert explorer.command.text.startswith("cranedyn run /dev/stdin --json <<'TOML'\n")
+    # an impossible move: the error, one line; the readouts and the export stay
+    explorer.widgets["distance"].value = 0.5
+    explorer.request()
+    deadline = time.monotonic() + 30
+    while not explorer.error.text and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert explorer.error.text.startswith("error: motion.distance = 0.5 is too short")
+    assert explorer.error.text.endswith("(showing the last good result)")
+    assert explorer.readouts.text == shown
+    assert explorer.runs == 2
+    explorer.runner.close()
+
+
+def test_time_slider_draws_the_shape_at_that_time(short_qd300):
+    import numpy as np
+
+    from cranedyn.explore.app import Explorer
+
+    explorer = Explorer(_Doc(), short_qd300, "short.toml")
+    _wait(explorer, 1)
+    result = explorer.shown["result"]
+    k = len(result.time) // 3
+    explorer.time_slider.value = float(result.time[k])
+    x = np.asarray(explorer.shape.data["x"])
+    y = np.asarray(explorer.shape.data["y"])
+    scale = explorer.shown["scale"]
+    # the drawn midspan point is the run's midspan deflection at that time, times the factor
+    mid = int(np.argmin(abs(x - short_qd300.girder.length / 2)))
+    assert x[mid] == short_qd300.girder.length / 2
+    assert -y[mid] / scale == pytest.approx(result.midspan_deflection[k], rel=1e-12)
+    assert f"deflection drawn ×{scale:g}" in explorer.shape_figure.title.text
+    explorer.runner.close()
+
+
+# -- the commands' input errors -----------------------------------------------------------
+def test_explore_refuses_a_bad_port_and_a_bad_scenario(capsys, tmp_path):
+    code, out, err = cli(capsys, "explore", "--port", "70000", "--no-browser")
+    assert_one_line_error(code, err, "--port = 70000", "0..65535")
+    code, out, err = cli(capsys, "explore", tmp_path / "missing.toml", "--no-browser")
+    assert_one_line_error(code, err, "missing.toml", "not found")
+
+
+def test_explore_refuses_a_port_in_use(capsys):
+    import socket
+
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        code, out, err = cli(capsys, "explore", "--port", port, "--no-browser")
+    assert_one_line_error(code, err, f"--port {port}", "cannot listen on 127.0.0.1")
+
+
+def test_sweep_explore_refuses_bad_paths(capsys, tmp_path):
+    code, out, err = cli(capsys, "sweep-explore", tmp_path / "none.zarr", "-o", tmp_path / "x.html")
+    assert_one_line_error(code, err, "not found or not a cranedyn sweep store")
+    code, out, err = cli(capsys, "sweep-explore", tmp_path, "-o", tmp_path / "x.png")
+    assert_one_line_error(code, err, "--out", ".html")
+    assert not (tmp_path / "x.html").exists()
+
+
+def test_a_long_run_shows_progress_and_a_change_supersedes_it(short_qd300):
+    from cranedyn.explore.app import Explorer
+
+    # about a million steps: long enough to report progress a few times on any machine
+    long = short_qd300.replace({"simulation.dt": 1e-5})
+    explorer = Explorer(_Doc(), long, "long.toml")
+    reported: list[float] = []
+    show = explorer._show_progress
+    explorer._show_progress = lambda fraction: (reported.append(fraction), show(fraction))
+    deadline = time.monotonic() + 60
+    while not reported and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert reported and 0 < reported[0] < 1
+    assert explorer.status.text.startswith("running… ")
+    assert explorer.runs == 0  # still running the first request
+    explorer.widgets["cable_length"].value = 7.5
+    explorer.widgets["accel_time"].value = 0.5  # a short move: 170,000 steps, not 920,000
+    explorer.widgets["distance"].value = 0.5
+    explorer.request()
+    _wait(explorer, 1)
+    # the first run was stopped, not finished: the one shown is the newer request's
+    assert explorer.runner.superseded == 1 and explorer.runs == 1
+    assert explorer.shown["result"].scenario.payload.cable_length == 7.5
+    explorer.runner.close()
