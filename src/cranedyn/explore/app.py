@@ -146,51 +146,29 @@ class Explorer:
     def _widget(self, control):
         from bokeh.models import NumericInput, Select, Slider, Spinner
 
+        common = {
+            "title": control.title,
+            "value": control.value,
+            "name": control.name,
+            "css_classes": [f"cd-{control.name}"],
+            "width": 280,
+        }
+        # a slider runs when released, not on every pixel of a drag; the others on a change
+        event = "value"
         if isinstance(control, ChoiceControl):
-            widget = Select(
-                title=control.title,
-                value=control.value,
-                options=list(control.options),
-                name=control.name,
-                width=280,
-            )
-            widget.on_change("value", self._changed)
+            widget = Select(options=list(control.options), **common)
         elif control.integer:
-            widget = Spinner(
-                title=control.title,
-                low=control.start,
-                high=control.end,
-                step=control.step,
-                value=control.value,
-                name=control.name,
-                width=280,
-            )
-            widget.on_change("value", self._changed)
+            widget = Spinner(low=control.start, high=control.end, step=control.step, **common)
         elif control.optional:
-            widget = NumericInput(
-                title=control.title,
-                value=control.value,
-                mode="float",
-                placeholder="empty: " + ("the cable length" if control.key is None else "none"),
-                name=control.name,
-                width=280,
-            )
-            widget.on_change("value", self._changed)
+            empty = "the cable length" if control.key is None else "none"
+            widget = NumericInput(mode="float", placeholder=f"empty: {empty}", **common)
         else:
             places = _decimals(control.step, control.value)
-            widget = Slider(
-                title=control.title,
-                start=control.start,
-                end=control.end,
-                step=control.step,
-                value=control.value,
-                format="0[.]" + "0" * places if places else "0",
-                name=control.name,
-                css_classes=[f"cd-{control.name}"],
-                width=280,
-            )
-            # the run starts when the slider is released, not on every pixel of a drag
-            widget.on_change("value_throttled", self._changed)
+            number_format = "0[.]" + "0" * places if places else "0"
+            widget = Slider(start=control.start, end=control.end, step=control.step,
+                            format=number_format, **common)  # fmt: skip
+            event = "value_throttled"
+        widget.on_change(event, self._changed)
         return widget
 
     def values(self) -> dict:
@@ -358,13 +336,16 @@ class Explorer:
         self.histories = ColumnDataSource(empty, name="histories")
         size = {"width": 460, "height": 250}
         tools = "pan,box_zoom,wheel_zoom,reset,save"
-        deflection = figure(
-            title="girder deflection",
-            x_axis_label="time t (s)",
-            y_axis_label="deflection (mm, downward +)",
-            tools=tools,
-            name="deflection_plot",
-            **size,
+
+        def time_figure(title: str, y_label: str, **extra):
+            """A plot over the run's time, the same size as its neighbours."""
+            return figure(
+                title=title, x_axis_label="time t (s)", y_axis_label=y_label, tools=tools,
+                **size, **extra,
+            )  # fmt: skip
+
+        deflection = time_figure(
+            "girder deflection", "deflection (mm, downward +)", name="deflection_plot"
         )
         deflection.line("t", "midspan", source=self.histories, legend_label="midspan", line_width=2)
         deflection.line(
@@ -376,24 +357,9 @@ class Explorer:
             line_dash="dashed",
         )
         deflection.legend.location = "bottom_center"
-        deflection.y_range.flipped = False
-        wheel = figure(
-            title="wheel load",
-            x_axis_label="time t (s)",
-            y_axis_label="wheel load (kN)",
-            tools=tools,
-            x_range=deflection.x_range,
-            **size,
-        )
+        wheel = time_figure("wheel load", "wheel load (kN)", x_range=deflection.x_range)
         wheel.line("t", "wheel", source=self.histories, color="#7570b3", line_width=2)
-        swing = figure(
-            title="swing angle",
-            x_axis_label="time t (s)",
-            y_axis_label="swing angle θ (rad)",
-            tools=tools,
-            x_range=deflection.x_range,
-            **size,
-        )
+        swing = time_figure("swing angle", "swing angle θ (rad)", x_range=deflection.x_range)
         swing.line("t", "theta", source=self.histories, color="#1b9e77", line_width=2)
         phase = figure(
             title="swing phase plane",

@@ -120,6 +120,11 @@ def _slider(
     return NumberControl(name, key, label, unit, factor, low, high, step, value)
 
 
+def _mass_slider(name: str, key: str, label: str, kg: float) -> NumberControl:
+    """A mass in tonnes, from (almost) zero to twice the scenario's."""
+    return _slider(name, key, label, "t", kg / 1e3, 0.0, max(2.0 * kg / 1e3, 0.001), factor=1e3)
+
+
 def _move_end(scenario) -> float:
     """End time (s) of the scenario's move (the default duration of a run)."""
     from ..motion import trolley_motion
@@ -168,14 +173,16 @@ def controls_for(scenario) -> list[Control]:
             0.0,
             max(20.0, 2.5 * accel),
         ),
+        # negative: a move back toward x = 0, as far as the start allows (0 itself is refused)
         _slider(
             "distance",
             "motion.distance",
-            "distance travelled",
+            "distance travelled (negative: toward x = 0)",
             "m",
             distance,
-            0.0,
+            -start,
             max(g.length - start, distance),
+            positive=start <= 0,
         ),
         ChoiceControl(
             "shaper", "motion.shaper", "input shaper", tuple(SHAPER_LABELS.items()), m.shaper
@@ -192,26 +199,8 @@ def controls_for(scenario) -> list[Control]:
             design_length,
             optional=True,
         ),
-        _slider(
-            "payload_mass",
-            "payload.mass",
-            "payload mass",
-            "t",
-            p.mass / 1e3,
-            0.0,
-            max(2.0 * p.mass / 1e3, 0.001),
-            factor=1e3,
-        ),
-        _slider(
-            "trolley_mass",
-            "trolley.mass",
-            "trolley mass",
-            "t",
-            t.mass / 1e3,
-            0.0,
-            max(2.0 * t.mass / 1e3, 0.001),
-            factor=1e3,
-        ),
+        _mass_slider("payload_mass", "payload.mass", "payload mass", p.mass),
+        _mass_slider("trolley_mass", "trolley.mass", "trolley mass", t.mass),
         _slider(
             "cable_length",
             "payload.cable_length",
