@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import logging
 import os
 import signal
 
@@ -19,27 +18,30 @@ from sweep_helpers import (
 import cranedyn
 from cranedyn import CranedynError
 from cranedyn.sweep.plot import plot_sweep
-from cranedyn.sweep.run import run_sweep
+from cranedyn.sweep.run import local_cluster, run_sweep
 from cranedyn.sweep.spec import load_sweep
 from cranedyn.sweep.store import export_summary, open_sweep
 
 
 @pytest.fixture(scope="module")
 def client():
-    """One 2-process LocalCluster shared by the tests of this module (workers start slowly)."""
-    from distributed import Client, LocalCluster
+    """One 2-process LocalCluster, set up as ``cranedyn sweep`` sets up its own, shared by the
+    tests of this module (workers start slowly)."""
+    from distributed import Client
 
-    with (
-        LocalCluster(
-            n_workers=2,
-            threads_per_worker=1,
-            processes=True,
-            dashboard_address=":0",
-            silence_logs=logging.CRITICAL,
-        ) as cluster,
-        Client(cluster) as c,
-    ):
+    with local_cluster(2) as cluster, Client(cluster) as c:
         yield c
+
+
+def test_local_workers_keep_the_default_malloc_trimming(client):
+    """dask's MALLOC_TRIM_THRESHOLD_ is not set on cranedyn's workers; one BLAS thread is."""
+    import os
+
+    names = ("MALLOC_TRIM_THRESHOLD_", "OPENBLAS_NUM_THREADS")
+    seen = client.run(lambda: {name: os.environ.get(name) for name in names})
+    for env in seen.values():
+        assert env["MALLOC_TRIM_THRESHOLD_"] == os.environ.get("MALLOC_TRIM_THRESHOLD_")
+        assert env["OPENBLAS_NUM_THREADS"] == "1"
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,7 @@ from .errors import CranedynError, ScenarioError, SimulationError
 if TYPE_CHECKING:
     from .result import Result, open_result
     from .scenario import Scenario, load_scenario
-    from .solve.simulate import simulate
+    from .solve.simulate import simulate, simulate_many
 
 # The rest of the API is imported on first use (PEP 562), so that ``import cranedyn.cli`` and
 # with it ``cranedyn --help`` do not pay for numpy, scipy and pydantic.
@@ -23,6 +23,7 @@ _LAZY = {
     "Result": "result",
     "open_result": "result",
     "simulate": "solve.simulate",
+    "simulate_many": "solve.simulate",
     "Scenario": "scenario",
     "load_scenario": "scenario",
 }
@@ -51,6 +52,7 @@ __all__ = [
     "load_scenario",
     "open_result",
     "simulate",
+    "simulate_many",
 ]
 
 __version__ = "0.1.0"

@@ -109,6 +109,11 @@ def numerical_failures_as_errors(run: Callable[..., Any]) -> Callable[..., Any]:
         first, worst = None, None
         for name, values in histories.items():
             values = np.asarray(values, dtype=float).reshape(len(values), -1)
+            with np.errstate(over="ignore", invalid="ignore"):
+                if np.isfinite(values.sum()):
+                    # One pass: a nan or inf anywhere makes the sum non-finite. (A sum that
+                    # overflows from finite values is located row by row below and passes.)
+                    continue
             bad = ~np.isfinite(values).all(axis=1)
             if bad.any() and (first is None or int(np.argmax(bad)) < first):
                 first, worst = int(np.argmax(bad)), name

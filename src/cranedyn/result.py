@@ -87,6 +87,61 @@ def run_summary(stats: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+#: summary keys that :func:`_history_summary` takes from the time histories
+_FROM_HISTORIES = (
+    "max_midspan_deflection_m",
+    "time_of_max_midspan_deflection_s",
+    "max_abs_swing_angle_rad",
+    "max_abs_trolley_acceleration_m_s2",
+    "max_wheel_load_N",
+    "min_wheel_load_N",
+    "max_rope_tension_N",
+    "max_trolley_deflection_m",
+    "max_midspan_moment_Nm",
+)
+
+
+#: the order of the run's keys in the summary (``residual_swing_amplitude_rad`` comes from the
+#: state at the stop)
+_SUMMARY_ORDER = (
+    *_FROM_HISTORIES[:3],
+    "residual_swing_amplitude_rad",
+    "max_abs_swing_after_stop_rad",
+    *STOP_STATE,
+    *_FROM_HISTORIES[3:],
+)
+
+
+def _history_summary(h: dict[str, np.ndarray], t: np.ndarray, stop_time: float | None):
+    """The extremes of the summary from time histories ``h`` at times ``t`` (s), and the state
+    at the first row at or after ``stop_time`` (s; None: the trolley does not stop in the run).
+    """
+    w = h["midspan_deflection"]
+    k = int(np.argmax(w))
+    theta = np.abs(h["swing_angle"])
+    out = {
+        "max_midspan_deflection_m": float(w[k]),
+        "time_of_max_midspan_deflection_s": float(t[k]),
+        "max_abs_swing_angle_rad": float(theta.max()),
+        "max_abs_trolley_acceleration_m_s2": float(np.abs(h["trolley_acceleration"]).max()),
+        "max_wheel_load_N": float(h["wheel_load"].max()),
+        "min_wheel_load_N": float(h["wheel_load"].min()),
+        "max_rope_tension_N": float(h["rope_tension"].max()),
+        "max_trolley_deflection_m": float(h["trolley_deflection"].max()),
+        "max_midspan_moment_Nm": float(h["midspan_moment"].max()),
+    }
+    if stop_time is not None:
+        after = t >= stop_threshold(stop_time, float(t[-1]))
+        first = int(np.argmax(after))
+        # The stored row at the stop; the integrators record the state there (with the
+        # girder's speed, which no history holds) in ``extremes``, which override these.
+        out["max_abs_swing_after_stop_rad"] = float(theta[after].max())
+        out["swing_angle_at_stop_rad"] = float(h["swing_angle"][first])
+        out["swing_rate_at_stop_rad_s"] = float(h["swing_rate"][first])
+        out["trolley_deflection_rate_at_stop_m_s"] = 0.0
+    return out
+
+
 # The process's umask, read once at import (reading it means setting it, which is not
 # thread-safe): files written through a private temporary file get the usual mode from it.
 _UMASK = os.umask(0o022)
@@ -222,40 +277,17 @@ class Result:
 
     def _compute_summary(self) -> dict[str, Any]:
         h, t = self.histories, self.time
-        w = h["midspan_deflection"]
-        k = int(np.argmax(w))
-        theta = np.abs(h["swing_angle"])
         duration = float(t[-1])
         stops = self.stop_time is not None and self.stop_time <= duration
-        after_stop = dict.fromkeys(("max_abs_swing_after_stop_rad", *STOP_STATE))
-        if stops:
-            after = t >= stop_threshold(self.stop_time, duration)
-            first = int(np.argmax(after))
-            # The stored row at the stop; the integrators record the state there (with the
-            # girder's speed, which no history holds) in ``extremes``, which override these.
-            after_stop.update(
-                {
-                    "max_abs_swing_after_stop_rad": float(theta[after].max()),
-                    "swing_angle_at_stop_rad": float(h["swing_angle"][first]),
-                    "swing_rate_at_stop_rad_s": float(h["swing_rate"][first]),
-                    "trolley_deflection_rate_at_stop_m_s": 0.0,
-                }
-            )
+        # The integrators take the extremes over every step (``extremes``); the kept rows
+        # give only what they did not (a Result built by hand, or read from an old file).
+        missing = any(key not in self.extremes for key in _FROM_HISTORIES)
+        found = _history_summary(h, t, self.stop_time if stops else None) if missing else {}
         out = {
             "model": self.scenario.simulation.model,
             "modes": self.scenario.simulation.modes,
             "duration_s": duration,
-            "max_midspan_deflection_m": float(w[k]),
-            "time_of_max_midspan_deflection_s": float(t[k]),
-            "max_abs_swing_angle_rad": float(theta.max()),
-            "residual_swing_amplitude_rad": None,  # from the state at the stop, below
-            **after_stop,
-            "max_abs_trolley_acceleration_m_s2": float(np.abs(h["trolley_acceleration"]).max()),
-            "max_wheel_load_N": float(h["wheel_load"].max()),
-            "min_wheel_load_N": float(h["wheel_load"].min()),
-            "max_rope_tension_N": float(h["rope_tension"].max()),
-            "max_trolley_deflection_m": float(h["trolley_deflection"].max()),
-            "max_midspan_moment_Nm": float(h["midspan_moment"].max()),
+            **{key: found.get(key) for key in _SUMMARY_ORDER},
             "trolley_stop_time_s": self.stop_time,
         }
         out.update(self.extremes)

@@ -244,22 +244,30 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     gd = sc.girder
     girder = ModalGirder.from_scenario(sc)
     h = result.histories
-    x_c = h["trolley_position"]
+    # The integrators take the trolley's range and the corrected moment over every step
+    # (they are in ``summary`` then); a Result without them has its kept rows.
+    low = summary.get("min_trolley_position_m")
+    high = summary.get("max_trolley_position_m")
+    if low is None or high is None:
+        low, high = float(h["trolley_position"].min()), float(h["trolley_position"].max())
     # The static midspan deflection grows as the load nears midspan, so its maximum over the
-    # move is at the kept position closest to midspan, or at midspan itself when the path
-    # (continuous, even between kept output rows) crosses it.
-    if x_c.min() <= gd.length / 2 <= x_c.max():
-        nearest = gd.length / 2
-    else:
-        nearest = float(x_c[np.argmin(np.abs(x_c - gd.length / 2))])
+    # move is at midspan itself when the path (continuous) crosses it, else at the end of
+    # the range closest to it.
+    nearest = min(max(gd.length / 2, low), high)
     weight = (sc.trolley.mass + sc.payload.mass) * sc.simulation.gravity
     quasi = float(static_midspan_deflection(gd.length, girder.flexural_rigidity, weight, nearest))
     dynamic = float(summary["max_midspan_deflection_m"])
-    moment = float(
-        corrected_moment(
-            girder, result.modal_coordinates, gd.length / 2, h["wheel_load"], x_c
-        ).max()
-    )
+    moment = summary.get("max_midspan_moment_corrected_Nm")
+    if moment is None:
+        moment = float(
+            corrected_moment(
+                girder,
+                result.modal_coordinates,
+                gd.length / 2,
+                h["wheel_load"],
+                h["trolley_position"],
+            ).max()
+        )
     sw_deflection, sw_moment = self_weight_midspan(sc) if gd.include_self_weight else (0.0, 0.0)
     # The largest live-load deflection: at midspan or under the trolley, both taken over every
     # step. The span's maximum lies between the two and, when the load is near midspan where
@@ -270,6 +278,8 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     ratio = gd.length / total_deflection if total_deflection > 0 else None
     limit = gd.deflection_limit_ratio
     return {
+        "min_trolley_position_m": low,
+        "max_trolley_position_m": high,
         "quasi_static_midspan_deflection_m": quasi,
         "dynamic_amplification_factor": dynamic / quasi if quasi > 0 else None,
         "max_midspan_moment_corrected_Nm": moment,

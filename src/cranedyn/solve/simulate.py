@@ -6,7 +6,7 @@ This module only wires the stages together; each stage lives in its own module.
 from __future__ import annotations
 
 import inspect
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -15,7 +15,7 @@ import numpy as np
 from ..errors import numerical_failures_as_errors
 from ..model.crane import build_model
 from ..model.girder import ModalGirder
-from ..motion import TimeGrid, trolley_motion
+from ..motion import MAX_STEPS, TimeGrid, trolley_motion
 from ..result import STEP_EXTREMES, STOP_STATE, Result, stop_threshold
 from ..scenario import Scenario, load_scenario
 from .reference import Drive, NewmarkSettings, Trajectory, integrate, output_rows
@@ -140,11 +140,16 @@ def simulate(
     SimulationError
         The integration diverged or Newton failed; the message says at what time.
     """
-    scenario = load_scenario(scenario)
+    return _simulate_one(load_scenario(scenario), progress)
+
+
+def _simulate_one(scenario: Scenario, progress=None, output_every: int | None = None) -> Result:
+    """:func:`simulate` without the numerical guard, keeping every ``output_every``-th row
+    (default ``simulation.output_every``)."""
     sim = scenario.simulation
 
     def run(dt: float) -> Result:
-        return _simulate_at(scenario, dt, progress)
+        return _simulate_at(scenario, dt, progress, output_every)
 
     if sim.tolerance is not None:
         from . import accuracy
@@ -163,10 +168,12 @@ def simulate(
     return run(sim.dt)
 
 
-def _simulate_at(scenario: Scenario, dt: float, progress) -> Result:
+def _simulate_at(
+    scenario: Scenario, dt: float, progress, output_every: int | None = None
+) -> Result:
     """One run of the scenario at step ``dt`` (s)."""
     if scenario.simulation.integrator == "kernel":
-        return _simulate_streamed(scenario, dt, progress)
+        return _simulate_streamed(scenario, dt, progress, output_every)
     model, drive, u0, v0, settings, motion = prepare(scenario, dt)
     integrator = INTEGRATORS[scenario.simulation.integrator]
     # Integrators that report progress take a ``progress`` keyword; others run silently.
@@ -190,7 +197,7 @@ def _simulate_at(scenario: Scenario, dt: float, progress) -> Result:
         },
         extremes=stop_state(model, drive, traj, hist, motion.stop_time),
     )
-    every = scenario.simulation.output_every
+    every = output_every or scenario.simulation.output_every
     if every > 1:
         # The summary's maxima over every step, then keep every k-th row (and the last).
         summary = result.summary()
@@ -202,8 +209,14 @@ def _simulate_at(scenario: Scenario, dt: float, progress) -> Result:
     return result
 
 
-def _simulate_streamed(scenario: Scenario, dt: float | None = None, progress=None) -> Result:
-    """The kernel path at step ``dt`` (s; default ``simulation.dt``): the motion is sampled
+def _simulate_streamed(
+    scenario: Scenario,
+    dt: float | None = None,
+    progress=None,
+    output_every: int | None = None,
+) -> Result:
+    """The kernel path at step ``dt`` (s; default ``simulation.dt``), keeping every
+    ``output_every``-th row (default ``simulation.output_every``): the motion is sampled
     chunk by chunk and only the kept rows are stored, so memory does not grow with the
     duration when ``output_every`` > 1."""
     from . import kernel as kernels  # numba is imported only when a kernel run is asked for
@@ -218,7 +231,7 @@ def _simulate_streamed(scenario: Scenario, dt: float | None = None, progress=Non
         u0,
         v0,
         settings,
-        output_every=scenario.simulation.output_every,
+        output_every=output_every or scenario.simulation.output_every,
         stop_time=motion.stop_time,
         progress=progress,
     )
@@ -235,4 +248,70 @@ def _simulate_streamed(scenario: Scenario, dt: float | None = None, progress=Non
             "dt": dt,
         },
         extremes=run.extremes,
+    )
+
+
+def simulate_many(
+    scenarios: Iterable[Scenario | Mapping[str, Any] | str | Path],
+    summary_only: bool = False,
+) -> list[Result]:
+    """Run several scenarios; the kernel runs the cases that share their number of modes in
+    one compiled call.
+
+    Parameters
+    ----------
+    scenarios
+        Each a :class:`Scenario`, or anything :func:`load_scenario` accepts.
+    summary_only
+        Keep only the first and last rows of the time histories (the summary still covers
+        every step, and the runs need no memory for their rows). Scenarios with fatigue
+        sections keep every row, which the rainflow count needs.
+
+    Returns
+    -------
+    list of Result
+        In the order of ``scenarios``, each as :func:`simulate` returns it.
+
+    Raises
+    ------
+    ScenarioError, SimulationError
+        As :func:`simulate`, for the first case that fails; the message names the case.
+    """
+    outcomes = run_cases([load_scenario(s) for s in scenarios], summary_only)
+    for i, outcome in enumerate(outcomes):
+        if isinstance(outcome, BaseException):
+            if outcome.args and isinstance(outcome.args[0], str):
+                outcome.args = (f"case {i}: {outcome.args[0]}", *outcome.args[1:])
+            raise outcome
+    return outcomes
+
+
+def run_cases(scenarios: Sequence[Scenario], summary_only: bool = False) -> list[Any]:
+    """:func:`simulate_many` that never raises for a failing case: its exception takes the
+    Result's place in the list (for the sweep workers, where a failing case is data)."""
+    out: list[Any] = []
+    for scenario in scenarios:
+        try:
+            out.append(_guarded_case(scenario, summary_only))
+        except Exception as exc:  # noqa: BLE001 - handed back to the caller
+            out.append(exc)
+    return out
+
+
+@numerical_failures_as_errors
+def _guarded_case(scenario: Scenario, summary_only: bool) -> Result:
+    every = None
+    if summary_only and not _summary_needs_rows(scenario):
+        every = MAX_STEPS + 1  # rows 0 and the last only (output_rows keeps the last)
+    return _simulate_one(scenario, None, every)
+
+
+def _summary_needs_rows(scenario: Scenario) -> bool:
+    """Whether the summary of a run is taken from its time histories: the fatigue count (with
+    a section modulus) and any design quantity the integrators do not take step by step."""
+    from ..result import STEP_EXTREMES
+
+    return (
+        scenario.section_moduli() is not None
+        or "max_midspan_moment_corrected_Nm" not in STEP_EXTREMES
     )

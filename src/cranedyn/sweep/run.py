@@ -60,49 +60,57 @@ def run_batch(
         One per case: ``index``, ``status`` (``done`` or ``failed``), ``error`` (message or
         ``""``), ``metrics`` (name -> float) and ``histories`` (name -> array over
         ``history_time``, NaN past the case's end; empty without a grid), ``seconds`` and
-        ``cpu_seconds`` (wall and CPU time of the case on the worker).
+        ``cpu_seconds`` (the batch's wall and CPU time on the worker, shared among its cases
+        in proportion to their steps: the kernel runs them in one call).
     """
     import time
 
-    from ..solve.simulate import simulate
+    from ..solve.simulate import run_cases
 
-    out = []
-    for index, scenario in cases:
-        wall, cpu = time.perf_counter(), time.process_time()
+    wall, cpu = time.perf_counter(), time.process_time()
+    outcomes: list[Any] = [None] * len(cases)
+    loaded = []
+    for j, (_, data) in enumerate(cases):
         try:
-            result = simulate(load_scenario(scenario))
-            metrics = numeric_metrics(result.summary())
-            histories = {}
-            if history_time is not None:
-                for name in variables:
-                    histories[name] = np.interp(
-                        history_time, result.time, result[name], right=np.nan
-                    )
-            out.append(
-                {
-                    "index": index,
-                    "status": "done",
-                    "error": "",
-                    "metrics": metrics,
-                    "histories": histories,
-                    "seconds": time.perf_counter() - wall,
-                    "cpu_seconds": time.process_time() - cpu,
-                }
-            )
+            loaded.append((j, load_scenario(data)))
         except Exception as exc:  # noqa: BLE001 - a failing case is data, not a crash
-            message = str(exc) if isinstance(exc, CranedynError) else f"{type(exc).__name__}: {exc}"
-            out.append(
-                {
-                    "index": index,
-                    "status": "failed",
-                    "error": message,
-                    "metrics": {},
-                    "histories": {},
-                    "seconds": time.perf_counter() - wall,
-                    "cpu_seconds": time.process_time() - cpu,
-                }
-            )
+            outcomes[j] = exc
+    # One call for the batch: the kernel runs the cases together; without saved histories
+    # no case keeps its rows.
+    ran = run_cases([scenario for _, scenario in loaded], summary_only=history_time is None)
+    for (j, _), outcome in zip(loaded, ran, strict=True):
+        outcomes[j] = outcome
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    # The batch's time is shared among its cases in proportion to their steps.
+    steps = [o.stats.get("steps", 1) if not isinstance(o, BaseException) else 0 for o in outcomes]
+    total = max(sum(steps), 1)
+    out = []
+    for (index, _), outcome, n in zip(cases, outcomes, steps, strict=True):
+        share = {"seconds": wall * n / total, "cpu_seconds": cpu * n / total}
+        if isinstance(outcome, BaseException):
+            out.append({"index": index, "status": "failed", "error": _message(outcome), **share})
+            out[-1].update({"metrics": {}, "histories": {}})
+            continue
+        histories = {}
+        if history_time is not None:
+            for name in variables:
+                histories[name] = np.interp(history_time, outcome.time, outcome[name], right=np.nan)
+        out.append(
+            {
+                "index": index,
+                "status": "done",
+                "error": "",
+                "metrics": numeric_metrics(outcome.summary()),
+                "histories": histories,
+                **share,
+            }
+        )
     return out
+
+
+def _message(exc: BaseException) -> str:
+    """A failed case's error text: the message of cranedyn's own errors, else with the type."""
+    return str(exc) if isinstance(exc, CranedynError) else f"{type(exc).__name__}: {exc}"
 
 
 # -- running the sweep (client side) ---------------------------------------------------------
@@ -217,9 +225,7 @@ class SweepProgress:
 
 def _connect(scheduler: str | None, workers: int | None, stack):
     """A distributed Client: on ``scheduler``, or on a new LocalCluster closed with ``stack``."""
-    import logging
-
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     if scheduler is not None:
         try:
@@ -232,16 +238,34 @@ def _connect(scheduler: str | None, workers: int | None, stack):
             ) from None
         return stack.enter_context(client)
     n = workers if workers is not None else local_worker_count()
-    cluster = stack.enter_context(
-        LocalCluster(
-            n_workers=n,
+    cluster = stack.enter_context(local_cluster(n))
+    return stack.enter_context(Client(cluster))
+
+
+def local_cluster(n_workers: int):
+    """A dask ``LocalCluster`` of ``n_workers`` single-threaded worker processes, set up for
+    cases of numerical work.
+
+    dask sets ``MALLOC_TRIM_THRESHOLD_ = 65536`` in the environment of the workers it spawns
+    (``distributed.nanny.pre-spawn-environ``): glibc then hands every freed block above 64 KiB
+    back to the system, and the next case's arrays are page-faulted in again, 22 % more CPU
+    per case in a 40-case measurement. cranedyn's workers keep glibc's default; the other
+    variables (one BLAS and OpenMP thread per worker) stay.
+    """
+    import logging
+
+    import dask
+    from distributed import LocalCluster
+
+    unset = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
+    with dask.config.set(unset):
+        return LocalCluster(
+            n_workers=n_workers,
             threads_per_worker=1,
             processes=True,
             dashboard_address=":0",  # any free port: never clash with another cluster
             silence_logs=logging.ERROR,
         )
-    )
-    return stack.enter_context(Client(cluster))
 
 
 def run_sweep(

@@ -1,0 +1,45 @@
+"""cranedyn.simulate_many: the same Results as simulate, case by case, in one call."""
+
+from __future__ import annotations
+
+import pytest
+
+import cranedyn
+
+
+@pytest.fixture
+def cases(short_qd300):
+    return [
+        short_qd300.replace({"payload.mass": mass, "motion.max_speed": speed})
+        for mass, speed in ((1e5, 0.25), (2e5, 0.3), (3e5, 0.35))
+    ]
+
+
+def test_every_case_equals_simulate(cases):
+    many = cranedyn.simulate_many(cases)
+    assert len(many) == len(cases)
+    for scenario, result in zip(cases, many, strict=True):
+        alone = cranedyn.simulate(scenario)
+        assert result.summary() == alone.summary()
+        assert (result.midspan_deflection == alone.midspan_deflection).all()
+
+
+def test_summary_only_keeps_the_summary_and_drops_the_rows(cases):
+    full = cranedyn.simulate_many(cases)
+    lean = cranedyn.simulate_many(cases, summary_only=True)
+    for a, b in zip(full, lean, strict=True):
+        assert b.summary() == a.summary()
+        assert len(b.time) <= len(a.time)
+        assert b.time[-1] == a.time[-1]
+
+
+def test_accepts_what_load_scenario_accepts(cases):
+    (result,) = cranedyn.simulate_many([cases[0].to_dict()])
+    assert result.summary() == cranedyn.simulate(cases[0]).summary()
+    assert cranedyn.simulate_many([]) == []
+
+
+def test_a_failing_case_is_named(cases):
+    bad = cases[1].replace({"simulation.max_newton_iter": 1, "simulation.newton_tol": 1e-15})
+    with pytest.raises(cranedyn.SimulationError, match="^case 1: Newton did not converge"):
+        cranedyn.simulate_many([cases[0], bad])
