@@ -87,17 +87,10 @@ def run_summary(stats: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-#: summary keys that :func:`_history_summary` takes from the time histories
-_FROM_HISTORIES = (
-    "max_midspan_deflection_m",
-    "time_of_max_midspan_deflection_s",
-    "max_abs_swing_angle_rad",
-    "max_abs_trolley_acceleration_m_s2",
-    "max_wheel_load_N",
-    "min_wheel_load_N",
-    "max_rope_tension_N",
-    "max_trolley_deflection_m",
-    "max_midspan_moment_Nm",
+#: summary keys that :func:`_history_summary` takes from the time histories (the state at the
+#: stop and what follows it aside)
+_FROM_HISTORIES = tuple(
+    key for key in STEP_EXTREMES if key not in (*STOP_STATE, "max_abs_swing_after_stop_rad")
 )
 
 
