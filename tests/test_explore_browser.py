@@ -31,6 +31,7 @@ from browser import (
     require_browser,
     wait_for_explorer,
 )
+from test_cli_errors import cli
 
 pytestmark = pytest.mark.browser
 
@@ -246,17 +247,12 @@ def _plotted(page, source: str, column: str) -> list[float]:
     )
 
 
-def test_sweep_page_from_disk(chromium, sweep_store, tmp_path):
+def test_sweep_page_from_disk(chromium, sweep_store, tmp_path, capsys):
     from cranedyn.sweep.store import open_sweep, summary_table
 
     page_file = tmp_path / "explorer.html"
-    out = subprocess.run(
-        [sys.executable, "-m", "cranedyn", "sweep-explore", str(sweep_store), "-o", str(page_file)],
-        capture_output=True,
-        text=True,
-        check=True,
-    )
-    assert str(page_file) in out.stdout
+    code, out, err = cli(capsys, "sweep-explore", sweep_store, "-o", page_file)
+    assert code == 0 and str(page_file) in out, err
     table = summary_table(open_sweep(sweep_store).load())
 
     def expected(metric: str, **fixed) -> list[float]:
@@ -299,6 +295,14 @@ def test_sweep_page_from_disk(chromium, sweep_store, tmp_path):
         "() => Bokeh.documents[0].get_model_by_name('heatmap_plot').visible === true"
     )
     assert sorted(_plotted(page, "cells", "value")) == sorted(sine)
+    # hover the bottom-left cell (the lightest payload on the shortest cable): its case
+    box = page.locator(".cd-heatmap").bounding_box()
+    page.mouse.move(box["x"] + 0.3 * box["width"], box["y"] + 0.75 * box["height"])
+    rows = table[(table["motion.profile"] == "sine") & (table["payload.mass"] == 100000.0)]
+    value = float(rows[rows["payload.cable_length"] == 4.0]["max_abs_swing_angle_rad"].iloc[0])
+    shown = page.evaluate("(v) => Number(v).toPrecision(6)", value)
+    page.get_by_text(shown, exact=True).wait_for(timeout=10_000)
+    assert page.get_by_text("payload.cable_length:").is_visible()
     png = page.screenshot()
     colours, spread = not_blank(png)
     assert colours > 50 and spread > 10, (colours, spread)

@@ -184,7 +184,12 @@ def sweep_page(ds, source: str = "") -> str:
     cells_source = ColumnDataSource(_empty_points(axes) | {"value": []}, name="cells")
     mapper = LinearColorMapper(palette=Viridis256, low=0.0, high=1.0, nan_color="#dddddd")
     heat_fig = figure(
-        width=820, height=520, name="heatmap_plot", visible=False, tools="pan,box_zoom,reset,save"
+        width=820,
+        height=520,
+        name="heatmap_plot",
+        visible=False,
+        tools="pan,box_zoom,reset,save",
+        css_classes=["cd-heatmap"],
     )
     cells = heat_fig.rect(
         "x",
