@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import threading
 import time
+import tomllib
 
 import pytest
 from test_cli_errors import assert_one_line_error, cli
@@ -260,11 +261,11 @@ def test_explorer_shows_the_run_and_keeps_it_on_bad_input(short_qd300):
     summary = cranedyn.simulate(built).summary()
     shown = explorer.readouts.text
     assert f'data-value="{summary["max_midspan_deflection_m"]!r}"' in shown
-    assert (
-        cranedyn.load_scenario(__import__("tomllib").loads(explorer.scenario_toml.text)).to_dict()
-        == built.to_dict()
-    )
-    assert explorer.command.text.startswith("cranedyn run /dev/stdin --json <<'TOML'\n")
+    command = explorer.command.text
+    first, _, rest = command.partition("\n")
+    assert first == "cranedyn run /dev/stdin --json <<'TOML'" and rest.endswith("\nTOML\n")
+    toml_text = rest.removesuffix("TOML\n")
+    assert cranedyn.load_scenario(tomllib.loads(toml_text)).to_dict() == built.to_dict()
     # an impossible move: the error, one line; the readouts and the export stay
     explorer.widgets["distance"].value = 0.5
     explorer.request()

@@ -30,11 +30,15 @@ log = logging.getLogger(__name__)
 
 #: points along the girder for the deflected shape
 SHAPE_POINTS = 101
-#: seconds between progress updates of a long run
-PROGRESS_EVERY = 0.25
+#: seconds before the first progress update of a run (a quicker run shows none: a status
+#: line would cost the page a relayout), and between the next ones
+PROGRESS_EVERY = 0.5
 
+# The command holds the scenario between its first line and its closing "TOML" line.
 _DOWNLOAD_JS = """
-const blob = new Blob([source.text], {type: "application/toml"});
+const lines = source.text.split("\\n");
+const toml = lines.slice(1, lines.length - 2).join("\\n") + "\\n";
+const blob = new Blob([toml], {type: "application/toml"});
 const link = document.createElement("a");
 link.href = URL.createObjectURL(blob);
 link.download = filename;
@@ -103,25 +107,25 @@ class Explorer:
         self.runs = 0
         self.shown = None  # the displayed run: dict with result, girder, scales
         self.widgets = {c.name: self._widget(c) for c in self.controls}
+        # Every model changed by a run is one message to the page, and the page redraws
+        # after each: a run changes as few models as it can (status and error stay empty).
         self.status = Div(name="status", text="starting…", width=900)
         self.error = Div(name="error", text="", width=900, styles={"color": "#b00020"})
         self.readouts = Div(name="readouts", text="", width=900)
-        self.scenario_toml = PreText(name="scenario_toml", text="", width=900)
-        self.command = PreText(name="run_command", text="", width=900, height=60)
+        self.command = PreText(name="run_command", text="", width=900)
         download = Button(label="download the scenario (TOML)", name="download", width=280)
         download.js_on_click(
-            CustomJS(
-                args={"source": self.scenario_toml, "filename": download_name}, code=_DOWNLOAD_JS
-            )
+            CustomJS(args={"source": self.command, "filename": download_name}, code=_DOWNLOAD_JS)
         )
         copy = Button(label="copy the cranedyn run command", name="copy", width=280)
         copy.js_on_click(CustomJS(args={"source": self.command, "button": copy}, code=_COPY_JS))
         plots, self.time_slider = self._plots()
         exported = column(
-            Div(text="<b>the equivalent command</b> (POSIX shell; prints the summary as JSON):"),
+            Div(
+                text="<b>the equivalent command</b> (POSIX shell; prints the summary as JSON); "
+                "between its first and last line, the scenario of the numbers on screen:"
+            ),
             self.command,
-            Div(text="<b>the scenario of the numbers on screen</b>:"),
-            self.scenario_toml,
         )
         tabs = Tabs(
             tabs=[
@@ -182,8 +186,8 @@ class Explorer:
     def request(self) -> None:
         """Submit a run of the controls' scenario (superseding any earlier one).
 
-        The status says "running" only from the first progress report of a long run: a
-        quick run is drawn before that, and a page relayout meanwhile would only slow it.
+        The status says "running" only from the first progress report, half a second into a
+        run: a quick run is drawn before that, and a page relayout meanwhile would slow it.
         """
         self.runner.submit(partial(self._job, self.values()))
 
@@ -196,7 +200,7 @@ class Explorer:
         from ..solve.simulate import simulate
         from ..viz.animate import drawing_scales
 
-        last = [time.perf_counter() - PROGRESS_EVERY / 2]  # first report after half the delay
+        last = [time.perf_counter()]
 
         def progress(done: int, total: int) -> None:
             check()  # ends a superseded run here, at its next chunk of steps
@@ -266,24 +270,25 @@ class Explorer:
                 "rate": h["swing_rate"].astype(np.float32),
                 "wheel": (h["wheel_load"] * 1e-3).astype(np.float32),
             }
-            end = float(result.time[-1])
-            self.time_slider.update(
-                end=end,
-                step=max(end / 1000.0, 1e-6),
-                value=float(shown["summary"]["time_of_max_midspan_deflection_s"]),
-            )
-            self._draw_shape(self.time_slider.value)
-            self.scenario_toml.text = shown["toml"]
+            self.time_slider.end = float(result.time[-1])
+            at = float(shown["summary"]["time_of_max_midspan_deflection_s"])
+            if self.time_slider.value != at:
+                self.time_slider.value = at  # its callback draws the shape
+            else:
+                self._draw_shape(at)
             self.command.text = run_command(shown["toml"])
             self.error.text = ""
+            self.status.text = ""
             superseded = self.runner.superseded
-            self.status.text = (
-                f"run {self.runs} shown"
-                + (f"; {superseded} superseded run(s) dropped" if superseded else "")
+            status = (
+                f"run {self.runs}"
+                + (f" ({superseded} superseded run(s) dropped)" if superseded else "")
                 + f"; time histories every {result.scenario.simulation.output_every} step(s)"
             )
             self.readouts.text = (
-                f'<div data-run="{self.runs}">' + readouts_html(shown["readouts"]) + "</div>"
+                f'<div data-run="{self.runs}"><p style="margin:0;color:#555555">{status}</p>'
+                + readouts_html(shown["readouts"])
+                + "</div>"
             )
         finally:
             self.doc.unhold()
@@ -305,15 +310,12 @@ class Explorer:
         theta = float(result.swing_angle[k]) * swing_scale
         l = scenario.payload.cable_length
         xp, yp = xc + l * math.sin(theta), yc - l * math.cos(theta)
-        self.trolley.data = {"x": [xc], "y": [yc]}
-        self.cable.data = {"x": [xc, xp], "y": [yc, yp]}
-        self.payload.data = {"x": [xp], "y": [yp]}
-        self.phase_point.data = {
+        self.bodies.data = dict(self.bodies.data, x=[xc, xp], y=[yc, yp])
+        self.now.data = {
+            "t": [float(result.time[k])],
             "theta": [float(result.swing_angle[k])],
             "rate": [float(result.swing_rate[k])],
         }
-        for span in self.time_markers:
-            span.location = float(result.time[k])
         swing = f", swing angle drawn ×{swing_scale:g}" if swing_scale != 1 else ""
         self.shape_figure.title.text = (
             f"deflected girder at t = {number(float(result.time[k]), unit='s')} "
@@ -329,7 +331,7 @@ class Explorer:
     # -- plots -----------------------------------------------------------------------------
     def _plots(self):
         from bokeh.layouts import column, gridplot
-        from bokeh.models import ColumnDataSource, HoverTool, Range1d, Slider, Span
+        from bokeh.models import ColumnDataSource, HoverTool, Range1d, Slider
         from bokeh.plotting import figure
 
         empty = {"t": [], "midspan": [], "trolley": [], "theta": [], "rate": [], "wheel": []}
@@ -369,8 +371,9 @@ class Explorer:
             **size,
         )
         phase.line("theta", "rate", source=self.histories, color="#1b9e77")
-        self.phase_point = ColumnDataSource({"theta": [], "rate": []})
-        phase.scatter("theta", "rate", source=self.phase_point, size=9, color="#e7298a")
+        # the time the slider picks: a marker on the time plots and on the phase plane
+        self.now = ColumnDataSource({"t": [], "theta": [], "rate": []}, name="now")
+        phase.scatter("theta", "rate", source=self.now, size=9, color="#e7298a")
         for fig, fields in (
             (deflection, ("midspan", "trolley")),
             (wheel, ("wheel",)),
@@ -381,11 +384,8 @@ class Explorer:
                     tooltips=[("t", "@t{0.000} s")] + [(f, f"@{f}{{0.00000}}") for f in fields]
                 )
             )
-        self.time_markers = []
         for fig in (deflection, wheel, swing):
-            span = Span(location=0.0, dimension="height", line_color="#e7298a", line_width=1)
-            fig.add_layout(span)
-            self.time_markers.append(span)
+            fig.vspan(x="t", source=self.now, line_color="#e7298a", line_width=1)
         shape = figure(
             title="deflected girder",
             x_axis_label="position along the girder x (m)",
@@ -398,9 +398,18 @@ class Explorer:
             name="shape_plot",
         )
         self.shape = ColumnDataSource({"x": [], "y": []})
-        self.trolley = ColumnDataSource({"x": [], "y": []})
-        self.cable = ColumnDataSource({"x": [], "y": []})
-        self.payload = ColumnDataSource({"x": [], "y": []})
+        # trolley and payload, the cable between them
+        self.bodies = ColumnDataSource(
+            {
+                "x": [0.0, 0.0],
+                "y": [0.0, 0.0],
+                "part": ["trolley", "payload"],
+                "marker": ["square", "circle"],
+                "color": ["#d95f02", "#e7298a"],
+                "size": [16, 18],
+            },
+            name="bodies",
+        )
         length = self.base["girder"]["length"]
         shape.line(
             [0, length],
@@ -411,19 +420,11 @@ class Explorer:
         )
         shape.scatter([0, length], [0, 0], marker="triangle", size=14, color="black")
         shape.line("x", "y", source=self.shape, line_width=4, legend_label="deflected girder")
-        shape.line("x", "y", source=self.cable, color="#555555")
+        shape.line("x", "y", source=self.bodies, color="#555555")
         shape.scatter(
-            "x",
-            "y",
-            source=self.trolley,
-            marker="square",
-            size=16,
-            color="#d95f02",
-            legend_label="trolley",
-        )
-        shape.scatter(
-            "x", "y", source=self.payload, size=18, color="#e7298a", legend_label="payload"
-        )
+            "x", "y", source=self.bodies, marker="marker", size="size", color="color",
+            legend_field="part",
+        )  # fmt: skip
         shape.legend.orientation = "horizontal"
         shape.add_layout(shape.legend[0], "above")  # the payload swings anywhere inside
         self.shape_figure = shape
