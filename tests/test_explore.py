@@ -351,3 +351,70 @@ def test_a_long_run_shows_progress_and_a_change_supersedes_it(short_qd300):
     assert explorer.runner.superseded == 1 and explorer.runs == 1
     assert explorer.shown["result"].scenario.payload.cable_length == 7.5
     explorer.runner.close()
+
+
+# -- the sweep page's data ----------------------------------------------------------------
+def _store_like():
+    """A Dataset shaped like an opened sweep store: 2 x 2 cases, one failed."""
+    import numpy as np
+    import xarray as xr
+
+    mass = np.array([1e5, 1e5, 3e5, 3e5])
+    profile = np.array(["sine", "constant", "sine", "constant"], dtype=object)
+    deflection = np.array([0.01, 0.02, np.nan, 0.04])
+    ds = xr.Dataset(
+        {
+            "status": ("case", np.array(["done", "done", "failed", "done"], dtype=object)),
+            "error": ("case", np.array(["", "", "diverged", ""], dtype=object)),
+            "max_midspan_deflection_m": ("case", deflection, {"units": "m"}),
+            "self_weight_midspan_deflection_m": ("case", np.full(4, np.nan)),
+        },
+        coords={
+            "case": np.arange(4),
+            "payload.mass": ("case", mass, {"units": "kg"}),
+            "motion.profile": ("case", profile, {"units": "-"}),
+        },
+        attrs={
+            "title": "a <small> sweep",
+            "axes": ["payload.mass", "motion.profile"],
+            "metrics": ["max_midspan_deflection_m", "self_weight_midspan_deflection_m"],
+        },
+    )
+    return ds
+
+
+def test_sweep_page_data_lists_axes_in_order_and_failed_cases_as_gaps():
+    from cranedyn.explore.sweep_page import page_data
+
+    data = page_data(_store_like())
+    mass, profile = data["axes"]
+    assert (mass["label"], mass["values"], mass["numeric"]) == (
+        "payload.mass (kg)",
+        ["100000", "300000"],
+        True,
+    )
+    # text values keep the sweep's order; a "-" unit is not shown
+    assert (profile["label"], profile["values"], profile["numeric"]) == (
+        "motion.profile",
+        ["sine", "constant"],
+        False,
+    )
+    columns = data["columns"]
+    assert columns["payload.mass#value"] == [1e5, 1e5, 3e5, 3e5]
+    assert columns["max_midspan_deflection_m"] == [0.01, 0.02, None, 0.04]
+    assert columns["status"][2] == "failed"
+    # a metric no case has a number for is not offered
+    assert [m["name"] for m in data["metrics"]] == ["max_midspan_deflection_m"]
+
+
+def test_sweep_page_is_one_self_contained_file():
+    import re
+
+    from cranedyn.explore.sweep_page import sweep_page
+
+    text = sweep_page(_store_like(), source="study.zarr")
+    # BokehJS inline: no script or style sheet is fetched from anywhere
+    assert not re.search(r"<script[^>]+src=", text)
+    assert not re.search(r"<link[^>]+href=", text)
+    assert "a &lt;small&gt; sweep" in text  # the title is escaped
+    assert len(text) > 500_000  # BokehJS itself is in the file
