@@ -267,6 +267,6 @@ def test_design_motion_refuses_a_move_that_never_stops(qd300, tmp_path, capsys):
 
 def test_shaper_scenario_errors(qd300):
     with pytest.raises(cranedyn.ScenarioError, match="motion.shaper"):
-        qd300.replace({"motion.shaper": "zvdd"})
+        qd300.replace({"motion.shaper": "zvx"})
     with pytest.raises(cranedyn.ScenarioError, match="uniform"):
         qd300.replace({"motion.profile": "uniform", "motion.shaper": "zv"})

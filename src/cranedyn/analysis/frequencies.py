@@ -304,6 +304,7 @@ def residual_swing_closed_form(
     shaper: str = "none",
     shaper_frequency: float | None = None,
     shaper_damping: float = 0.0,
+    shaper_tolerance: float = 0.05,
 ) -> np.ndarray:
     """Residual swing amplitude (rad) after a whole symmetric move, small angles, rigid girder.
 
@@ -317,7 +318,7 @@ def residual_swing_closed_form(
     phase = phase_swing_amplitude(profile, max_speed, accel_time, omega, gravity)
     factor = 2 * abs(math.sin(omega * distance / (2 * max_speed)))
     design = omega if shaper_frequency is None else shaper_frequency
-    return phase * factor * shaper_gain(shaper, omega, design, shaper_damping)
+    return phase * factor * shaper_gain(shaper, omega, design, shaper_damping, shaper_tolerance)
 
 
 def residual_swing_of_motion(motion, omega: float, gravity: float) -> float:
@@ -350,6 +351,9 @@ def _smooth_edges(motion) -> np.ndarray:
     if hasattr(motion, "base") and hasattr(motion, "delays"):
         shifted = np.add.outer(motion.delays, _smooth_edges(motion.base)).ravel()
         return np.union1d(own, shifted)
+    if hasattr(motion, "moves") and hasattr(motion, "starts"):  # a move sequence
+        parts = [t0 + _smooth_edges(m) for t0, m in zip(motion.starts, motion.moves, strict=True)]
+        return np.union1d(own, np.concatenate(parts))
     knots = getattr(motion, "times", None)
     return own if knots is None else np.union1d(own, np.asarray(knots, dtype=float))
 

@@ -58,10 +58,15 @@ class MotionOption:
         return dict(self.__dict__)
 
 
+def is_symmetric(scenario) -> bool:
+    """Whether the scenario is one constant, ramp or sine move (closed forms apply)."""
+    return scenario.motion.moves is None and scenario.motion.profile in SYMMETRIC
+
+
 def _theory(scenario, omega: float) -> float:
     """Linear residual swing of a scenario's move at swing frequency ``omega`` (rad/s)."""
     m, g = scenario.motion, scenario.simulation.gravity
-    if m.profile in SYMMETRIC:
+    if is_symmetric(scenario):
         return float(
             residual_swing_closed_form(
                 m.profile,
@@ -73,6 +78,7 @@ def _theory(scenario, omega: float) -> float:
                 m.shaper,
                 design_frequency(scenario),
                 m.shaper_damping,
+                m.shaper_tolerance,
             )
         )
     return residual_swing_of_motion(trolley_motion(scenario), omega, g)
@@ -98,13 +104,16 @@ def design_options(scenario, simulate: bool = True, settle: float = 0.0):
     list of MotionOption
     """
     omega = pendulum_frequency(scenario.simulation.gravity, swing_length(scenario))
-    profiles = SYMMETRIC if scenario.motion.profile in SYMMETRIC else (scenario.motion.profile,)
+    profiles = SYMMETRIC if is_symmetric(scenario) else (scenario.motion.profile,)
     if scenario.simulation.model not in ("pendulum", "elastic_pendulum"):
         scenario = scenario.replace({"simulation.model": "pendulum"})
     options = []
     for profile in profiles:
         for shaper in SHAPERS:
-            option = scenario.replace({"motion.profile": profile, "motion.shaper": shaper})
+            changes = {"motion.shaper": shaper}
+            if scenario.motion.moves is None:  # a sequence keeps the profile of each move
+                changes["motion.profile"] = profile
+            option = scenario.replace(changes)
             motion = trolley_motion(option)
             simulated = None
             if simulate:
@@ -205,7 +214,7 @@ def sensitivity_curve(scenario, length_ratios: np.ndarray | None = None) -> dict
         for ratio in ratios:
             omega = pendulum_frequency(g, swing_length(scenario) * ratio)
             unshaped = _theory(base, omega)
-            gain = float(shaper_gain(shaper, omega, design, m.shaper_damping))
+            gain = float(shaper_gain(shaper, omega, design, m.shaper_damping, m.shaper_tolerance))
             residual.append(unshaped * gain)
             fraction.append(gain)
         out[shaper] = {"residual": np.array(residual), "fraction": np.array(fraction)}

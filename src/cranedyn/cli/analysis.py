@@ -96,17 +96,22 @@ def design_motion_command(
     scenario_path: Path, simulate: bool, plot_dir: Path | None, json_: bool
 ) -> None:
     """Print the profile × shaper comparison, the residual-swing minima, and write figures."""
-    from ..analysis.motion_design import design_options, residual_swing_map, sensitivity_curve
+    from ..analysis.motion_design import (
+        design_options,
+        is_symmetric,
+        residual_swing_map,
+        sensitivity_curve,
+    )
     from ..scenario import load_scenario
 
     scenario = load_scenario(scenario_path)
-    if scenario.motion.profile == "uniform":
+    if scenario.motion.profile == "uniform" and scenario.motion.moves is None:
         raise CranedynError(
             "motion.profile = 'uniform' is not allowed for design-motion: the trolley never "
             "stops, so there is no residual swing; allowed: constant, ramp, sine, table"
         )
     options = design_options(scenario, simulate=simulate)
-    symmetric = scenario.motion.profile in ("constant", "ramp", "sine")
+    symmetric = is_symmetric(scenario)
     swing_map = residual_swing_map(scenario) if symmetric else None
     curve = sensitivity_curve(scenario)
     data = {

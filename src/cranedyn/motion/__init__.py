@@ -2,13 +2,36 @@
 
 from .build import trolley_motion
 from .grid import MAX_STEPS, TimeGrid, check_step_count
-from .profiles import Kinematics, SymmetricMove, TableMotion, TrolleyMotion, UniformMotion
-from .shapers import ShapedMotion, design_frequency, shaped_motion, shaper_gain, shaper_impulses
+from .profiles import (
+    Kinematics,
+    MoveSequence,
+    SCurveMove,
+    SCurveTimes,
+    SymmetricMove,
+    TableMotion,
+    TrolleyMotion,
+    UniformMotion,
+    scurve_times,
+)
+from .shapers import (
+    SHAPER_KINDS,
+    ShapedMotion,
+    band_centre_frequency,
+    design_frequency,
+    shaped_motion,
+    shaper_gain,
+    shaper_impulses,
+)
+from .swing import cable_length_at, free_swing_amplitude
 from .tables import check_table, read_table
 
 __all__ = [
     "MAX_STEPS",
+    "SHAPER_KINDS",
     "Kinematics",
+    "MoveSequence",
+    "SCurveMove",
+    "SCurveTimes",
     "ShapedMotion",
     "SymmetricMove",
     "TableMotion",
@@ -16,9 +39,13 @@ __all__ = [
     "TrolleyMotion",
     "UniformMotion",
     "check_step_count",
+    "band_centre_frequency",
+    "cable_length_at",
     "check_table",
     "design_frequency",
+    "free_swing_amplitude",
     "read_table",
+    "scurve_times",
     "shaped_motion",
     "shaper_gain",
     "shaper_impulses",

@@ -3,8 +3,11 @@
 Profiles ``constant``, ``ramp`` and ``sine`` share the paper's symmetric layout: accelerate for
 ``t_a``, cruise for ``t_c``, decelerate for ``t_a`` (mirror image), rest. With
 ``a_0 = v_max / t_a``, each reaches ``v_max`` at ``t_a`` after covering ``v_max t_a / 2``, so the
-travel ``D = v_max (t_a + t_c)`` is the same for all three. ``uniform`` runs at constant speed
-for all time, and ``table`` interpolates a user time table with a cubic spline.
+travel ``D = v_max (t_a + t_c)`` is the same for all three. ``scurve`` is the jerk-limited
+seven-segment profile of industrial drives (:class:`SCurveMove`). ``uniform`` runs at constant
+speed for all time, and ``table`` interpolates a user time table with a cubic spline.
+:class:`MoveSequence` chains moves, each with its own profile and signed distance, with rests
+between them.
 
 Every motion lists its *breakpoints*: times where the acceleration jumps or kinks. The time
 grid puts step boundaries on them, and the integrator restarts the acceleration there from the
@@ -214,4 +217,207 @@ class TableMotion(TrolleyMotion):
         x = self._x(tc)
         v = np.where(inside, self._v(tc), 0.0)
         a = np.where(inside, self._a(tc), 0.0)
+        return Kinematics(x, v, a)
+
+
+@dataclass(frozen=True)
+class SCurveTimes:
+    """Segment times of a seven-segment (jerk-limited) move, closed form.
+
+    The acceleration phase is jerk +j for ``jerk_time``, zero jerk at the peak acceleration for
+    ``hold_time``, jerk −j for ``jerk_time``; then a cruise of ``cruise_time`` at
+    ``peak_speed``; the deceleration phase mirrors the acceleration phase.
+
+    Attributes
+    ----------
+    jerk_time, hold_time, cruise_time : float
+        T_j, T_a, T_c (s).
+    peak_speed, peak_accel, jerk : float
+        Reached speed (m/s), acceleration (m/s²) and the jerk used (m/s³).
+    """
+
+    jerk_time: float
+    hold_time: float
+    cruise_time: float
+    peak_speed: float
+    peak_accel: float
+    jerk: float
+
+    @property
+    def accel_phase(self) -> float:
+        """T_1 = 2 T_j + T_a (s), the duration of the acceleration (and deceleration) phase."""
+        return 2 * self.jerk_time + self.hold_time
+
+    @property
+    def move_time(self) -> float:
+        """2 T_1 + T_c (s)."""
+        return 2 * self.accel_phase + self.cruise_time
+
+
+def scurve_times(distance: float, max_speed: float, max_accel: float, max_jerk: float):
+    """The fastest seven-segment move over ``distance`` (m) within the three limits.
+
+    With ``T_j = A/J`` and ``T_a = V/A − A/J`` when ``V J >= A²`` (else ``T_j = √(V/J)``,
+    ``T_a = 0``), the acceleration phase lasts ``T_1 = 2T_j + T_a`` and covers ``V T_1 / 2``.
+    A distance shorter than ``V T_1`` cannot reach V; the peak speed v then solves
+    ``D = v T_1(v)``: ``v = (−A²/J + √(A⁴/J² + 4AD))/2`` if that is >= A²/J (the peak
+    acceleration is still A), else ``v = (D√J/2)^(2/3)``.
+    """
+    d, vmax, amax, jmax = float(distance), float(max_speed), float(max_accel), float(max_jerk)
+
+    def phase(v: float) -> tuple[float, float]:
+        if v * jmax >= amax * amax:
+            return amax / jmax, v / amax - amax / jmax
+        return math.sqrt(v / jmax), 0.0
+
+    tj, ta = phase(vmax)
+    if d >= vmax * (2 * tj + ta):
+        v = vmax
+    else:
+        ratio = amax * amax / jmax
+        v = (-ratio + math.sqrt(ratio * ratio + 4 * amax * d)) / 2
+        if v < ratio:
+            v = (d * math.sqrt(jmax) / 2) ** (2 / 3)
+        tj, ta = phase(v)
+    t1 = 2 * tj + ta
+    cruise = max(d / v - t1, 0.0)
+    return SCurveTimes(tj, ta, cruise, v, jmax * tj, jmax)
+
+
+class SCurveMove(TrolleyMotion):
+    """The jerk-limited seven-segment move (:func:`scurve_times`): the fastest move over
+    ``distance`` (m) from ``start`` (m) with speed, acceleration and jerk at most
+    ``max_speed`` (m/s), ``max_accel`` (m/s²) and ``max_jerk`` (m/s³). The acceleration is
+    continuous and piecewise linear; its breakpoints are the segment boundaries. A negative
+    distance is the mirror image, toward x = 0 (``distance`` keeps the size, ``direction``
+    the sign)."""
+
+    def __init__(
+        self, start: float, max_speed: float, max_accel: float, max_jerk: float, distance: float
+    ):
+        self.direction = -1.0 if distance < 0 else 1.0
+        distance = abs(distance)
+        self.start, self.distance = start, distance
+        self.times = scurve_times(distance, max_speed, max_accel, max_jerk)
+        tt = self.times
+        self.max_speed = tt.peak_speed
+        t1 = tt.accel_phase
+        self.end_time = self.stop_time = tt.move_time
+        self.peak_acceleration = tt.peak_accel
+        self.peak_jerk = tt.jerk if tt.jerk_time > 0 else 0.0
+        inner = [0.0, tt.jerk_time, tt.jerk_time + tt.hold_time, t1]
+        self.breakpoints = np.unique(np.array(inner + [t1 + tt.cruise_time + b for b in inner]))
+
+    def _phase(self, tau: np.ndarray):
+        """(x, v, a) of the acceleration phase at ``tau`` in [0, T_1]."""
+        tt = self.times
+        j, tj, ta = tt.jerk, tt.jerk_time, tt.hold_time
+        ap, v1, x1 = j * tj, j * tj**2 / 2, j * tj**3 / 6
+        v2, x2 = v1 + ap * ta, x1 + v1 * ta + ap * ta**2 / 2
+        u1 = np.clip(tau, 0.0, tj)
+        u2 = np.clip(tau - tj, 0.0, ta)
+        u3 = np.clip(tau - tj - ta, 0.0, tj)
+        first, hold = tau <= tj, tau <= tj + ta
+        a = np.where(first, j * u1, np.where(hold, ap, ap - j * u3))
+        v = np.where(
+            first, j * u1**2 / 2, np.where(hold, v1 + ap * u2, v2 + ap * u3 - j * u3**2 / 2)
+        )
+        x = np.where(
+            first,
+            j * u1**3 / 6,
+            np.where(
+                hold,
+                x1 + v1 * u2 + ap * u2**2 / 2,
+                x2 + v2 * u3 + ap * u3**2 / 2 - j * u3**3 / 6,
+            ),
+        )
+        return x, v, a
+
+    def evaluate(self, t, side=-1):
+        # The acceleration is continuous, so the side of a breakpoint does not matter.
+        t = np.asarray(t, dtype=float)
+        tt = self.times
+        t1, vp = tt.accel_phase, tt.peak_speed
+        decel = t1 + tt.cruise_time  # the deceleration starts here
+        xa, va, aa = self._phase(np.clip(t, 0.0, t1))
+        xd, vd, ad = self._phase(np.clip(t - decel, 0.0, t1))
+        # Past the acceleration phase: its distance v_p T_1 / 2, then the peak speed, minus
+        # what the mirrored deceleration phase has taken off.
+        after = vp * t1 / 2 + vp * (np.clip(t, t1, None) - t1) - xd
+        accelerating, cruising = t <= t1, t <= decel
+        x = np.where(accelerating, xa, after)
+        v = np.where(accelerating, va, np.where(cruising, vp, vp - vd))
+        a = np.where(accelerating, aa, np.where(cruising, 0.0, -ad))
+        x = np.where(t >= tt.move_time, self.distance, x)
+        v = np.where(t >= tt.move_time, 0.0, v)
+        a = np.where(t >= tt.move_time, 0.0, a)
+        d = self.direction
+        return Kinematics(self.start + d * x, d * v, d * a)
+
+
+def local_time(t: np.ndarray, delay: float, breakpoints: np.ndarray, scale: float) -> np.ndarray:
+    """``t − delay`` (s), snapped onto a breakpoint of the delayed motion within ``scale`` (s).
+
+    ``delay + b − delay`` is not always ``b`` in floating point, and the one-sided limit at an
+    acceleration jump must be taken on the right side of it.
+    """
+    tau = t - delay
+    near = np.abs(np.subtract.outer(tau, breakpoints))
+    if near.size:
+        hit = near.min(axis=-1) <= scale
+        if np.any(hit):
+            tau = np.where(hit, breakpoints[near.argmin(axis=-1)], tau)
+    return tau
+
+
+class MoveSequence(TrolleyMotion):
+    """Moves one after the other, each from rest to rest, with a rest (``dwell``) after each.
+
+    Parameters
+    ----------
+    start : float
+        Position at t = 0 (m).
+    moves : list of TrolleyMotion
+        Each starts at rest at t = 0 from position 0 and stops (``stop_time`` not None) after
+        travelling ``|distance|`` in +x.
+    signs : list of {+1, -1}
+        The direction of each move.
+    dwells : list of float
+        Rest after each move (s); the last one extends the default duration.
+    """
+
+    def __init__(self, start: float, moves, signs, dwells):
+        self.start = float(start)
+        self.moves, self.signs = list(moves), [float(s) for s in signs]
+        self.dwells = [float(d) for d in dwells]
+        starts, clock = [], 0.0
+        for move, dwell in zip(self.moves, self.dwells, strict=True):
+            starts.append(clock)
+            clock += move.stop_time + dwell
+        self.starts = np.array(starts)
+        self.stop_time = float(self.starts[-1] + self.moves[-1].stop_time)
+        self.end_time = self.stop_time + self.dwells[-1]
+        self.breakpoints = np.unique(
+            np.concatenate(
+                [[0.0, self.end_time]]
+                + [t0 + m.breakpoints for t0, m in zip(self.starts, self.moves, strict=True)]
+            )
+        )
+        self.distance = sum(s * m.distance for s, m in zip(self.signs, self.moves, strict=True))
+        self.peak_acceleration = max(m.peak_acceleration for m in self.moves)
+        ends = np.cumsum([s * m.distance for s, m in zip(self.signs, self.moves, strict=True)])
+        #: position (m) after each move
+        self.stops = self.start + ends
+
+    def evaluate(self, t, side=-1):
+        t = np.asarray(t, dtype=float)
+        x, v, a = np.full(t.shape, self.start), np.zeros(t.shape), np.zeros(t.shape)
+        scale = 1e-9 * max(1.0, self.end_time)
+        for t0, move, sign in zip(self.starts, self.moves, self.signs, strict=True):
+            tau = local_time(t, t0, move.breakpoints, scale)
+            before = (tau < 0) | ((tau == 0) & (side < 0))
+            k = move.evaluate(np.where(before, 0.0, tau), side=side)
+            x += sign * np.where(before, 0.0, k.x)
+            v += sign * np.where(before, 0.0, k.v)
+            a += sign * np.where(before, 0.0, k.a)
         return Kinematics(x, v, a)

@@ -1,4 +1,4 @@
-"""Anti-sway input shaping: ZV and ZVD shapers convolved with a trolley motion.
+"""Anti-sway input shaping: ZV, ZVD, ZVDD and EI shapers convolved with a trolley motion.
 
 A shaper is a short train of impulses ``A_j`` at times ``t_j`` (``Σ A_j = 1``). Convolving a
 motion with it gives ``x(t) = Σ A_j x_base(t − t_j)``: the same travel, the move lasting
@@ -7,7 +7,12 @@ frequency ``ω_n`` and damping ratio ``ζ``, with ``K = exp(−ζπ/√(1−ζ²
 ``Δ = π / (ω_n √(1−ζ²))`` (Singer & Seering, 1990; Singhose, 2009):
 
 - ZV:  ``A = [1, K] / (1 + K)``, ``t = [0, Δ]``;
-- ZVD: ``A = [1, 2K, K²] / (1 + K)²``, ``t = [0, Δ, 2Δ]``.
+- ZVD: ``A = [1, 2K, K²] / (1 + K)²``, ``t = [0, Δ, 2Δ]``;
+- ZVDD: ``A = [1, 3K, 3K², K³] / (1 + K)³``, ``t = [0, Δ, 2Δ, 3Δ]``;
+- EI (extra-insensitive, undamped): ``A = [(1 + V)/4, (1 − V)/2, (1 + V)/4]``,
+  ``t = [0, Δ, 2Δ]``: it leaves the tolerable fraction V (``shaper_tolerance``) at ω_n itself
+  and a zero on either side, which widens the band of frequencies with at most V left
+  (Singhose, Seering & Singer, 1994).
 
 For an undamped pendulum of actual frequency ω, a shaper designed for ω_n leaves the
 fraction ``|H(ω)| = |Σ A_j e^{iωt_j}|`` of the unshaped residual swing; with ζ = 0 this is
@@ -21,20 +26,30 @@ import math
 
 import numpy as np
 
-from .profiles import Kinematics, TrolleyMotion
-from .swing import pendulum_frequency, swing_length
+from .profiles import Kinematics, TrolleyMotion, local_time
+from .swing import cable_length_at, pendulum_frequency, swing_length
+
+#: the shapers, in order of growing robustness and length
+SHAPER_KINDS = ("none", "zv", "zvd", "zvdd", "ei")
+
+#: the default tolerable residual fraction V of the EI shaper
+EI_TOLERANCE = 0.05
 
 
-def shaper_impulses(kind: str, frequency: float, damping: float = 0.0):
+def shaper_impulses(
+    kind: str, frequency: float, damping: float = 0.0, tolerance: float = EI_TOLERANCE
+):
     """Impulse amplitudes (1) and times (s) of a shaper.
 
     Parameters
     ----------
-    kind : {"none", "zv", "zvd"}
+    kind : {"none", "zv", "zvd", "zvdd", "ei"}
     frequency : float
         Undamped natural frequency ω_n the shaper cancels (rad/s).
     damping : float
-        Damping ratio ζ it is designed for, 0 <= ζ < 1.
+        Damping ratio ζ it is designed for, 0 <= ζ < 1 (EI: 0 only).
+    tolerance : float
+        EI only: the residual fraction V left at ω_n, 0 < V < 1.
 
     Returns
     -------
@@ -47,18 +62,32 @@ def shaper_impulses(kind: str, frequency: float, damping: float = 0.0):
     half_period = math.pi / (frequency * root)
     if kind == "zv":
         return np.array([1.0, k]) / (1 + k), np.array([0.0, half_period])
-    if kind == "zvd":
+    if kind in ("zvd", "zvdd"):
+        # ZV convolved with itself once (ZVD) or twice (ZVDD): binomial weights in K.
+        order = 2 if kind == "zvd" else 3
+        weights = np.array([math.comb(order, j) * k**j for j in range(order + 1)])
+        return weights / (1 + k) ** order, half_period * np.arange(order + 1.0)
+    if kind == "ei":
+        if damping != 0.0:
+            raise ValueError("the EI shaper is designed for an undamped swing (damping 0)")
+        v = tolerance
         return (
-            np.array([1.0, 2 * k, k * k]) / (1 + k) ** 2,
+            np.array([(1 + v) / 4, (1 - v) / 2, (1 + v) / 4]),
             np.array([0.0, half_period, 2 * half_period]),
         )
-    raise ValueError(f"unknown shaper {kind!r}; allowed: none, zv, zvd")
+    raise ValueError(f"unknown shaper {kind!r}; allowed: {', '.join(SHAPER_KINDS)}")
 
 
-def shaper_gain(kind: str, omega, design_frequency: float, damping: float = 0.0) -> np.ndarray:
+def shaper_gain(
+    kind: str,
+    omega,
+    design_frequency: float,
+    damping: float = 0.0,
+    tolerance: float = EI_TOLERANCE,
+) -> np.ndarray:
     """``|H(ω)| = |Σ A_j e^{iωt_j}|``: the fraction of residual swing left at frequency ω
     (rad/s, scalar or array) by a shaper designed for ``design_frequency`` (rad/s)."""
-    amplitudes, times = shaper_impulses(kind, design_frequency, damping)
+    amplitudes, times = shaper_impulses(kind, design_frequency, damping, tolerance)
     omega = np.asarray(omega, dtype=float)
     return np.abs(np.sum(amplitudes * np.exp(1j * np.multiply.outer(omega, times)), axis=-1))
 
@@ -100,13 +129,7 @@ class ShapedMotion(TrolleyMotion):
         x, v, a = np.zeros_like(t), np.zeros_like(t), np.zeros_like(t)
         scale = 1e-9 * max(1.0, self.stop_time)
         for amp, delay in zip(self.amplitudes, self.delays, strict=True):
-            tau = t - delay
-            # Snap to the base breakpoints: t_j + b - t_j is not always b in floating point, and
-            # the one-sided limit at a jump must be taken on the right side of it.
-            near = np.abs(np.subtract.outer(tau, self.base.breakpoints))
-            hit = near.min(axis=-1) <= scale if near.size else np.zeros(t.shape, bool)
-            if np.any(hit):
-                tau = np.where(hit, self.base.breakpoints[near.argmin(axis=-1)], tau)
+            tau = local_time(t, delay, self.base.breakpoints, scale)
             before = (tau < 0) | ((tau == 0) & (side < 0))
             k = self.base.evaluate(np.where(before, 0.0, tau), side=side)
             x += amp * np.where(before, self._rest, k.x)
@@ -115,19 +138,42 @@ class ShapedMotion(TrolleyMotion):
         return Kinematics(x, v, a)
 
 
-def shaped_motion(base: TrolleyMotion, kind: str, frequency: float, damping: float = 0.0):
+def shaped_motion(
+    base: TrolleyMotion,
+    kind: str,
+    frequency: float,
+    damping: float = 0.0,
+    tolerance: float = EI_TOLERANCE,
+):
     """``base`` convolved with the shaper ``kind`` for ω_n = ``frequency`` (rad/s); ``base``
     itself when ``kind`` is ``"none"``."""
     if kind == "none":
         return base
-    amplitudes, times = shaper_impulses(kind, frequency, damping)
+    amplitudes, times = shaper_impulses(kind, frequency, damping, tolerance)
     return ShapedMotion(base, amplitudes, times)
 
 
-def design_frequency(scenario) -> float:
-    """The swing frequency (rad/s) a scenario's shaper is designed for:
-    ``motion.shaper_frequency``, or ``√(g/l)`` from the cable length."""
-    m = scenario.motion
+def band_centre_frequency(gravity: float, shortest: float, longest: float) -> float:
+    """The centre (rad/s) of the swing-frequency band of cable lengths ``shortest`` ..
+    ``longest`` (m): ``(√(g/l_min) + √(g/l_max)) / 2``. A shaper designed there spreads its
+    insensitivity evenly over the band's frequencies."""
+    return (pendulum_frequency(gravity, shortest) + pendulum_frequency(gravity, longest)) / 2
+
+
+def design_frequency(scenario, base: TrolleyMotion | None = None) -> float:
+    """The swing frequency (rad/s) a scenario's shaper is designed for.
+
+    ``motion.shaper_frequency`` if given; else the centre of the frequency band of
+    ``motion.shaper_cable_range``; else ``√(g/l)`` at the current cable length, which is the
+    length when the trolley stops (``base.stop_time``, the start of the residual swing; today
+    the cable length is constant, and :func:`cranedyn.motion.swing.cable_length_at` is the
+    one place a hoist's length schedule enters).
+    """
+    m, g = scenario.motion, scenario.simulation.gravity
     if m.shaper_frequency is not None:
         return m.shaper_frequency
-    return pendulum_frequency(scenario.simulation.gravity, swing_length(scenario))
+    if m.shaper_cable_range is not None:
+        return band_centre_frequency(g, *m.shaper_cable_range)
+    stop = base.stop_time if base is not None else None
+    stretch = swing_length(scenario) - scenario.payload.cable_length
+    return pendulum_frequency(g, cable_length_at(scenario, stop) + stretch)

@@ -51,3 +51,12 @@ def free_swing_amplitude(
         - support_rate * rate * math.sin(angle) / gravity
     )
     return 2.0 * math.asin(min(1.0, math.sqrt(max(energy, 0.0) / 2.0)))
+
+
+def cable_length_at(scenario, time: float | None = None) -> float:
+    """The unstretched cable length (m) at ``time`` (s; None: at rest before the move).
+
+    The cable length is constant today; a hoist's length schedule replaces this one function,
+    and every shaper designed "at the current length" follows it.
+    """
+    return scenario.payload.cable_length

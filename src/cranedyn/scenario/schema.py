@@ -30,9 +30,11 @@ from pydantic_core import PydanticCustomError
 from ..errors import ScenarioError, did_you_mean
 from ..motion.grid import MAX_STEPS
 
-PROFILES = ("constant", "ramp", "sine", "uniform", "table")
+PROFILES = ("constant", "ramp", "sine", "scurve", "uniform", "table")
 MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
-SHAPERS = ("none", "zv", "zvd")
+SHAPERS = ("none", "zv", "zvd", "zvdd", "ei")
+#: the profiles a single move of ``[[motion.moves]]`` may use
+MOVE_PROFILES = ("constant", "ramp", "sine", "scurve")
 #: EN 1993-1-9 detail categories: the stress range (MPa) a detail survives 2e6 times
 DETAIL_CATEGORIES = (160, 140, 125, 112, 100, 90, 80, 71, 63, 56, 50, 45, 40, 36)
 FATIGUE_CURVES = ("en1993", "single_slope")
@@ -150,17 +152,49 @@ class Payload(_Section):
     rope_damping: float = _field(0.0, "N s/m", "axial viscous damping of the rope", ge=0)
 
 
+def _not_zero(value: float | None) -> float | None:
+    if value == 0:
+        raise PydanticCustomError("non_zero", "Input should not be 0")
+    return value
+
+
+class Move(_Section):
+    """One move of a ``[[motion.moves]]`` sequence: from rest to rest, then a rest."""
+
+    profile: Literal["constant", "ramp", "sine", "scurve"] = _field(
+        "constant", "-", "acceleration profile of this move"
+    )
+    distance: float = _field(..., "m", "travel of this move (negative: toward x = 0), not 0")
+    max_speed: float = _field(..., "m/s", "cruise speed", gt=0)
+    accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
+    max_accel: float | None = _field(None, "m/s^2", "acceleration limit (scurve)", gt=0)
+    max_jerk: float | None = _field(None, "m/s^3", "jerk limit (scurve)", gt=0)
+    dwell: float = _field(0.0, "s", "rest after this move, before the next one starts", ge=0)
+
+    @field_validator("distance")
+    @classmethod
+    def _distance_is_not_zero(cls, value: float) -> float:
+        return _not_zero(value)
+
+
 class Motion(_Section):
     """The prescribed trolley motion."""
 
-    profile: Literal["constant", "ramp", "sine", "uniform", "table"] = _field(
+    profile: Literal["constant", "ramp", "sine", "scurve", "uniform", "table"] = _field(
         "constant", "-", "acceleration profile"
     )
     start: float | None = _field(None, "m", "trolley position at t = 0 (default 0)", ge=0)
     max_speed: float | None = _field(None, "m/s", "cruise speed (the speed, for uniform)", gt=0)
     accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
+    max_accel: float | None = _field(
+        None, "m/s^2", "acceleration limit of the scurve profile", gt=0
+    )
+    max_jerk: float | None = _field(None, "m/s^3", "jerk limit of the scurve profile", gt=0)
     distance: float | None = _field(
         None, "m", "distance travelled (negative: a move toward x = 0), not 0"
+    )
+    moves: tuple[Move, ...] | None = _field(
+        None, "-", "a sequence of moves ([[motion.moves]]) instead of one profile"
     )
     file: str | None = _field(None, "-", "CSV time table with columns time (s), position (m)")
     times: tuple[_Number, ...] | None = _field(None, "s", "inline time table: times")
@@ -168,20 +202,24 @@ class Motion(_Section):
     spline: Literal["clamped", "natural", "not-a-knot"] = _field(
         "clamped", "-", "end conditions of the table's cubic spline (clamped: at rest at both ends)"
     )
-    shaper: Literal["none", "zv", "zvd"] = _field(
+    shaper: Literal["none", "zv", "zvd", "zvdd", "ei"] = _field(
         "none", "-", "anti-sway input shaper convolved with the profile"
     )
     shaper_damping: float = _field(0.0, "1", "damping ratio the shaper is designed for", ge=0, lt=1)
     shaper_frequency: float | None = _field(
         None, "rad/s", "swing frequency the shaper cancels (default sqrt(g / cable_length))", gt=0
     )
+    shaper_tolerance: float = _field(
+        0.05, "1", "EI shaper: residual fraction tolerated at the design frequency", gt=0, lt=1
+    )
+    shaper_cable_range: tuple[_Number, _Number] | None = _field(
+        None, "m", "design the shaper for this range of cable lengths [shortest, longest]"
+    )
 
     @field_validator("distance")
     @classmethod
     def _distance_is_not_zero(cls, value: float | None) -> float | None:
-        if value == 0:
-            raise PydanticCustomError("non_zero", "Input should not be 0")
-        return value
+        return _not_zero(value)
 
 
 class Outputs(_Section):
@@ -332,10 +370,14 @@ class Scenario(_Section):
 
 
 def _section_of(annotation: Any) -> type[BaseModel] | None:
-    """The section class behind a field annotation (also inside ``Section | None``)."""
-    for candidate in (annotation, *typing.get_args(annotation)):
-        if isinstance(candidate, type) and issubclass(candidate, BaseModel):
-            return candidate
+    """The section class behind a field annotation (also inside ``Section | None`` and a list
+    of sections, ``tuple[Section, ...] | None``)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for candidate in typing.get_args(annotation):
+        found = _section_of(candidate)
+        if found is not None:
+            return found
     return None
 
 
@@ -356,6 +398,8 @@ def _info_at(model: type[BaseModel], loc: tuple[Any, ...]) -> Any:
     for part in loc:
         if not (isinstance(current, type) and issubclass(current, BaseModel)):
             break
+        if isinstance(part, int):
+            continue  # an entry of a list of sections, e.g. motion.moves[0]
         info = current.model_fields.get(str(part))
         if info is None:
             return None
@@ -380,6 +424,8 @@ def _fields_at(model: type[BaseModel], loc: tuple[Any, ...]) -> list[str]:
     """The valid keys of the section that contains ``loc``."""
     current: Any = model
     for part in loc[:-1]:
+        if isinstance(part, int):
+            continue  # an entry of a list of sections, e.g. motion.moves[0]
         info = current.model_fields.get(str(part))
         section = _section_of(info.annotation) if info is not None else None
         if section is None:
@@ -505,31 +551,24 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
         problems.append((key, message))
 
     m, L = s.motion, s.girder.length
-    if m.profile in ("constant", "ramp", "sine", "uniform"):
-        for key in ("max_speed", "distance") + (() if m.profile == "uniform" else ("accel_time",)):
-            if getattr(m, key) is None:
-                unit = _unit_of(Scenario, ("motion", key))
-                sign = "non-zero" if key == "distance" else "> 0"
-                problem(
-                    f"motion.{key}",
-                    f"motion.{key}: missing required value for profile '{m.profile}'; must be a "
-                    f"finite number {sign} (unit: {unit})",
-                )
+    if m.moves is not None:
+        problems.extend(_moves_problems(s))
+    elif m.profile in _NEEDS:
+        problems.extend(_move_problems(m, "motion"))
+    elif m.max_accel is not None or m.max_jerk is not None:
+        key = "max_accel" if m.max_accel is not None else "max_jerk"
+        problem(
+            f"motion.{key}",
+            f"motion.{key} = {getattr(m, key)!r} is not used by profile '{m.profile}'; it is a "
+            "key of profile 'scurve'; remove it",
+        )
     start = m.start or 0.0
     if start > L:
         problem(
             "motion.start",
             f"motion.start = {start!r} is not allowed: must lie on the span [0, {L}] (unit: m)",
         )
-    if m.profile in ("constant", "ramp", "sine") and not problems:
-        reach = m.max_speed * m.accel_time
-        if abs(m.distance) < reach:
-            problem(
-                "motion.distance",
-                f"motion.distance = {m.distance!r} is too short to reach motion.max_speed = "
-                f"{m.max_speed!r} m/s in motion.accel_time = {m.accel_time!r} s: |distance| must "
-                f"be >= max_speed * accel_time = {reach:.6g} (unit: m)",
-            )
+    if m.moves is None and m.profile in ("constant", "ramp", "sine", "scurve") and not problems:
         end = start + m.distance
         if end > L or end < 0:
             allowed = f"<= {L - start:.6g}" if end > L else f">= {-start:.6g}"
@@ -539,7 +578,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
                 f"span (start + distance = {end:.6g}, outside [0, {L}]); must be {allowed} "
                 "(negative: a move toward x = 0) (unit: m)",
             )
-    if m.profile == "table":
+    if m.profile == "table" and m.moves is None:
         has_inline = m.times is not None or m.positions is not None
         if (m.file is None) == (not has_inline):
             problem(
@@ -561,18 +600,19 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
                     f"motion.{key} = {getattr(m, key)!r} is not used by profile 'table' (the "
                     "table gives the positions); remove it",
                 )
-    elif m.file is not None or m.times is not None or m.positions is not None:
+    elif m.moves is None and (m.file is not None or m.times is not None or m.positions is not None):
         key = next(k for k in ("file", "times", "positions") if getattr(m, k) is not None)
         problem(
             f"motion.{key}",
             f"motion.file/times/positions are only used by profile 'table', not '{m.profile}'",
         )
-    if m.shaper != "none" and m.profile == "uniform":
+    if m.shaper != "none" and m.profile == "uniform" and m.moves is None:
         problem(
             "motion.shaper",
             f"motion.shaper = {m.shaper!r} is not allowed with profile 'uniform' (it never stops, "
-            "so there is no swing to cancel); allowed: constant, ramp, sine, table",
+            "so there is no swing to cancel); allowed: constant, ramp, sine, scurve, table",
         )
+    problems.extend(_shaper_problems(m))
     problems.extend(_section_problems(s))
     p = s.payload
     if p.rope_EA is not None and p.rope_stiffness is not None:
@@ -603,6 +643,145 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
             f"simulation.dt = {sim.dt!r} conflicts with simulation.tolerance = "
             f"{sim.tolerance!r}: give one of them (the tolerance chooses the step), not both",
         )
+    return problems
+
+
+#: the keys each single-move profile needs, and the keys only some profiles use
+_NEEDS = {
+    "constant": ("max_speed", "distance", "accel_time"),
+    "ramp": ("max_speed", "distance", "accel_time"),
+    "sine": ("max_speed", "distance", "accel_time"),
+    "scurve": ("max_speed", "distance", "max_accel", "max_jerk"),
+    "uniform": ("max_speed", "distance"),
+}
+_ONLY = {
+    "accel_time": ("constant", "ramp", "sine"),
+    "max_accel": ("scurve",),
+    "max_jerk": ("scurve",),
+}
+
+
+def _move_problems(m: Any, where: str) -> list[tuple[str, str]]:
+    """The keys of one move (``motion`` itself or one ``motion.moves`` entry) fit its profile,
+    and a constant, ramp or sine move is long enough to reach its speed."""
+    if m.max_jerk is not None and m.max_accel is None:
+        return [
+            (
+                f"{where}.max_jerk",
+                f"{where}.max_jerk = {m.max_jerk!r} needs {where}.max_accel: a jerk limit alone "
+                "leaves the acceleration unbounded; give max_accel (unit: m/s^2)",
+            )
+        ]
+    problems = []
+    for key in _NEEDS[m.profile]:
+        if getattr(m, key) is None:
+            unit = _unit_of(Scenario, ("motion", key))
+            sign = "non-zero" if key == "distance" else "> 0"
+            problems.append(
+                (
+                    f"{where}.{key}",
+                    f"{where}.{key}: missing required value for profile '{m.profile}'; must be "
+                    f"a finite number {sign} (unit: {unit})",
+                )
+            )
+    for key, profiles in _ONLY.items():
+        if getattr(m, key) is not None and m.profile not in profiles:
+            problems.append(
+                (
+                    f"{where}.{key}",
+                    f"{where}.{key} = {getattr(m, key)!r} is not used by profile '{m.profile}'; "
+                    f"it is a key of profile {' or '.join(repr(q) for q in profiles)}; remove it",
+                )
+            )
+    if m.profile in ("constant", "ramp", "sine") and not problems:
+        reach = m.max_speed * m.accel_time
+        if abs(m.distance) < reach:
+            problems.append(
+                (
+                    f"{where}.distance",
+                    f"{where}.distance = {m.distance!r} is too short to reach {where}.max_speed "
+                    f"= {m.max_speed!r} m/s in {where}.accel_time = {m.accel_time!r} s: "
+                    f"|distance| must be >= max_speed * accel_time = {reach:.6g} (unit: m)",
+                )
+            )
+    return problems
+
+
+def _moves_problems(s: Scenario) -> list[tuple[str, str]]:
+    """A ``[[motion.moves]]`` sequence: no single-move keys beside it, every move valid, and
+    the whole path on the span."""
+    m, L = s.motion, s.girder.length
+    problems = []
+    if "profile" in m.model_fields_set:
+        problems.append(
+            (
+                "motion.profile",
+                f"motion.profile = {m.profile!r} is not used with [[motion.moves]] (each move "
+                "has its own profile); remove it",
+            )
+        )
+    for key in ("max_speed", "accel_time", "max_accel", "max_jerk", "distance", "file",
+                "times", "positions"):  # fmt: skip
+        if getattr(m, key) is not None:
+            problems.append(
+                (
+                    f"motion.{key}",
+                    f"motion.{key} = {_show(getattr(m, key))} is not used with [[motion.moves]] "
+                    "(give it in each move); remove it",
+                )
+            )
+    if not m.moves:
+        problems.append(
+            ("motion.moves", "motion.moves = [] is not allowed: must list at least one move")
+        )
+    position = m.start or 0.0
+    for k, move in enumerate(m.moves):
+        where = f"motion.moves[{k}]"
+        found = _move_problems(move, where)
+        problems.extend(found)
+        position += move.distance
+        if not found and not 0 <= position <= L:
+            problems.append(
+                (
+                    f"{where}.distance",
+                    f"{where}.distance = {move.distance!r} is not allowed: the trolley would end "
+                    f"at x = {position:.6g} m, off the span [0, {L}] (unit: m)",
+                )
+            )
+    return problems
+
+
+def _shaper_problems(m: Motion) -> list[tuple[str, str]]:
+    """The EI shaper is the undamped one; a cable range is a positive, ordered pair and
+    replaces the design frequency."""
+    problems = []
+    if m.shaper == "ei" and m.shaper_damping != 0:
+        problems.append(
+            (
+                "motion.shaper_damping",
+                f"motion.shaper_damping = {m.shaper_damping!r} is not allowed with shaper 'ei': "
+                "the EI shaper here is the undamped one; must be 0 (dimensionless), or use zv, "
+                "zvd, zvdd",
+            )
+        )
+    if m.shaper_cable_range is not None:
+        lo, hi = m.shaper_cable_range
+        if not 0 < lo <= hi:
+            problems.append(
+                (
+                    "motion.shaper_cable_range",
+                    f"motion.shaper_cable_range = [{lo!r}, {hi!r}] is not allowed: must be "
+                    "[shortest, longest] with 0 < shortest <= longest (unit: m)",
+                )
+            )
+        if m.shaper_frequency is not None:
+            problems.append(
+                (
+                    "motion.shaper_cable_range",
+                    "motion.shaper_cable_range conflicts with motion.shaper_frequency: give one "
+                    "of them (the shaper is designed for the band's centre frequency), not both",
+                )
+            )
     return problems
 
 

@@ -47,11 +47,15 @@ def phase_times(scenario) -> dict[str, float]:
     Empty for motions without phases (``uniform``, ``table``).
     """
     m = scenario.motion
-    if m.profile not in ("constant", "ramp", "sine"):
+    if m.moves is not None or m.profile not in ("constant", "ramp", "sine", "scurve"):
         return {}
     from ..motion import trolley_motion
 
     motion = trolley_motion(scenario)
+    motion = getattr(motion, "base", motion)  # a shaped move: the phases of its profile
+    if m.profile == "scurve":
+        t1 = motion.times.accel_phase
+        return {"A": 0.0, "B": t1, "C": t1 + motion.times.cruise_time}
     return {"A": 0.0, "B": motion.accel_time, "C": motion.accel_time + motion.cruise_time}
 
 
