@@ -118,8 +118,8 @@ def test_bad_field(key, value, parts):
     [
         ("simulation.model", "pendulm", "pendulum", "force, mass, pendulum"),
         ("simulation.model", "Force", "force", "force, mass, pendulum"),
-        ("motion.profile", "const", "constant", "constant, ramp, sine, uniform, table"),
-        ("motion.profile", "uniorm", "uniform", "constant, ramp, sine, uniform, table"),
+        ("motion.profile", "const", "constant", "constant, ramp, sine, scurve, uniform, table"),
+        ("motion.profile", "uniorm", "uniform", "constant, ramp, sine, scurve, uniform, table"),
         ("motion.spline", "clampd", "clamped", "clamped, natural, not-a-knot"),
         ("simulation.initial_girder", "Static", "static", "static, rest"),
     ],
