@@ -52,7 +52,7 @@ def test_scurve_segment_times_reaching_full_speed():
     # total time D/V + V/A + A/J when V and A are both reached.
     v, a, j, d = 0.4, 0.1, 0.05, 27.0
     move = SCurveMove(2.0, v, a, j, d)
-    t = move.times
+    t = move.segments
     assert t.jerk_time == pytest.approx(a / j, rel=1e-14)
     assert t.hold_time == pytest.approx(v / a - a / j, rel=1e-14)
     assert t.move_time == pytest.approx(d / v + v / a + a / j, rel=1e-14)
@@ -89,7 +89,7 @@ moves = st.tuples(
 def test_scurve_distance_and_limits(case):
     v_max, a_max, j_max, distance = case
     move = SCurveMove(1.0, v_max, a_max, j_max, distance)
-    t = move.times
+    t = move.segments
 
     # The peak speed: the full one when the distance allows it, else the root of D = v T_1(v)
     # with T_1(v) = v/A + A/J (A reached) or 2 sqrt(v/J) (not reached), found by brentq.

@@ -314,6 +314,52 @@ def sweep_explore(
     sweep_explore_command(store, out)
 
 
+@app.command("optimize-motion")
+def optimize_motion(
+    scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML) with one move.")],
+    max_residual: Annotated[
+        float, typer.Option("--max-residual", help="Largest residual swing amplitude (rad).")
+    ],
+    cable_range: Annotated[
+        tuple[float, float] | None,
+        typer.Option("--cable-range", help="Shortest and longest cable length LO HI (m)."),
+    ] = None,
+    max_accel: Annotated[
+        float | None, typer.Option("--max-accel", help="Acceleration limit (m/s^2) [the move's].")
+    ] = None,
+    max_jerk: Annotated[
+        float | None, typer.Option("--max-jerk", help="Jerk limit (m/s^3) [none].")
+    ] = None,
+    max_speed: Annotated[
+        float | None, typer.Option("--max-speed", help="Speed limit (m/s) [the move's].")
+    ] = None,
+    max_deflection_ratio: Annotated[
+        float | None,
+        typer.Option("--max-deflection-ratio", help="Largest girder deflection / span [none]."),
+    ] = None,
+    families: Annotated[
+        str, typer.Option("--families", help="Comma-separated: trapezoid,scurve,zv,zvd,zvdd,ei.")
+    ] = "trapezoid,scurve,zv,zvd,ei",
+    json_: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="Write the best move as a scenario (.toml).")
+    ] = None,
+    plot: Annotated[
+        Path | None, typer.Option("--plot", help="Folder for the Pareto-front figure.")
+    ] = None,
+    scheduler: Annotated[
+        str | None, typer.Option(help="Dask scheduler address: simulate candidates there.")
+    ] = None,
+) -> None:
+    """The fastest move of each family that leaves less than --max-residual of swing."""
+    from .optimize import optimize_motion_command
+
+    optimize_motion_command(
+        scenario, max_residual, cable_range, max_accel, max_jerk, max_speed,
+        max_deflection_ratio, families, json_, out, plot, scheduler,
+    )  # fmt: skip
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning every cranedyn error into one line and exit code 2."""
     from ..errors import CranedynError

@@ -298,8 +298,8 @@ class SCurveMove(TrolleyMotion):
         self.direction = -1.0 if distance < 0 else 1.0
         distance = abs(distance)
         self.start, self.distance = start, distance
-        self.times = scurve_times(distance, max_speed, max_accel, max_jerk)
-        tt = self.times
+        self.segments = scurve_times(distance, max_speed, max_accel, max_jerk)
+        tt = self.segments
         self.max_speed = tt.peak_speed
         t1 = tt.accel_phase
         self.end_time = self.stop_time = tt.move_time
@@ -310,7 +310,7 @@ class SCurveMove(TrolleyMotion):
 
     def _phase(self, tau: np.ndarray):
         """(x, v, a) of the acceleration phase at ``tau`` in [0, T_1]."""
-        tt = self.times
+        tt = self.segments
         j, tj, ta = tt.jerk, tt.jerk_time, tt.hold_time
         ap, v1, x1 = j * tj, j * tj**2 / 2, j * tj**3 / 6
         v2, x2 = v1 + ap * ta, x1 + v1 * ta + ap * ta**2 / 2
@@ -336,7 +336,7 @@ class SCurveMove(TrolleyMotion):
     def evaluate(self, t, side=-1):
         # The acceleration is continuous, so the side of a breakpoint does not matter.
         t = np.asarray(t, dtype=float)
-        tt = self.times
+        tt = self.segments
         t1, vp = tt.accel_phase, tt.peak_speed
         decel = t1 + tt.cruise_time  # the deceleration starts here
         xa, va, aa = self._phase(np.clip(t, 0.0, t1))

@@ -110,3 +110,35 @@ def plot_shaped_moves(results: dict):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
     return fig
+
+
+def plot_pareto_front(report):
+    """Move time against robustness (the width of the cable-length range with residual swing
+    within the limit) for every family and design range of an ``optimize-motion`` report, the
+    Pareto front joined, and the simulated best move of each family."""
+    fig, ax = _figure()
+    colours = {}
+    for family in dict.fromkeys(p.family for p in report.front):
+        pts = [p for p in report.front if p.family == family]
+        (line,) = ax.plot([p.robustness_m for p in pts], [p.move_time_s for p in pts], "o",
+                          mfc="none", label=f"{family} (closed form)")  # fmt: skip
+        colours[family] = line.get_color()
+    front = sorted((p for p in report.front if p.on_front), key=lambda p: p.robustness_m)
+    if front:
+        ax.plot([p.robustness_m for p in front], [p.move_time_s for p in front], "k-", lw=1,
+                drawstyle="steps-pre", label="Pareto front")  # fmt: skip
+    lo, hi = report.limits.cable_range
+    for r in report.families:
+        if r.feasible:
+            ax.plot(r.robustness_m, r.move_time_s, "*", ms=11, color=colours.get(r.family, "k"),
+                    mec="k", mew=0.5)  # fmt: skip
+    ax.plot([], [], "*", color="0.6", mec="k", mew=0.5, ms=11,
+            label=f"optimised for {lo:g}..{hi:g} m (simulated)")  # fmt: skip
+    ax.set_xlabel("robust range: width of cable lengths with residual ≤ limit (m)")
+    ax.set_ylabel("move time (s)")
+    limit = 1e3 * report.limits.max_residual
+    ax.set_title(f"Fastest moves against robustness (residual swing ≤ {limit:.3g} mrad)",
+                 fontsize=10)  # fmt: skip
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    return fig

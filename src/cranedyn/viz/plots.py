@@ -54,8 +54,8 @@ def phase_times(scenario) -> dict[str, float]:
     motion = trolley_motion(scenario)
     motion = getattr(motion, "base", motion)  # a shaped move: the phases of its profile
     if m.profile == "scurve":
-        t1 = motion.times.accel_phase
-        return {"A": 0.0, "B": t1, "C": t1 + motion.times.cruise_time}
+        t1 = motion.segments.accel_phase
+        return {"A": 0.0, "B": t1, "C": t1 + motion.segments.cruise_time}
     return {"A": 0.0, "B": motion.accel_time, "C": motion.accel_time + motion.cruise_time}
 
 
