@@ -265,9 +265,7 @@ def test_best_toml_is_feasible_in_a_fresh_run(optimised, tmp_path, capsys):
         nc = tmp_path / f"run_{length:.4f}.nc"
         summary = json.loads(_run_cli(["run", str(path), "--json", "-q", "--out", str(nc)], capsys))
         result = cranedyn.open_result(nc)
-        residual = free_swing_amplitude(
-            float(result.swing_angle[-1]), float(result.swing_rate[-1]), length, G
-        )
+        residual = summary["residual_swing_amplitude_rad"]
         assert residual <= 0.004
         assert summary["max_abs_trolley_acceleration_m_s2"] <= 0.125 * (1 + 1e-9)
         a, t = np.asarray(result.trolley_acceleration), np.asarray(result.time)

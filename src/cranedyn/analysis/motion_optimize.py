@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from ..errors import CranedynError
-from ..motion import free_swing_amplitude, shaper_impulses, trolley_motion
+from ..motion import shaper_impulses, trolley_motion
 from ..motion.shapers import band_centre_frequency
 from ..motion.swing import pendulum_frequency
 
@@ -464,16 +464,13 @@ def move_scenario(scenario, move: Move, shaper_range=None, cable_length=None):
 
 
 def simulate_metrics(scenario) -> dict[str, float | None]:
-    """Simulate a move scenario; the residual free-swing amplitude at the stop (rad), the peak
-    acceleration (m/s²) and jerk (m/s³; None with acceleration steps) and the deflection
-    ratio ``max_design_deflection_m / L`` of the run."""
-    from ..motion.swing import swing_length
+    """Simulate a move scenario: the summary's ``residual_swing_amplitude_rad`` (the free-swing
+    amplitude from the energy at the stop, rad), the peak acceleration (m/s²) and jerk (m/s³;
+    None with acceleration steps) and the deflection ratio ``max_design_deflection_m / L``."""
     from ..solve.simulate import simulate
 
     result = simulate(scenario)
     summary = result.summary()
-    g = scenario.simulation.gravity
-    theta, rate = float(result.swing_angle[-1]), float(result.swing_rate[-1])
     accel = result.trolley_acceleration
     motion = trolley_motion(scenario)
     probe = motion.breakpoints
@@ -483,7 +480,7 @@ def simulate_metrics(scenario) -> dict[str, float | None]:
         # The acceleration is continuous and linear between breakpoints, which lie on the grid.
         jerk = float(np.max(np.abs(np.diff(accel)) / np.diff(result.time)))
     return {
-        "residual": float(free_swing_amplitude(theta, rate, swing_length(scenario), g)),
+        "residual": float(summary["residual_swing_amplitude_rad"]),
         "peak_accel": float(summary["max_abs_trolley_acceleration_m_s2"]),
         "peak_jerk": jerk,
         "deflection_ratio": float(summary["max_design_deflection_m"]) / scenario.girder.length,
