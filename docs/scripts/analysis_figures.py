@@ -176,6 +176,15 @@ def design_quantities(qd):
     save(fig, "analysis_design_quantities.png")
 
 
+def fastest_move(qd):
+    """optimize-motion on the QD move: residual <= 5 mrad for cable lengths 8..12 m."""
+    from cranedyn.analysis.motion_optimize import default_limits, optimize_motion
+    from cranedyn.viz.analysis import plot_pareto_front
+
+    report = optimize_motion(qd, default_limits(qd, 0.005, (8.0, 12.0)))
+    save(plot_pareto_front(report), "analysis_pareto_front.png")
+
+
 def main(only=None):
     qd = cranedyn.load_scenario(EXAMPLE)
     jobs = {
@@ -185,6 +194,7 @@ def main(only=None):
         "sensitivity": lambda: sensitivity(qd),
         "elastic": lambda: elastic_rope(qd),
         "design": lambda: design_quantities(qd),
+        "fastest": lambda: fastest_move(qd),
     }
     for name, job in jobs.items():
         if only is None or name in only:

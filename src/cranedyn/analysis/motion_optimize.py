@@ -399,17 +399,24 @@ def _refine(problem: Problem, start, target: float):
     if not np.all(checks(x0) >= -1e-12):
         return start
     try:
+        # Bounds keep every time positive: the closed form is even in τ and t_c.
+        lead_min = problem.distance / lim.max_speed
+        bounds = [(1e-6 * lead_min, None)] * (3 if jerky else 2)
+        bounds[-1] = (lead_min, None)
         found = minimize(
             total,
             x0,
             method="SLSQP",
+            bounds=bounds,
             constraints=[{"type": "ineq", "fun": checks}],
             options={"ftol": 1e-10, "maxiter": 200},
         )
     except (ValueError, ArithmeticError):
         return best
-    if np.all(checks(found.x) >= -1e-12) and total(found.x) < best_time:
-        best = unpack(found.x)
+    tau, tj, lead = unpack(found.x)
+    positive = tau > 0 and lead > 0 and tj >= 0
+    if positive and np.all(checks(found.x) >= -1e-12) and total(found.x) < best_time:
+        best = (tau, tj, lead)
     return best
 
 

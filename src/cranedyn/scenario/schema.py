@@ -655,9 +655,10 @@ _NEEDS = {
     "uniform": ("max_speed", "distance"),
 }
 _ONLY = {
-    "accel_time": ("constant", "ramp", "sine"),
     "max_accel": ("scurve",),
     "max_jerk": ("scurve",),
+    # (an accel_time beside uniform has always been ignored, so only scurve refuses it)
+    "accel_time": ("constant", "ramp", "sine", "uniform"),
 }
 
 

@@ -91,7 +91,7 @@ def plot_shaper_sensitivity(scenario, curve: dict | None = None, simulated: dict
     ax.set_xlabel("real cable length / design cable length")
     ax.set_ylabel("residual swing / unshaped residual swing (%)")
     ax.set_title("Robustness of the input shapers to cable-length error", fontsize=10)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left")
     ax.grid(True, alpha=0.3)
     return fig
 
@@ -134,11 +134,22 @@ def plot_pareto_front(report):
                     mec="k", mew=0.5)  # fmt: skip
     ax.plot([], [], "*", color="0.6", mec="k", mew=0.5, ms=11,
             label=f"optimised for {lo:g}..{hi:g} m (simulated)")  # fmt: skip
+    # Moves far slower than the front would squash it: clip the axis, mark them at its top.
+    shown = [p.move_time_s for p in front] + [r.move_time_s for r in report.families if r.feasible]
+    if shown:
+        bottom, top = min(shown), max(shown)
+        top += 0.25 * (top - bottom) + 0.5
+        above = [p for p in report.front if p.move_time_s > top]
+        for p in above:
+            ax.plot(p.robustness_m, top, "^", color=colours[p.family], clip_on=False)
+        if above:
+            ax.plot([], [], "^", color="0.5", label="slower (off the scale)")
+        ax.set_ylim(bottom - 0.5, top)
     ax.set_xlabel("robust range: width of cable lengths with residual ≤ limit (m)")
     ax.set_ylabel("move time (s)")
     limit = 1e3 * report.limits.max_residual
     ax.set_title(f"Fastest moves against robustness (residual swing ≤ {limit:.3g} mrad)",
                  fontsize=10)  # fmt: skip
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left")
     ax.grid(True, alpha=0.3)
     return fig
