@@ -105,6 +105,8 @@ def design_options(scenario, simulate: bool = True, settle: float = 0.0):
     """
     omega = pendulum_frequency(scenario.simulation.gravity, swing_length(scenario))
     profiles = SYMMETRIC if is_symmetric(scenario) else (scenario.motion.profile,)
+    if scenario.motion.moves is not None:
+        profiles = ("moves",)  # a sequence: each move keeps its own profile
     if scenario.simulation.model not in ("pendulum", "elastic_pendulum"):
         scenario = scenario.replace({"simulation.model": "pendulum"})
     options = []

@@ -268,9 +268,9 @@ def _grid(problem: Problem):
     lim = problem.limits
     span = 3 * problem.longest_period()
     lead_min = problem.distance / lim.max_speed
-    lead = lead_min + span * np.linspace(0.0, 1.0, 200) ** 1.5
+    lead = lead_min + span * np.linspace(0.0, 1.0, 400) ** 1.5
     tau_min = 0.5 * problem.distance / (lead[-1] * lim.max_accel)
-    tau = np.linspace(tau_min, problem.distance / (lead_min * lim.max_accel) + span, 161)
+    tau = np.linspace(tau_min, problem.distance / (lead_min * lim.max_accel) + span, 321)
     share = np.linspace(0.0, 1.0, 7)[1:] if problem.jerk_limited else np.zeros(1)
     return lead, tau, share
 
@@ -309,19 +309,30 @@ def _screen(problem: Problem, target: float):
     residual = residual.ravel()[usable]
     order = np.argsort(lead_f + tau_f + tj_f, kind="stable")
     tau_f, tj_f, lead_f, residual = tau_f[order], tj_f[order], lead_f[order], residual[order]
-    passed = np.flatnonzero(residual <= target)
     lim = problem.limits
-    for chunk in np.array_split(passed, max(1, len(passed) // 4000)):
-        if not len(chunk):
-            continue
-        accel, jerk = problem.peaks(tau_f[chunk], tj_f[chunk], lead_f[chunk])
+
+    def within_peaks(index):
+        accel, jerk = problem.peaks(tau_f[index], tj_f[index], lead_f[index])
         ok = accel <= lim.max_accel * (1 + 1e-12)
         if lim.max_jerk is not None:
             ok &= jerk <= lim.max_jerk * (1 + 1e-12)
+        return ok
+
+    passed = np.flatnonzero(residual <= target)
+    for chunk in np.array_split(passed, max(1, len(passed) // 4000)):
+        if not len(chunk):
+            continue
+        ok = within_peaks(chunk)
         if ok.any():
             k = chunk[np.argmax(ok)]
-            return (tau_f[k], tj_f[k], lead_f[k]), None
-    return None, _why_infeasible(problem, tau_f, tj_f, lead_f, residual, target)
+            # Feasible islands narrower than the grid: faster grid moves that nearly meet the
+            # residual limit, spread over t_c, start the polish too.
+            near = np.flatnonzero(residual[:k] <= 1.5 * target)
+            near = near[within_peaks(near)] if len(near) else near
+            near = near[np.unique(lead_f[near], return_index=True)[1]][:: max(1, len(near) // 12)]
+            starts = [(tau_f[i], tj_f[i], lead_f[i]) for i in near[:12]]
+            return (tau_f[k], tj_f[k], lead_f[k]), starts, None
+    return None, [], _why_infeasible(problem, tau_f, tj_f, lead_f, residual, target)
 
 
 def _why_infeasible(problem, tau, tj, lead, residual, target) -> str:
@@ -360,8 +371,8 @@ def _why_infeasible(problem, tau, tj, lead, residual, target) -> str:
 
 
 def _refine(problem: Problem, start, target: float):
-    """SLSQP from the grid's best move: minimise the move time under the closed-form limits.
-    Keeps the start unless the result is feasible and shorter."""
+    """SLSQP from a grid move: minimise the move time under the closed-form limits. Returns
+    the result if it meets them, else None."""
     from scipy.optimize import minimize
 
     lim = problem.limits
@@ -395,9 +406,6 @@ def _refine(problem: Problem, start, target: float):
         return lead + tau + tj
 
     x0 = np.array(start if jerky else (start[0], start[2]), float)
-    best, best_time = start, total(x0)
-    if not np.all(checks(x0) >= -1e-12):
-        return start
     try:
         # Bounds keep every time positive: the closed form is even in τ and t_c.
         lead_min = problem.distance / lim.max_speed
@@ -412,25 +420,29 @@ def _refine(problem: Problem, start, target: float):
             options={"ftol": 1e-10, "maxiter": 200},
         )
     except (ValueError, ArithmeticError):
-        return best
+        return None
     tau, tj, lead = unpack(found.x)
     positive = tau > 0 and lead > 0 and tj >= 0
-    if positive and np.all(checks(found.x) >= -1e-12) and total(found.x) < best_time:
-        best = (tau, tj, lead)
-    return best
+    return (tau, tj, lead) if positive and np.all(checks(found.x) >= -1e-12) else None
 
 
 def shortest_move(problem: Problem, target: float | None = None, refine: bool = True):
     """The shortest move of a family meeting the closed-form limits: (Move, None) or
     (None, reason). ``target`` (rad) replaces ``limits.max_residual`` for the residual.
-    ``refine``: polish the grid's best move with SLSQP (else return it as it is)."""
+    ``refine``: polish with SLSQP from the grid's best move and from up to 12 faster grid moves
+    that nearly meet the residual limit (else return the grid's best as it is)."""
     target = problem.limits.max_residual if target is None else target
     if problem.family == "trapezoid" and problem.limits.max_jerk is not None:
         return None, _why_infeasible(problem, *(np.ones(1),) * 3, np.zeros(1), target)
-    start, reason = _screen(problem, target)
-    if start is None:
+    best, starts, reason = _screen(problem, target)
+    if best is None:
         return None, reason
-    return problem.move(*(_refine(problem, start, target) if refine else start)), None
+    if refine:
+        for start in [best, *starts]:
+            found = _refine(problem, start, target)
+            if found is not None and sum(found) < sum(best):
+                best = found
+    return problem.move(*best), None
 
 
 # -- scenarios and simulations ---------------------------------------------------------------
@@ -443,7 +455,12 @@ def move_scenario(scenario, move: Move, shaper_range=None, cable_length=None):
     m = scenario.motion
     changes: dict[str, Any] = {}
     data = scenario.to_dict()
-    motion = {"start": m.start or 0.0, "distance": move.distance, "max_speed": move.speed}
+    direction = -1.0 if (m.distance or 0.0) < 0 else 1.0
+    motion = {
+        "start": m.start or 0.0,
+        "distance": direction * move.distance,
+        "max_speed": move.speed,
+    }
     if move.jerk_time > 0:
         motion |= {
             "profile": "scurve",
@@ -559,7 +576,8 @@ def _problem(family, scenario, limits: Limits, samples: int = 32) -> Problem:
 
 
 def _distance(scenario) -> float:
-    return float(scenario.motion.distance)
+    """The size of the move (m); a move toward x = 0 is the mirror image of one away."""
+    return abs(float(scenario.motion.distance))
 
 
 def optimize_family(scenario, family: str, limits: Limits, scheduler=None, polish: int = 4):
@@ -697,13 +715,7 @@ def pareto_front(scenario, limits: Limits, families) -> list[FrontPoint]:
 
 def check_inputs(scenario, limits: Limits, families) -> None:
     """One-line CranedynErrors for limits no move can meet and for unusable inputs."""
-    m = scenario.motion
-    if m.moves is not None or m.profile in ("uniform", "table"):
-        what = "[[motion.moves]]" if m.moves is not None else f"profile '{m.profile}'"
-        raise CranedynError(
-            f"optimize-motion needs one rest-to-rest move over motion.distance, not {what}; "
-            "allowed profiles: constant, ramp, sine, scurve"
-        )
+    _check_single_move(scenario)
     lo, hi = limits.cable_range
     if not (lo > 0 and hi > 0):
         raise CranedynError(
@@ -743,6 +755,16 @@ def check_inputs(scenario, limits: Limits, families) -> None:
             )
 
 
+def _check_single_move(scenario) -> None:
+    m = scenario.motion
+    if m.moves is not None or m.profile in ("uniform", "table"):
+        what = "[[motion.moves]]" if m.moves is not None else f"profile '{m.profile}'"
+        raise CranedynError(
+            f"optimize-motion needs one rest-to-rest move over motion.distance, not {what}; "
+            "allowed profiles: constant, ramp, sine, scurve"
+        )
+
+
 def quasi_static_deflection_ratio(scenario) -> float:
     """The deflection ratio of an infinitely slow move (the least any move can reach): the
     static midspan deflection under trolley and payload at the path point closest to
@@ -751,8 +773,8 @@ def quasi_static_deflection_ratio(scenario) -> float:
 
     gd = scenario.girder
     start = scenario.motion.start or 0.0
-    end = start + scenario.motion.distance
-    nearest = min(max(gd.length / 2, start), end)
+    low, high = sorted((start, start + scenario.motion.distance))
+    nearest = min(max(gd.length / 2, low), high)
     weight = (scenario.trolley.mass + scenario.payload.mass) * scenario.simulation.gravity
     rigidity = gd.youngs_modulus * gd.second_moment
     static = float(static_midspan_deflection(gd.length, rigidity, weight, nearest))
@@ -777,16 +799,13 @@ def default_limits(
             f"--max-jerk = {max_jerk:g} needs --max-accel: a jerk limit alone leaves the "
             "acceleration unbounded; give --max-accel (m/s^2)"
         )
+    _check_single_move(scenario)
     m = scenario.motion
     if max_speed is None:
         max_speed = m.max_speed
     if max_accel is None:
-        if m.profile in ("uniform", "table") or m.moves is not None:
-            max_accel = 1.0  # refused by check_inputs anyway
-        else:
-            max_accel = float(
-                trolley_motion(scenario.replace({"motion.shaper": "none"})).peak_acceleration
-            )
+        unshaped = scenario.replace({"motion.shaper": "none"})
+        max_accel = float(trolley_motion(unshaped).peak_acceleration)
     if cable_range is None:
         length = scenario.payload.cable_length
         cable_range = (length, length)

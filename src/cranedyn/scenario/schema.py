@@ -349,6 +349,8 @@ class Scenario(_Section):
             # The step is chosen by the tolerance; the unused default dt would conflict with it
             # when the dictionary is loaded again.
             data["simulation"].pop("dt", None)
+        if self.motion.moves is not None:
+            del data["motion"]["profile"]  # each move has its own; the default is not one
         return data
 
     def to_toml(self) -> str:
