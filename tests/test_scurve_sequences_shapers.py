@@ -319,3 +319,13 @@ def test_free_swing_amplitude_is_the_nonlinear_pendulum_turning_angle(angle, rat
     sol = solve_ivp(rhs, (1e-9, 60.0), first, events=turn, rtol=1e-12, atol=1e-14)
     expected = abs(sol.y_events[0][0][0]) if rate != 0 else abs(angle)
     assert free_swing_amplitude(angle, rate, length, G) == pytest.approx(expected, rel=1e-9)
+
+
+def test_a_sequence_scenario_round_trips_and_replaces():
+    moves = [{"distance": 6.0, "max_speed": 1.0, "accel_time": 2.0, "dwell": 1.0},
+             {"profile": "scurve", "distance": -6.0, "max_speed": 1.0, "max_accel": 0.5,
+              "max_jerk": 0.5}]  # fmt: skip
+    s = _crane({"start": 1.0, "moves": moves, "shaper": "zvd"})
+    assert cranedyn.load_scenario(s.to_dict()) == s
+    coarse = s.replace({"simulation.dt": 0.02})
+    assert coarse.motion == s.motion and coarse.simulation.dt == 0.02
