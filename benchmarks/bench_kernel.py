@@ -46,7 +46,9 @@ sys.path.insert(0, str(HERE))
 from dense_newmark import run_dense  # noqa: E402
 
 import cranedyn  # noqa: E402
-from cranedyn import kernels, newmark, runner  # noqa: E402
+from cranedyn.solve import kernel as kernels  # noqa: E402
+from cranedyn.solve import reference as newmark  # noqa: E402
+from cranedyn.solve import simulate as runner  # noqa: E402
 
 EXAMPLE = HERE.parent / "examples" / "qd300t31m.toml"
 RESULTS: dict = {}

@@ -5,12 +5,16 @@ integrates exactly the equations and the step sequence of :mod:`cranedyn.solve.r
 predictors, the same exact Newton tangent, the same stopping test, the same restarts at motion
 breakpoints) and is tested against it to round-off.
 
+The module has three parts: the payload blocks (scalar ``@njit`` functions, one pair per
+model: the compiled twins of :mod:`cranedyn.model.payloads`), the girder loop ``_run`` that
+knows only the girder and the bordered solve, and the Python driver.
+
 Why O(N): with φ, φ', φ'' the mode shapes at the trolley, every moving-mass term in the girder
 block of the Newmark tangent is ``φ bᵀ`` with ``b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'')``, and the
 modal mass, damping and stiffness are diagonal, so the girder block is ``D + α φ bᵀ`` (a
-rank-one update of a diagonal matrix; not symmetric). The payload adds bordering rows ``f bᵀ``
-and columns ``φ eᵀ`` (one for the pendulum, two for the elastic pendulum). Sherman–Morrison
-solves the girder block in O(N), and the Schur complement of the border is 1 × 1 or 2 × 2. The
+rank-one update of a diagonal matrix; not symmetric). The payload block adds k <= 4 bordering
+rows ``f bᵀ`` and columns ``φ eᵀ`` and its own k × k block ``d``. Sherman–Morrison solves the
+girder block in O(N), and the k × k Schur complement of the border is solved directly. The
 shapes ``sin(iπx/L)``, ``cos(iπx/L)`` come from the angle-addition recurrence (a rotation,
 stable), so each step costs two transcendental calls instead of 2N.
 
@@ -18,27 +22,31 @@ The step loop is one compiled function (``_run``) that allocates its work arrays
 chunk of steps. numba is imported here and nowhere else; the rest of the package imports this
 module only when a kernel run is requested, so ``import cranedyn`` stays light. Compiled code
 is cached (``cache=True``) next to this file, or, where that is read-only, in numba's user
-cache directory (``NUMBA_CACHE_DIR`` chooses another).
+cache directory (``NUMBA_CACHE_DIR`` chooses another). numba's cache is invalidated only by a
+change to *this* file, which is why the compiled blocks live here and not in a module of their
+own: an edited block in another file would silently run from a stale cache.
 
-Adding a model
---------------
-Every model of this family couples to the girder only through the girder acceleration under
-the trolley ``Ẅ`` and the wheel load ``P``, and adds at most two border unknowns ``y``. A model
-is therefore two scalar ``@njit`` functions and one integer id:
+Adding a payload block
+----------------------
+Write, next to the blocks below (the contract is docs/model.md, "Payload blocks"):
 
-1. ``_<name>_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)`` returns the wheel
-   load ``P``, ``α = −∂P/∂Ẅ``, the border residuals ``r1, r2``, ``e_j = −dP/dy_j``,
-   ``f_j = ∂r_j/∂Ẅ`` and ``d_ij = dr_i/dy_j``, where ``d/dy = ∂/∂ÿ + gdt ∂/∂ẏ + bdt2 ∂/∂y``
-   (see the comment above ``_force_terms``); they must match ``models.<Model>.residual`` and
-   ``.jacobians`` (the tests compare the two integrators to 1e-10).
-2. ``_<name>_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)`` returns swing angle, swing
-   rate, wheel load (before the on-span mask) and rope tension, as ``models.<Model>.outputs``.
-3. Give it the next id in :data:`MODEL_IDS` and its border size in :data:`BORDER`, add one
-   branch to ``_terms`` and ``_outputs``, and extend :func:`_parameters` if it needs more
-   constants in ``par`` (a tuple of floats; index it with the ``P_*`` constants).
+1. ``_<name>_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)``: for the girder
+   acceleration under the trolley ``w_dd``, the drive row ``dr[j]`` (columns
+   :data:`cranedyn.model.drive.DRIVE_COLUMNS`: ``dr[j, D_A]`` is the trolley's acceleration) and
+   the block's unknowns ``u[o:o + k]`` (rates ``v[o:]``, accelerations ``acc[o:]``), return the
+   wheel load ``P`` and ``α = −∂P/∂Ẅ``, and fill the residual ``r[i]``, ``e[j] = −dP/dy_j``,
+   ``f[i] = ∂r_i/∂Ẅ`` and ``d[i, j] = dr_i/dy_j``, where ``d/dy = ∂/∂ÿ + gdt ∂/∂ẏ + bdt2 ∂/∂y``
+   (the Newmark weights). They must match ``load``, ``residual`` and ``partials`` of the
+   block in :mod:`cranedyn.model.payloads` (the tests compare the two integrators to 1e-10).
+2. ``_<name>_outputs(w_dd, dr, j, u, v, acc, o, par, out)``: fill ``out`` (columns
+   :data:`BLOCK_OUTPUTS`) as the block's ``outputs``.
+3. Give it the next id in :data:`MODEL_IDS` and one branch in ``_terms`` and ``_outputs``; if it
+   needs constants of its own, list them in :data:`BLOCK_CONSTANTS` (they arrive in
+   ``par[P_X:]``).
 4. Add it to the model lists of ``tests/test_kernel.py``: the equivalence tests then cover it.
 
-A model with more than two border unknowns needs a larger Schur solve in ``_run``.
+The blocks are ``inline="always"``: numba copies them into ``_run``, so the arrays they take
+cost no call and no reference counting there.
 """
 
 from __future__ import annotations
@@ -49,15 +57,30 @@ import numpy as np
 from numba import njit
 
 from ..errors import CranedynError, SimulationError
+from ..model.drive import D_A, D_V, D_X
 from ..result import STEP_EXTREMES, STOP_STATE, stop_threshold
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 
 #: model name -> integer id used by the compiled dispatchers
 MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2, "elastic_pendulum": 3}
 
-# Positions in the parameter tuple ``par`` (a tuple of floats: no reference counting).
-P_MB, P_M, P_MC, P_MP, P_L, P_G, P_EI = range(7)
-P_K, P_CR = 7, 8  # elastic rope: axial stiffness k (N/m) and damping c (N s/m)
+#: the largest number of unknowns a payload block may add (the border's size)
+MAX_BLOCK = 4
+
+# Positions in the parameter tuple ``par`` (a tuple of floats: no reference counting): the
+# girder's, those every block shares, then ``par[P_X:]``, the block's own constants.
+P_MB, P_EI = 0, 1
+P_M, P_MC, P_MP, P_L, P_G = range(2, 7)
+P_X = 7
+N_PAR = P_X + 5
+#: model name -> names of the block's own constants (attributes of the payload block), which
+#: fill ``par[P_X], par[P_X + 1], ...`` in this order
+BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c")}
+P_K, P_CR = P_X, P_X + 1  # elastic rope: axial stiffness k (N/m) and damping c (N s/m)
+
+#: what a block's ``_outputs`` fills, in this order
+BLOCK_OUTPUTS = ("swing_angle", "swing_rate", "wheel_load", "rope_tension")
+O_ANGLE, O_RATE, O_WHEEL, O_ROPE = range(4)
 
 #: columns of the history rows, in the order of :data:`cranedyn.result.VARIABLES`
 HISTORY_COLUMNS = (
@@ -91,6 +114,8 @@ _JIT = {
     "error_model": "numpy",
     "fastmath": {"reassoc", "contract"},
 }
+#: the blocks and the loop's helpers: copied into ``_run`` (no call, no reference counting)
+_INLINE = {**_JIT, "inline": "always"}
 
 # Kernel status codes.
 OK, DIVERGED, NO_CONVERGENCE = 0, 1, 2
@@ -100,158 +125,236 @@ OK, DIVERGED, NO_CONVERGENCE = 0, 1, 2
 CHUNK_STEPS = 1 << 14
 
 
-# -- the models: scalar functions only ------------------------------------------------------
-# Every model in this family couples to the girder only through the girder acceleration under
-# the trolley, Ẅ = φᵀq̈ + h. Its girder rows are m_b(q̈ + 2ζωq̇ + ω²q) − φ P, with P the wheel
-# load, and it may add up to two border unknowns y (θ for the pendulum). A model therefore is
-# one scalar function returning, for given Ẅ, a and border state (y, ẏ, ÿ):
+# -- the payload blocks ---------------------------------------------------------------------
+# Every block couples to the girder only through the girder acceleration under the trolley,
+# Ẅ = φᵀq̈ + h: the girder rows are m_b(q̈ + 2ζωq̇ + ω²q) − φ P with P the wheel load, and the
+# block adds its k unknowns y (θ for the pendulum) at u[o:o + k]. ``_<name>_terms`` returns
 #
 #   P        the wheel load (N)
 #   alpha    −∂P/∂Ẅ (kg)
-#   r1, r2   the border residuals
-#   e1, e2   −∂P/∂y_j, combined with the Newmark weights (∂/∂ÿ + γΔt ∂/∂ẏ + βΔt² ∂/∂y)
-#   f1, f2   ∂r_j/∂Ẅ
-#   dij      ∂r_i/∂y_j, combined with the Newmark weights
 #
-# and a second one returning the outputs (swing angle, swing rate, wheel load, rope tension).
-# Scalars in, scalars out: no arrays cross the call, so the model adds no reference counting.
+# and fills
+#
+#   r[i]     the block's residuals
+#   e[j]     −∂P/∂y_j, combined with the Newmark weights (∂/∂ÿ + γΔt ∂/∂ẏ + βΔt² ∂/∂y)
+#   f[i]     ∂r_i/∂Ẅ
+#   d[i, j]  ∂r_i/∂y_j, combined with the Newmark weights
+#
+# ``_<name>_outputs`` fills ``out`` (:data:`BLOCK_OUTPUTS`; the wheel load before the on-span
+# mask).
 
 
-@njit(**_JIT)
-def _force_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
-    mg = par[P_M] * par[P_G]
-    return mg, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+@njit(**_INLINE)
+def _force_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+    return par[P_M] * par[P_G], 0.0
 
 
-@njit(**_JIT)
-def _force_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
-    return 0.0, 0.0, par[P_M] * par[P_G], par[P_MP] * par[P_G]
+@njit(**_INLINE)
+def _force_outputs(w_dd, dr, j, u, v, acc, o, par, out):
+    out[O_ANGLE], out[O_RATE] = 0.0, 0.0
+    out[O_WHEEL], out[O_ROPE] = par[P_M] * par[P_G], par[P_MP] * par[P_G]
 
 
-@njit(**_JIT)
-def _mass_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
+@njit(**_INLINE)
+def _mass_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
     m = par[P_M]
-    return m * (par[P_G] - w_dd), m, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
+    return m * (par[P_G] - w_dd), m
 
 
-@njit(**_JIT)
-def _mass_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
+@njit(**_INLINE)
+def _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out):
     g = par[P_G]
-    return 0.0, 0.0, par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
+    out[O_ANGLE], out[O_RATE] = 0.0, 0.0
+    out[O_WHEEL], out[O_ROPE] = par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
 
 
-@njit(**_JIT)
-def _pendulum_terms(w_dd, a, th, y2, thd, yd2, thdd, ydd2, gdt, bdt2, par):
-    # models.Pendulum.residual and .jacobians, written for the single border unknown θ.
+@njit(**_INLINE)
+def _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+    # payloads.PendulumBlock, written for the single unknown θ.
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
+    a = dr[j, D_A]
+    th, thd, thdd = u[o], v[o], acc[o]
     s, c = np.sin(th), np.cos(th)
     load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    r1 = mp * l * (l * thdd + a * c + (g - w_dd) * s)
-    e1 = -mp * l * (s + gdt * (2 * thd * c) + bdt2 * (thdd * c - thd**2 * s))
-    f1 = -mp * l * s
-    d11 = mp * l**2 + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
-    return load, m, r1, 0.0, e1, 0.0, f1, 0.0, d11, 0.0, 0.0, 0.0
+    r[0] = mp * l * (l * thdd + a * c + (g - w_dd) * s)
+    e[0] = -mp * l * (s + gdt * (2 * thd * c) + bdt2 * (thdd * c - thd**2 * s))
+    f[0] = -mp * l * s
+    d[0, 0] = mp * l**2 + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
+    return load, m
 
 
-@njit(**_JIT)
-def _pendulum_outputs(w_dd, a, th, y2, thd, yd2, thdd, ydd2, par):
+@njit(**_INLINE)
+def _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out):
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
+    a = dr[j, D_A]
+    th, thd, thdd = u[o], v[o], acc[o]
     s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    return th, thd, load, mp * (g * c - a * s - w_dd * c + l * thd**2)
+    out[O_ANGLE], out[O_RATE] = th, thd
+    out[O_WHEEL] = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
+    out[O_ROPE] = mp * (g * c - a * s - w_dd * c + l * thd**2)
 
 
-@njit(**_JIT)
-def _elastic_terms(w_dd, a, st, th, std, thd, stdd, thdd, gdt, bdt2, par):
-    # models.ElasticPendulum.residual and .jacobians for the border unknowns (s, θ).
+@njit(**_INLINE)
+def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+    # payloads.ElasticRopeBlock for the unknowns (s, θ).
     m, mp, g, kr, cr = par[P_M], par[P_MP], par[P_G], par[P_K], par[P_CR]
+    a = dr[j, D_A]
+    st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
     rho = par[P_L] + st
     s, c = np.sin(th), np.cos(th)
     load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
-    e1 = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
-    e2 = -(
+    e[0] = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
+    e[1] = -(
         mp * rho * s
         + gdt * (mp * (2 * std * s + 2 * rho * thd * c))
         + bdt2 * (mp * (stdd * s + 2 * std * thd * c + rho * thdd * c - rho * thd**2 * s))
     )
-    r1 = mp * (stdd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
+    r[0] = mp * (stdd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
     force = rho * thdd + 2 * std * thd + a * c + (g - w_dd) * s
-    r2 = mp * rho * force
-    f1 = mp * c
-    f2 = -mp * rho * s
-    d11 = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
-    d12 = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
-    d21 = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
-    d22 = mp * rho**2 + gdt * (2 * mp * rho * std) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
-    return load, m, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22
+    r[1] = mp * rho * force
+    f[0] = mp * c
+    f[1] = -mp * rho * s
+    d[0, 0] = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
+    d[0, 1] = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
+    d[1, 0] = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
+    d[1, 1] = (
+        mp * rho**2 + gdt * (2 * mp * rho * std) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+    )
+    return load, m
 
 
-@njit(**_JIT)
-def _elastic_outputs(w_dd, a, st, th, std, thd, stdd, thdd, par):
+@njit(**_INLINE)
+def _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out):
     m, mp, g = par[P_M], par[P_MP], par[P_G]
+    st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
     rho = par[P_L] + st
     s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
-    return th, thd, load, par[P_K] * st + par[P_CR] * std
+    out[O_ANGLE], out[O_RATE] = th, thd
+    out[O_WHEEL] = m * (g - w_dd) - mp * (
+        stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c
+    )
+    out[O_ROPE] = par[P_K] * st + par[P_CR] * std
 
 
-@njit(**_JIT)
-def _terms(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par):
-    """Dispatch :data:`MODEL_IDS` -> the model's coupling terms."""
+@njit(**_INLINE)
+def _terms(model, w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+    """Dispatch :data:`MODEL_IDS` -> the block's ``(P, α)``, filling r, e, f, d."""
     if model == 0:
-        return _force_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+        return _force_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
     if model == 1:
-        return _mass_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+        return _mass_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
     if model == 2:
-        return _pendulum_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
-    return _elastic_terms(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par)
+        return _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
+    return _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
 
 
-@njit(**_JIT)
-def _outputs(model, w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par):
-    """Dispatch :data:`MODEL_IDS` -> (swing angle, swing rate, wheel load, rope tension)."""
+@njit(**_INLINE)
+def _outputs(model, w_dd, dr, j, u, v, acc, o, par, out):
+    """Dispatch :data:`MODEL_IDS` -> the block's outputs, into ``out``."""
     if model == 0:
-        return _force_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
-    if model == 1:
-        return _mass_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
-    if model == 2:
-        return _pendulum_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
-    return _elastic_outputs(w_dd, a, y1, y2, yd1, yd2, ydd1, ydd2, par)
+        _force_outputs(w_dd, dr, j, u, v, acc, o, par, out)
+    elif model == 1:
+        _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out)
+    elif model == 2:
+        _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out)
+    else:
+        _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out)
 
 
-# Inlined into the step loop (numba IR inlining), so the arrays it reads add no call and no
-# reference counting there.
-@njit(inline="always", **_JIT)
-def _border(u, v, a, n, nb):
-    """The border unknowns (y1, y2), rates and accelerations after the n girder coordinates;
-    0 where the model has fewer than two."""
-    y1 = u[n] if nb > 0 else 0.0
-    yd1 = v[n] if nb > 0 else 0.0
-    ydd1 = a[n] if nb > 0 else 0.0
-    y2 = u[n + 1] if nb > 1 else 0.0
-    yd2 = v[n + 1] if nb > 1 else 0.0
-    ydd2 = a[n + 1] if nb > 1 else 0.0
-    return y1, y2, yd1, yd2, ydd1, ydd2
+# -- the girder loop ------------------------------------------------------------------------
+@njit(**_INLINE)
+def _shapes(k, x, on_span, phi, dphi, ddphi):
+    """φ, φ', φ'' at x by the angle-addition recurrence (zero off the span); True if the load
+    is on the girder. With φ_1 = sin(kx) exactly 0 every φ_i is 0: the load is then off the
+    girder (model.drive.LoadPoint.on_span tests φ != 0 in the same way)."""
+    n = k.size
+    loaded = False
+    if on_span:
+        s1, c1 = np.sin(k[0] * x), np.cos(k[0] * x)
+        loaded = s1 != 0.0
+        sn, cn = s1, c1
+        for i in range(n):
+            phi[i] = sn
+            dphi[i] = k[i] * cn
+            ddphi[i] = -(k[i] * k[i]) * sn
+            sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
+    else:
+        for i in range(n):
+            phi[i] = 0.0
+            dphi[i] = 0.0
+            ddphi[i] = 0.0
+    return loaded
 
 
-# -- the step loop ----------------------------------------------------------------------------
+@njit(**_INLINE)
+def _border_solve(nb, s, sigma, rho, r, e, f, d, a, y):
+    """The block's Newton update y (first ``nb`` entries) from its Schur complement
+    ``(d − f eᵀ σ/s) y = −r − f ρ/s``; returns ``eᵀy``. One and two unknowns by closed form,
+    three and four by Gaussian elimination with partial pivoting (``a`` is work space,
+    shape (MAX_BLOCK, MAX_BLOCK + 1))."""
+    if nb == 0:
+        return 0.0
+    if nb == 1:
+        y[0] = (-r[0] - f[0] * rho / s) / (d[0, 0] - f[0] * e[0] * sigma / s)
+        return e[0] * y[0]
+    if nb == 2:
+        a11 = d[0, 0] - f[0] * e[0] * sigma / s
+        a12 = d[0, 1] - f[0] * e[1] * sigma / s
+        a21 = d[1, 0] - f[1] * e[0] * sigma / s
+        a22 = d[1, 1] - f[1] * e[1] * sigma / s
+        g1 = -r[0] - f[0] * rho / s
+        g2 = -r[1] - f[1] * rho / s
+        det = a11 * a22 - a12 * a21
+        y[0] = (g1 * a22 - a12 * g2) / det
+        y[1] = (a11 * g2 - a21 * g1) / det
+        return e[0] * y[0] + e[1] * y[1]
+    for i in range(nb):
+        for jj in range(nb):
+            a[i, jj] = d[i, jj] - f[i] * e[jj] * sigma / s
+        a[i, nb] = -r[i] - f[i] * rho / s
+    for col in range(nb):
+        pivot = col
+        for i in range(col + 1, nb):
+            if abs(a[i, col]) > abs(a[pivot, col]):
+                pivot = i
+        if pivot != col:
+            for jj in range(col, nb + 1):
+                a[col, jj], a[pivot, jj] = a[pivot, jj], a[col, jj]
+        for i in range(col + 1, nb):
+            ratio = a[i, col] / a[col, col]
+            for jj in range(col, nb + 1):
+                a[i, jj] -= ratio * a[col, jj]
+    ey = 0.0
+    for i in range(nb - 1, -1, -1):
+        acc = a[i, nb]
+        for jj in range(i + 1, nb):
+            acc -= a[i, jj] * y[jj]
+        y[i] = acc / a[i, i]
+    for i in range(nb):
+        ey += e[i] * y[i]
+    return ey
+
+
 # One function on purpose: numba reference-counts every array passed to a compiled call, and at
-# ~20 such calls per step that bookkeeping would cost more than the arithmetic. The model
-# functions above take and return scalars only, so they add none.
+# ~20 such calls per step that bookkeeping would cost more than the arithmetic. The blocks and
+# helpers above are inlined into it, so they add none. Nothing here depends on the payload
+# model beyond ``_terms``, ``_outputs`` and the border size ``nb``.
 @njit(**_JIT)
 def _run(
     model, nb, linear, par, tz, w2, k, s_mid, c_mid,
-    t, x, v, a_start, a_end, on_span, restart,
+    t, ds, de, on_span, restart,
     first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
 ):  # fmt: skip
     """Integrate the steps of one chunk of the grid, carrying ``(u, vel, acc)`` in place.
 
-    ``first_row`` is the global index of ``t[0]``, ``last_row`` that of the run's final grid
-    point; every ``every``-th row and the last are written to ``rows_h`` (time and
-    :data:`HISTORY_COLUMNS`) and ``rows_state`` (u, and vel and acc if it has room), and the
-    running ``extremes`` are updated at every row. On failure ``counters[1]`` holds the status
-    code, ``counters[2]`` the local step and ``info[0]`` the last ``|Δü|``.
+    ``ds`` and ``de`` are the drive rows (:data:`cranedyn.model.drive.DRIVE_COLUMNS`) at the
+    start and the end of each step, shape (n, C). ``first_row`` is the global index of
+    ``t[0]``, ``last_row`` that of the run's final grid point; every ``every``-th row and the
+    last are written to ``rows_h`` (time and :data:`HISTORY_COLUMNS`) and ``rows_state`` (u, and
+    vel and acc if it has room), and the running ``extremes`` are updated at every row. On
+    failure ``counters[1]`` holds the status code, ``counters[2]`` the local step and
+    ``info[0]`` the last ``|Δü|``.
     """
     n = k.size
     dof = u.size
@@ -272,23 +375,32 @@ def _run(
     v_pred = np.empty(dof)
     u_new = np.empty(dof)
     v_new = np.empty(dof)
+    # the block's terms (see "the payload blocks" above), its update and its outputs
+    r_y = np.zeros(MAX_BLOCK)
+    e_y = np.zeros(MAX_BLOCK)
+    f_y = np.zeros(MAX_BLOCK)
+    d_y = np.zeros((MAX_BLOCK, MAX_BLOCK))
+    schur = np.zeros((MAX_BLOCK, MAX_BLOCK + 1))
+    y = np.zeros(MAX_BLOCK)
+    out = np.zeros(len(BLOCK_OUTPUTS))
     d_gdt, d_bdt2 = -1.0, -1.0  # the Newmark weights that dinv holds D⁻¹ for
     j_out = counters[0]
     for step in range(t.size - 1):
         row = first_row + step
         # Phase 0, only at a breakpoint: ü from the equations of motion with the step's right
-        # limits. R is affine in ü, so this is one solve with the mass matrix (the tangent with
-        # zero Newmark weights) from ü = 0. Phase 1: the Newmark step itself.
+        # limits (drive row ``ds``). R is affine in ü, so this is one solve with the mass matrix
+        # (the tangent with zero Newmark weights) from ü = 0. Phase 1: the Newmark step itself,
+        # with the step's left limits at its end (``de``).
         for phase in range(0 if restart[step] else 1, 2):
+            dr = ds if phase == 0 else de
+            xp, vp, ap = dr[step, D_X], dr[step, D_V], dr[step, D_A]
             if phase == 0:
-                xp, vp, ap = x[step], v[step], a_start[step]
                 gdt, bdt2, iters, lin = 0.0, 0.0, 1, True
                 for i in range(dof):
                     u_pred[i] = u[i]
                     v_pred[i] = vel[i]
                     new[i] = 0.0
             else:
-                xp, vp, ap = x[step + 1], v[step + 1], a_end[step]
                 dt = t[step + 1] - t[step]
                 gdt, bdt2, iters, lin = gamma * dt, beta * (dt * dt), max_iter, linear
                 half, gdt1 = (0.5 - beta) * (dt * dt), (1 - gamma) * dt
@@ -296,24 +408,7 @@ def _run(
                     u_pred[i] = u[i] + dt * vel[i] + half * acc[i]
                     v_pred[i] = vel[i] + gdt1 * acc[i]
                     new[i] = acc[i]
-            # φ, φ', φ'' at xp by the angle-addition recurrence (zero off the span).
-            # With φ_1 = sin(kx) exactly 0 every φ_i is 0: the load is then off the girder
-            # (models.LoadPoint.on_span tests φ != 0 in the same way).
-            loaded = False
-            if on_span[step]:
-                s1, c1 = np.sin(k[0] * xp), np.cos(k[0] * xp)
-                loaded = s1 != 0.0
-                sn, cn = s1, c1
-                for i in range(n):
-                    phi[i] = sn
-                    dphi[i] = k[i] * cn
-                    ddphi[i] = -(k[i] * k[i]) * sn
-                    sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
-            else:
-                for i in range(n):
-                    phi[i] = 0.0
-                    dphi[i] = 0.0
-                    ddphi[i] = 0.0
+            loaded = _shapes(k, xp, on_span[step], phi, dphi, ddphi)
             # The step-constant parts of the tangent. D = m_b(1 + γΔt 2ζω + βΔt²ω²) is the
             # diagonal of the girder block (it changes only with Δt); z = D⁻¹φ;
             # b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'') = dẄ/dq̈ along the Newmark update; σ = bᵀz.
@@ -334,16 +429,15 @@ def _run(
                 for i in range(dof):
                     u_new[i] = u_pred[i] + bdt2 * new[i]
                     v_new[i] = v_pred[i] + gdt * new[i]
-                # Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (aφ' + v²φ'')ᵀq, then the model's coupling terms.
+                # Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (aφ' + v²φ'')ᵀq, then the block's coupling terms.
                 direct, first, second = 0.0, 0.0, 0.0
                 for i in range(n):
                     direct += phi[i] * new[i]
                     first += hq[i] * v_new[i]
                     second += hk[i] * u_new[i]
                 w_dd = direct + (first + second)
-                y1, y2, yd1, yd2, ydd1, ydd2 = _border(u_new, v_new, new, n, nb)
-                load, alpha, r1, r2, e1, e2, f1, f2, d11, d12, d21, d22 = _terms(
-                    model, w_dd, ap, y1, y2, yd1, yd2, ydd1, ydd2, gdt, bdt2, par
+                load, alpha = _terms(
+                    model, w_dd, dr, step, u_new, v_new, new, n, gdt, bdt2, par, r_y, e_y, f_y, d_y
                 )
                 # S δ = −R with S = [[D + α φ bᵀ, φ eᵀ], [f bᵀ, d]]: w = D⁻¹(−R_q), ρ = bᵀw,
                 # s = 1 + ασ. Sherman–Morrison: (D + αφbᵀ)⁻¹φ = z/s, bᵀ(D + αφbᵀ)⁻¹(−R_q) = ρ/s;
@@ -355,24 +449,9 @@ def _run(
                     delta[i] = -r * dinv[i]
                     rho += b[i] * delta[i]
                 s = 1.0 + alpha * sigma
-                ey = 0.0
-                if nb == 1:
-                    y = (-r1 - f1 * rho / s) / (d11 - f1 * e1 * sigma / s)
-                    delta[n] = y
-                    ey = e1 * y
-                elif nb == 2:
-                    a11 = d11 - f1 * e1 * sigma / s
-                    a12 = d12 - f1 * e2 * sigma / s
-                    a21 = d21 - f2 * e1 * sigma / s
-                    a22 = d22 - f2 * e2 * sigma / s
-                    g1 = -r1 - f1 * rho / s
-                    g2 = -r2 - f2 * rho / s
-                    det = a11 * a22 - a12 * a21
-                    ya = (g1 * a22 - a12 * g2) / det
-                    yb = (a11 * g2 - a21 * g1) / det
-                    delta[n] = ya
-                    delta[n + 1] = yb
-                    ey = e1 * ya + e2 * yb
+                ey = _border_solve(nb, s, sigma, rho, r_y, e_y, f_y, d_y, schur, y)
+                for i in range(nb):
+                    delta[n + i] = y[i]
                 factor = (alpha * rho + ey) / s
                 for i in range(n):
                     delta[i] -= z[i] * factor
@@ -418,8 +497,8 @@ def _run(
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
             w_dd = direct + (first + second)
-            y1, y2, yd1, yd2, ydd1, ydd2 = _border(u, vel, acc, n, nb)
-            angle, rate, wheel, rope = _outputs(model, w_dd, ap, y1, y2, yd1, yd2, ydd1, ydd2, par)
+            _outputs(model, w_dd, dr, step, u, vel, acc, n, par, out)
+            angle, rate, wheel, rope = out[O_ANGLE], out[O_RATE], out[O_WHEEL], out[O_ROPE]
             if not loaded:
                 wheel = 0.0
             moment = ei * curvature
@@ -466,10 +545,6 @@ def _run(
 
 
 # -- Python side --------------------------------------------------------------------------------
-#: number of border unknowns (beyond the N girder coordinates) of each model id
-BORDER = {0: 0, 1: 0, 2: 1, 3: 2}
-
-
 def _parameters(model):
     """Id, border size, linearity and constant arrays of a crane model (:mod:`cranedyn.model`)."""
     if model.name not in MODEL_IDS:
@@ -477,18 +552,24 @@ def _parameters(model):
             f"simulation.model = {model.name!r} has no compiled kernel yet (kernels exist for "
             f"{', '.join(MODEL_IDS)}); set simulation.integrator = 'reference'"
         )
-    model_id = MODEL_IDS[model.name]
-    girder = model.girder
-    par = np.zeros(9)
-    par[P_MB], par[P_M], par[P_MC], par[P_MP] = model.m_b, model.m, model.m_c, model.m_p
-    par[P_L], par[P_G], par[P_EI] = model.l, model.g, girder.flexural_rigidity
-    par[P_K], par[P_CR] = getattr(model, "k", 0.0), getattr(model, "c", 0.0)
+    girder, block = model.girder, model.block
+    if block.size > MAX_BLOCK:
+        raise CranedynError(
+            f"simulation.model = {model.name!r} has {block.size} unknowns of its own; the "
+            f"kernel's border holds at most {MAX_BLOCK}"
+        )
+    par = np.zeros(N_PAR)
+    par[P_MB], par[P_EI] = model.m_b, girder.flexural_rigidity
+    par[P_M], par[P_MC], par[P_MP] = block.m, block.m_c, block.m_p
+    par[P_L], par[P_G] = block.l, block.g
+    for i, name in enumerate(BLOCK_CONSTANTS.get(model.name, ())):
+        par[P_X + i] = getattr(block, name)
     k = np.ascontiguousarray(girder.wavenumbers)
     kx = np.multiply.outer(girder.length / 2, k)  # as girder.deflection and girder.moment do
     return (
-        model_id,
-        BORDER[model_id],
-        bool(model.linear),
+        MODEL_IDS[model.name],
+        block.size,
+        bool(block.linear),
         tuple(float(p) for p in par),
         2 * model.zeta * model.omega,
         model.omega**2,
@@ -620,7 +701,7 @@ def run(
             stop_row = lo + int(np.searchsorted(t, threshold, side="left"))
         _run(
             model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
-            drive.t, drive.x, drive.v, drive.a_start, drive.a_end, drive.on_span, drive.restart,
+            drive.t, drive.start, drive.end, drive.on_span, drive.restart,
             lo, n, every, stop_row, settings.gamma, settings.beta, settings.tol, settings.max_iter,
             u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
         )  # fmt: skip
@@ -661,8 +742,7 @@ def integrate(
     u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(dof)
     _run(
         model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
-        drive.t, drive.x, drive.v, drive.a_start, drive.a_end, drive.on_span,
-        np.asarray(drive.restart, dtype=bool),
+        drive.t, drive.start, drive.end, drive.on_span, np.asarray(drive.restart, dtype=bool),
         0, n, 1, n + 1, settings.gamma, settings.beta, settings.tol, settings.max_iter,
         u, vel, acc, _new_extremes(), iterations, rows_h, rows_state, counters, info,
     )  # fmt: skip

@@ -23,6 +23,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..model.crane import CraneModel
+from ..model.drive import D_A, D_V, D_X, drive_row
 
 
 @dataclass(frozen=True)
@@ -47,17 +48,16 @@ class NewmarkSettings:
 
 @dataclass(frozen=True)
 class Drive:
-    """The trolley motion sampled on the time grid.
+    """The prescribed inputs sampled on the time grid, as drive rows of named columns.
 
     Attributes
     ----------
     t : ndarray, shape (n + 1,)
         Step boundaries (s), with every motion breakpoint among them.
-    x, v : ndarray, shape (n + 1,)
-        Trolley position (m) and speed (m/s); both continuous.
-    a_start, a_end : ndarray, shape (n,)
-        Acceleration (m/s²) of step k at its start (right limit at t_k) and at its end (left
-        limit at t_{k+1}).
+    start, end : ndarray, shape (n, C)
+        The drive row (:data:`cranedyn.model.drive.DRIVE_COLUMNS`) of step k at its start
+        (right limit at t_k) and at its end (left limit at t_{k+1}). Continuous columns (the
+        trolley's x and v) agree across a step boundary; the others may jump at a breakpoint.
     on_span : ndarray of bool, shape (n,)
         Whether the trolley is on the girder during step k.
     restart : ndarray of bool, shape (n,)
@@ -65,10 +65,8 @@ class Drive:
     """
 
     t: np.ndarray
-    x: np.ndarray
-    v: np.ndarray
-    a_start: np.ndarray
-    a_end: np.ndarray
+    start: np.ndarray
+    end: np.ndarray
     on_span: np.ndarray
     restart: np.ndarray
 
@@ -85,10 +83,8 @@ class Drive:
         a_start[restart] = motion.evaluate(t[:-1][restart], side=+1).a
         return cls(
             t=t,
-            x=left.x,
-            v=left.v,
-            a_start=a_start,
-            a_end=left.a[1:],
+            start=drive_row(left.x[:-1], left.v[:-1], a_start),
+            end=drive_row(left.x[1:], left.v[1:], left.a[1:]),
             on_span=(middle > 0) & (middle < span),
             restart=restart,
         )
@@ -96,6 +92,31 @@ class Drive:
     @property
     def n_steps(self) -> int:
         return len(self.t) - 1
+
+    def at_points(self, column: int) -> np.ndarray:
+        """One column at the grid points, shape (n + 1,): row 0 from the first step's start,
+        point k >= 1 from the end of step k - 1."""
+        return np.concatenate([self.start[:1, column], self.end[:, column]])
+
+    @property
+    def x(self) -> np.ndarray:
+        """Trolley position (m) at the grid points, shape (n + 1,)."""
+        return self.at_points(D_X)
+
+    @property
+    def v(self) -> np.ndarray:
+        """Trolley speed (m/s) at the grid points, shape (n + 1,)."""
+        return self.at_points(D_V)
+
+    @property
+    def a_start(self) -> np.ndarray:
+        """Trolley acceleration (m/s²) at the start of each step, shape (n,)."""
+        return self.start[:, D_A]
+
+    @property
+    def a_end(self) -> np.ndarray:
+        """Trolley acceleration (m/s²) at the end of each step, shape (n,)."""
+        return self.end[:, D_A]
 
 
 def output_rows(n_steps: int, every: int) -> np.ndarray:
@@ -158,14 +179,14 @@ def integrate(
         if progress is not None and k % stride == 0:
             progress(k, n)
         if drive.restart[k]:
-            start = model.load_point(drive.x[k], drive.v[k], drive.a_start[k], drive.on_span[k])
+            start = model.point(drive.start[k], drive.on_span[k])
             acc = initial_acceleration(model, u, vel, start)
             if k == 0:
                 a_all[0] = acc
         dt = drive.t[k + 1] - drive.t[k]
         u_pred = u + dt * vel + (0.5 - beta) * dt**2 * acc
         v_pred = vel + (1 - gamma) * dt * acc
-        end = model.load_point(drive.x[k + 1], drive.v[k + 1], drive.a_end[k], drive.on_span[k])
+        end = model.point(drive.end[k], drive.on_span[k])
         new = acc.copy()
         for it in range(1, settings.max_iter + 1):
             u_new = u_pred + beta * dt**2 * new

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import numerical_failures_as_errors
 from ..model.crane import build_model
+from ..model.drive import D_A, D_V, D_X
 from ..model.girder import ModalGirder
 from ..motion import MAX_STEPS, TimeGrid, trolley_motion
 from ..result import STEP_EXTREMES, STOP_STATE, Result, stop_threshold
@@ -71,16 +72,16 @@ def prepare(scenario: Scenario, dt: float | None = None):
 def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
     """Physical time histories at the grid points from a raw trajectory."""
     # Row 0 uses the start-of-run limits; row k >= 1 the end of step k - 1.
-    a = np.concatenate([drive.a_start[:1], drive.a_end])
+    rows = np.concatenate([drive.start[:1], drive.end])
     on = np.concatenate([drive.on_span[:1], drive.on_span])
-    points = model.load_points(drive.x, drive.v, a, on)
+    points = model.points(rows, on)
     q = traj.u[:, : model.N]
     girder: ModalGirder = model.girder
     out = model.outputs(traj.acc, traj.u, traj.vel, points)
     return {
-        "trolley_position": drive.x,
-        "trolley_velocity": drive.v,
-        "trolley_acceleration": a,
+        "trolley_position": rows[:, D_X],
+        "trolley_velocity": rows[:, D_V],
+        "trolley_acceleration": rows[:, D_A],
         "midspan_deflection": girder.deflection(q, girder.length / 2),
         "trolley_deflection": np.sum(points.phi * q, axis=-1),
         "swing_angle": out["swing_angle"],

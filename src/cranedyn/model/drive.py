@@ -1,0 +1,58 @@
+"""The prescribed inputs of a step, by name, and the girder's view of the trolley.
+
+Everything a step is *given* (not solved for) is one row of named columns, the drive row: the
+trolley's position, speed and acceleration today, and, as the models grow, the hoist's rope
+length and its rates or the bridge's travel. The integrators sample the whole row at the start
+(right limit) and the end (left limit) of every step and hand it to the model; a payload block
+reads the columns it needs by index (``row[..., D_A]``), so a new prescribed input is a new
+column here and never a new argument through the integrators.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: the drive row's columns, in order: trolley position x_c (m), speed v (m/s), acceleration a
+#: (m/s²). Append new inputs at the end (and fill them where the drive is sampled,
+#: :meth:`cranedyn.solve.reference.Drive.sample`).
+DRIVE_COLUMNS: tuple[str, ...] = ("x", "v", "a")
+D_X, D_V, D_A = (DRIVE_COLUMNS.index(name) for name in ("x", "v", "a"))
+
+
+def drive_row(x, v, a) -> np.ndarray:
+    """A drive row (shape (C,)) or rows (shape (n, C)) from the trolley's x (m), v (m/s), a
+    (m/s²), scalars or shape (n,); the other columns zero."""
+    x, v, a = np.broadcast_arrays(*(np.asarray(c, float) for c in (x, v, a)))
+    row = np.zeros((*x.shape, len(DRIVE_COLUMNS)))
+    row[..., D_X], row[..., D_V], row[..., D_A] = x, v, a
+    return row
+
+
+@dataclass(frozen=True)
+class LoadPoint:
+    """The girder's mode shapes at the trolley, and the step's drive row.
+
+    ``phi, dphi, ddphi`` are φ (1), φ' (1/m), φ'' (1/m²), shape (N,) or (n, N) for a batch;
+    ``drive`` is the drive row (:data:`DRIVE_COLUMNS`), shape (C,) or (n, C).
+    """
+
+    phi: np.ndarray
+    dphi: np.ndarray
+    ddphi: np.ndarray
+    drive: np.ndarray
+
+    @property
+    def v(self) -> np.ndarray | float:
+        """Trolley speed (m/s), scalar or shape (n,)."""
+        return self.drive[..., D_V]
+
+    @property
+    def a(self) -> np.ndarray | float:
+        """Trolley acceleration (m/s²), scalar or shape (n,)."""
+        return self.drive[..., D_A]
+
+    @property
+    def on_span(self) -> np.ndarray | bool:
+        return np.any(self.phi != 0, axis=-1)

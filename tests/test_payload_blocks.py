@@ -1,0 +1,88 @@
+"""Each compiled payload block against its reference twin, and the kernel's border solve.
+
+The reference blocks (:mod:`cranedyn.model.payloads`) give ``P``, ``r`` and the partial
+derivatives separately; the compiled blocks (:mod:`cranedyn.solve.kernel`) give them combined
+with the Newmark weights. At random states the two must agree to round-off: the tolerance
+1e-12 relative to each quantity's scale is a few hundred ulps, the size of the cancellations
+in the trigonometric terms. The border solve is checked against LAPACK on the same k × k
+Schur complement for every block size the kernel allows.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from cranedyn.model.crane import MODELS
+from cranedyn.model.drive import drive_row
+from cranedyn.model.girder import ModalGirder
+from cranedyn.solve import kernel
+
+GIRDER = ModalGirder(31.0, 6.7e10, 6.0e3, 3, 0.02)
+MASSES = (8.0e4, 3.0e5, 12.0, 9.81)
+OPTIONS = {"elastic_pendulum": {"rope_stiffness": 4.0e7, "rope_damping": 3.0e3}}
+
+
+def _model(name):
+    return MODELS[name](GIRDER, *MASSES, **OPTIONS.get(name, {}))
+
+
+@pytest.mark.parametrize("name", list(kernel.MODEL_IDS))
+def test_compiled_block_matches_reference_block(name):
+    model = _model(name)
+    block, n, k = model.block, model.N, model.block.size
+    model_id, nb, _, par, *_ = kernel._parameters(model)
+    assert nb == k
+    rng = np.random.default_rng(9)
+    for _ in range(5):
+        u, v, acc = (rng.normal(scale=0.3, size=n + k) for _ in range(3))
+        w_dd = rng.normal(scale=0.5)
+        row = drive_row(rng.uniform(0, 31), rng.normal(), rng.normal())
+        p = model.point(row, True)
+        gdt, bdt2 = rng.uniform(1e-3, 1e-2), rng.uniform(1e-6, 1e-4)
+        r, e, f = (np.full(kernel.MAX_BLOCK, np.nan) for _ in range(3))
+        d = np.full((kernel.MAX_BLOCK, kernel.MAX_BLOCK), np.nan)
+        load, alpha = kernel._terms(
+            model_id, w_dd, row[None, :], 0, u, v, acc, n, gdt, bdt2, par, r, e, f, d
+        )
+        y, yd, ydd = u[n:], v[n:], acc[n:]
+        ref = block.partials(w_dd, y, yd, ydd, p)
+        weights = (1.0, gdt, bdt2)
+        scale = abs(block.load(w_dd, y, yd, ydd, p)) + 1.0
+        assert load == pytest.approx(block.load(w_dd, y, yd, ydd, p), rel=1e-12)
+        assert alpha == pytest.approx(-ref.load_w, rel=1e-12, abs=1e-12 * scale)
+        if k == 0:
+            continue
+        e_ref = -sum(w * part for w, part in zip(weights, ref.load_y, strict=True))
+        d_ref = sum(w * part for w, part in zip(weights, ref.res_y, strict=True))
+        res = block.residual(w_dd, y, yd, ydd, p)
+        for got, want in ((r[:k], res), (e[:k], e_ref), (f[:k], ref.res_w), (d[:k, :k], d_ref)):
+            np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+        out = np.empty(len(kernel.BLOCK_OUTPUTS))
+        kernel._outputs(model_id, w_dd, row[None, :], 0, u, v, acc, n, par, out)
+        ref_out = block.outputs(np.array([w_dd]), y[None], yd[None], ydd[None], p)
+        for j, key in enumerate(kernel.BLOCK_OUTPUTS):
+            assert out[j] == pytest.approx(ref_out[key][0], rel=1e-12, abs=1e-12), key
+
+
+@pytest.mark.parametrize("nb", range(kernel.MAX_BLOCK + 1))
+def test_border_solve_matches_lapack(nb):
+    rng = np.random.default_rng(nb)
+    m = kernel.MAX_BLOCK
+    for _ in range(10):
+        r, e, f = (rng.normal(size=m) for _ in range(3))
+        d = rng.normal(size=(m, m)) + 3 * np.eye(m)
+        # Rows in a random order (the same solution): small leading pivots make the
+        # elimination pivot.
+        order = np.concatenate([rng.permutation(nb), np.arange(nb, m)])
+        d, r, f = d[order], r[order], f[order]
+        s, sigma, rho = rng.uniform(0.5, 2.0), rng.uniform(0.1, 1.0), rng.normal()
+        y = np.zeros(m)
+        ey = kernel._border_solve(nb, s, sigma, rho, r, e, f, d, np.zeros((m, m + 1)), y)
+        schur = d[:nb, :nb] - np.outer(f[:nb], e[:nb]) * sigma / s
+        want = np.linalg.solve(schur, -r[:nb] - f[:nb] * rho / s) if nb else np.zeros(0)
+        # Tolerance: the Schur matrices are well conditioned (condition < 100, a diagonally
+        # dominant matrix with its rows permuted), so the two eliminations differ by at most a
+        # few hundred ulps.
+        np.testing.assert_allclose(y[:nb], want, rtol=1e-12, atol=1e-13)
+        assert ey == pytest.approx(float(e[:nb] @ want), rel=1e-11, abs=1e-12)
