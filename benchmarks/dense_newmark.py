@@ -2,8 +2,9 @@
 
 For comparison only: the same equations, predictors, Newton test and breakpoint restarts as
 :mod:`cranedyn.solve.reference`, compiled with numba, but each Newton iteration builds the full
-(N + 1) x (N + 1) tangent from ``models.Pendulum.jacobians`` and solves it with LAPACK
-(``np.linalg.solve``, O(N³)), as one would write it without exploiting the structure.
+(N + 1) x (N + 1) tangent of the pendulum model (``cranedyn.model.crane.Pendulum.jacobians``)
+and solves it with LAPACK (``np.linalg.solve``, O(N³)), as one would write it without
+exploiting the structure.
 """
 
 from __future__ import annotations
