@@ -174,6 +174,8 @@ def sweep_page(ds, source: str = "") -> str:
     lines_source = ColumnDataSource({"xs": [], "ys": [], "color": [], "label": []}, name="lines")
     points_source = ColumnDataSource(_empty_points(axes), name="points")
     lines_fig = figure(width=820, height=520, name="lines_plot", tools="pan,box_zoom,reset,save")
+    # axis values as the page lists them (300000, not 3.000e+5); log-spaced axes stay linear
+    lines_fig.xaxis[0].formatter.use_scientific = False
     lines_fig.multi_line(
         "xs", "ys", color="color", line_width=2, legend_field="label", source=lines_source
     )
