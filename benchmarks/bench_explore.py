@@ -47,7 +47,7 @@ def main() -> None:
         url = re.search(r"http://\S+/", server.stdout.readline()).group(0)
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-            page = browser.new_page(viewport={"width": 1400, "height": 1130})
+            page = browser.new_page(viewport={"width": 1400, "height": 1240})
             page.goto(url)
             wait_for_explorer(page)
             page.evaluate(LATENCY_PROBE)

@@ -83,8 +83,9 @@ def test_slider_ranges_hold_the_values_and_step_finely(qd300):
         if getattr(control, "optional", True) or not hasattr(control, "step"):
             continue
         assert control.start <= control.value <= control.end, control
-        # at least 1,000 steps over the range: a drag moves the 4th significant digit
-        assert (control.end - control.start) / control.step >= 1000 or control.integer
+        # 1,000 steps from zero to the end (a positive slider starts one step above zero): a
+        # drag moves the 4th significant digit
+        assert (control.end - control.start) / control.step >= 999 or control.integer
 
 
 @pytest.mark.parametrize(
@@ -418,3 +419,38 @@ def test_sweep_page_is_one_self_contained_file():
     assert not re.search(r"<link[^>]+href=", text)
     assert "a &lt;small&gt; sweep" in text  # the title is escaped
     assert len(text) > 500_000  # BokehJS itself is in the file
+
+
+def test_profiles_take_only_their_keys(base):
+    scurve = build_scenario(base, {"profile": "scurve", "max_accel": 0.1, "max_jerk": 0.2})
+    assert (scurve.motion.max_accel, scurve.motion.max_jerk) == (0.1, 0.2)
+    assert scurve.motion.accel_time is None  # an S-curve takes limits, not a time
+    # from an S-curve scenario back to constant: the limits go, the time slider's value comes
+    controls = controls_for(scurve)
+    accel_time = next(c.value for c in controls if c.name == "accel_time")
+    constant = build_scenario(scurve.to_dict(), {"profile": "constant"}, controls)
+    assert (constant.motion.max_accel, constant.motion.max_jerk) == (None, None)
+    assert constant.motion.accel_time == accel_time
+    assert build_scenario(base, {"shaper": "ei"}).motion.shaper == "ei"
+
+
+def test_a_sequence_of_moves_is_kept_until_a_single_profile_is_picked(base):
+    data = dict(base)
+    motion = {
+        k: v
+        for k, v in base["motion"].items()
+        if k not in ("profile", "max_speed", "accel_time", "distance")
+    }
+    moves = [
+        {"distance": 10.0, "max_speed": 0.4, "accel_time": 3.0},
+        {"distance": -5.0, "max_speed": 0.3, "accel_time": 2.0, "dwell": 2.0},
+    ]
+    data["motion"] = motion | {"moves": moves}
+    sequence = cranedyn.load_scenario(data)
+    controls = controls_for(sequence)
+    assert controls[0].value == "moves"
+    kept = build_scenario(sequence.to_dict(), {"cable_length": 8.0}, controls)
+    assert kept.payload.cable_length == 8.0
+    assert [m.distance for m in kept.motion.moves] == [10.0, -5.0]
+    single = build_scenario(sequence.to_dict(), {"profile": "sine"}, controls)
+    assert single.motion.moves is None and single.motion.profile == "sine"

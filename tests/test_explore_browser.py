@@ -130,7 +130,7 @@ def _check_against_run(shown: dict, summary: dict) -> None:
 
 
 def test_explorer_in_chromium(chromium, explorer_url, tmp_path):
-    context = chromium.new_context(viewport={"width": 1400, "height": 1130}, accept_downloads=True)
+    context = chromium.new_context(viewport={"width": 1400, "height": 1240}, accept_downloads=True)
     context.grant_permissions(["clipboard-read", "clipboard-write"], origin=explorer_url)
     requests: list[str] = []
     context.on("request", lambda request: requests.append(request.url))

@@ -26,8 +26,29 @@ from ..errors import ScenarioError
 #: most rows of time histories a run keeps for the plots (sets ``simulation.output_every``)
 MAX_ROWS = 2000
 
-PROFILE_LABELS = {"constant": "constant", "ramp": "ramp", "sine": "sine", "uniform": "uniform"}
-SHAPER_LABELS = {"none": "none", "zv": "ZV", "zvd": "ZVD"}
+PROFILE_LABELS = {
+    "constant": "constant",
+    "ramp": "ramp",
+    "sine": "sine",
+    "scurve": "S-curve (jerk-limited)",
+    "uniform": "uniform",
+}
+SHAPER_LABELS = {"none": "none", "zv": "ZV", "zvd": "ZVD", "zvdd": "ZVDD", "ei": "EI"}
+#: the profile value of a scenario whose motion is a ``[[motion.moves]]`` sequence
+MOVES = "moves"
+
+#: the motion keys each profile takes from the controls; the controls' other motion keys are
+#: left out of the scenario (a table or a sequence of moves gives the positions itself)
+PROFILE_KEYS = {
+    "constant": ("motion.max_speed", "motion.accel_time", "motion.distance"),
+    "ramp": ("motion.max_speed", "motion.accel_time", "motion.distance"),
+    "sine": ("motion.max_speed", "motion.accel_time", "motion.distance"),
+    "scurve": ("motion.max_speed", "motion.max_accel", "motion.max_jerk", "motion.distance"),
+    "uniform": ("motion.max_speed", "motion.distance"),
+    "table": (),
+    MOVES: (),
+}
+MOTION_KEYS = {key for keys in PROFILE_KEYS.values() for key in keys}
 MODEL_LABELS = {
     "force": "force (moving load)",
     "mass": "mass (no swing)",
@@ -93,7 +114,8 @@ Control = NumberControl | ChoiceControl
 
 def slider_step(low: float, high: float) -> float:
     """A power of ten that splits [low, high] into 1,000 to 10,000 steps: fine enough to
-    move a value by less than 0.1 % of the range, so a drag shows 4 significant digits."""
+    move a value by 0.1 % of the range or less, so a drag shows 4 significant digits (a
+    positive slider then starts one step above zero)."""
     return 10.0 ** math.floor(math.log10((high - low) / 1000.0))
 
 
@@ -146,10 +168,17 @@ def controls_for(scenario) -> list[Control]:
         scenario.simulation,
     )
     profiles = dict(PROFILE_LABELS)
-    if m.profile == "table":
+    profile = MOVES if m.moves else m.profile
+    if profile == "table":
         profiles["table"] = "table (from the scenario)"
+    elif profile == MOVES:
+        profiles[MOVES] = "the scenario's sequence of moves"
     speed = m.max_speed if m.max_speed is not None else 0.5
     accel = m.accel_time if m.accel_time is not None else 2.0
+    # an S-curve's limits; by default the constant profile's acceleration, reached in a
+    # quarter of the acceleration time
+    max_accel = m.max_accel if m.max_accel is not None else speed / accel
+    max_jerk = m.max_jerk if m.max_jerk is not None else 4 * max_accel / accel
     start = m.start or 0.0
     distance = m.distance if m.distance is not None else max(g.length - start, 0.1) / 2
     design_length = (
@@ -159,7 +188,7 @@ def controls_for(scenario) -> list[Control]:
     after = max(0.0, duration - _move_end(scenario)) if duration is not None else 0.0
     controls: list[Control] = [
         ChoiceControl(
-            "profile", "motion.profile", "acceleration profile", tuple(profiles.items()), m.profile
+            "profile", "motion.profile", "acceleration profile", tuple(profiles.items()), profile
         ),
         _slider(
             "max_speed", "motion.max_speed", "max speed", "m/s", speed, 0.0, max(1.0, 2.5 * speed)
@@ -172,6 +201,24 @@ def controls_for(scenario) -> list[Control]:
             accel,
             0.0,
             max(20.0, 2.5 * accel),
+        ),
+        _slider(
+            "max_accel",
+            "motion.max_accel",
+            "max acceleration (S-curve)",
+            "m/s²",
+            max_accel,
+            0.0,
+            max(1.0, 3.0 * max_accel),
+        ),
+        _slider(
+            "max_jerk",
+            "motion.max_jerk",
+            "max jerk (S-curve)",
+            "m/s³",
+            max_jerk,
+            0.0,
+            max(1.0, 3.0 * max_jerk),
         ),
         # negative: a move back toward x = 0, as far as the start allows (0 itself is refused)
         _slider(
@@ -275,10 +322,6 @@ def _set(data: dict[str, Any], dotted: str, value: Any) -> None:
         target[key] = value
 
 
-#: motion keys a table profile must not carry (its table gives the positions)
-_NOT_FOR_TABLE = ("motion.max_speed", "motion.accel_time", "motion.distance", "motion.start")
-
-
 def build_scenario(base: Mapping[str, Any], values: Mapping[str, Any], controls=None):
     """The scenario the controls describe.
 
@@ -312,11 +355,20 @@ def build_scenario(base: Mapping[str, Any], values: Mapping[str, Any], controls=
     by_name = {c.name: c for c in controls}
     shown = {c.name: c.value for c in controls} | dict(values)
     profile = shown.get("profile", data.get("motion", {}).get("profile"))
+    motion = data.setdefault("motion", {})
+    if profile == MOVES:
+        motion.pop("profile", None)  # each move has its own
+    else:
+        motion.pop("moves", None)  # a single move replaces the sequence
+    for key in MOTION_KEYS - set(PROFILE_KEYS.get(profile, ())):
+        motion.pop(key.partition(".")[2], None)
     for name, value in shown.items():
         control = by_name.get(name)
         if control is None or control.key is None:
             continue
-        if profile == "table" and control.key in _NOT_FOR_TABLE:
+        if control.key in MOTION_KEYS - set(PROFILE_KEYS.get(profile, ())):
+            continue
+        if control.key == "motion.profile" and value == MOVES:
             continue
         if isinstance(control, NumberControl) and value is not None:
             value = float(value)
