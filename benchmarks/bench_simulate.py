@@ -37,10 +37,11 @@ from cranedyn.solve import simulate as runner  # noqa: E402
 EXAMPLE = HERE.parent / "src" / "cranedyn" / "examples" / "qd300t31m.toml"
 
 
-def once(fn) -> float:
-    t0 = time.perf_counter()
+def once(fn) -> tuple[float, float]:
+    """Wall and CPU time (s) of one call."""
+    t0, c0 = time.perf_counter(), time.process_time()
     fn()
-    return time.perf_counter() - t0
+    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def main() -> None:
@@ -62,25 +63,35 @@ def main() -> None:
         "kernel integration alone (pre-sampled drive)": lambda: kernel.integrate(
             model, drive, u0, v0, settings
         ),
-        "kernel path: scenario -> Result, no summary": lambda: runner._simulate_streamed(
-            scenario
-        ),
+        "kernel path: scenario -> Result, no summary": lambda: runner._simulate_streamed(scenario),
         "kernel path with its summary": summary_of_a_fresh_result,
     }
     best = dict.fromkeys(parts, math.inf)
+    cpu = dict.fromkeys(parts, math.inf)
     for _ in range(args.rounds):
         for name, fn in parts.items():
-            best[name] = min(best[name], once(fn))
+            w, c = once(fn)
+            best[name], cpu[name] = min(best[name], w), min(cpu[name], c)
     steps = drive.n_steps
     ratio = best["dense"] / best["simulate"]
+    ratio_cpu = cpu["dense"] / cpu["simulate"]
     print(f"QD-300t/31m, N = {model.N}, {steps} steps; best of {args.rounds} interleaved rounds")
+    print(f"  {'':<46} {'wall':>8}     {'per step':>9}  {'CPU':>8}")
     for name, seconds in best.items():
-        print(f"  {name:<46} {seconds * 1e3:8.2f} ms  {seconds / steps * 1e6:6.3f} us/step")
-    print(f"  -> simulate end to end is {ratio:.1f}x faster than the dense compiled step")
+        print(
+            f"  {name:<46} {seconds * 1e3:8.2f} ms  {seconds / steps * 1e6:6.3f} us  "
+            f"{cpu[name] * 1e3:8.2f} ms"
+        )
+    print(
+        f"  -> simulate end to end is {ratio:.1f}x faster than the dense compiled step "
+        f"({ratio_cpu:.1f}x in CPU time)"
+    )
     out = {
         "steps": steps,
         "ms": {name: seconds * 1e3 for name, seconds in best.items()},
+        "cpu_ms": {name: seconds * 1e3 for name, seconds in cpu.items()},
         "speedup_vs_dense": ratio,
+        "speedup_vs_dense_cpu": ratio_cpu,
         "load_average_1min": os.getloadavg()[0],
     }
     if args.json:

@@ -80,6 +80,15 @@ def did_you_mean(word: str, choices: Iterable[str], cutoff: float = 0.6) -> str:
 _MAGNITUDES = "check the scenario for values far outside physical ranges"
 
 
+def not_finite(time: float, what: str) -> SimulationError:
+    """The error of a solution that stops being finite at ``time`` (s), in ``what``."""
+    return SimulationError(
+        f"the solution is not finite from t = {time:.6g} s on ({what}); {_MAGNITUDES}, "
+        "or reduce simulation.dt",
+        time,
+    )
+
+
 def numerical_failures_as_errors(run: Callable[..., Any]) -> Callable[..., Any]:
     """Decorate a function that returns a Result so that numerical breakdown is a SimulationError.
 
@@ -103,8 +112,10 @@ def numerical_failures_as_errors(run: Callable[..., Any]) -> Callable[..., Any]:
             raise SimulationError(
                 f"the run broke down numerically ({message}); {_MAGNITUDES}", float("nan")
             ) from None
-        histories = dict(getattr(result, "histories", {}))
-        if getattr(result, "modal_coordinates", None) is not None:
+        # A kernel run checked every output at every step already ("finite_checked").
+        checked = getattr(result, "stats", {}).get("finite_checked", False)
+        histories = {} if checked else dict(getattr(result, "histories", {}))
+        if not checked and getattr(result, "modal_coordinates", None) is not None:
             histories["modal_coordinates"] = result.modal_coordinates
         first, worst = None, None
         for name, values in histories.items():
@@ -118,12 +129,7 @@ def numerical_failures_as_errors(run: Callable[..., Any]) -> Callable[..., Any]:
             if bad.any() and (first is None or int(np.argmax(bad)) < first):
                 first, worst = int(np.argmax(bad)), name
         if first is not None:
-            t = float(result.time[first])
-            raise SimulationError(
-                f"the solution is not finite from t = {t:.6g} s on ({worst}); {_MAGNITUDES}, "
-                "or reduce simulation.dt",
-                t,
-            )
+            raise not_finite(float(result.time[first]), worst)
         # Finite histories can still overflow in derived numbers (moments, stresses); find
         # out now rather than when the summary is printed.
         if hasattr(result, "summary"):

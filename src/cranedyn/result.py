@@ -41,6 +41,14 @@ STOP_STATE = (
     "trolley_deflection_rate_at_stop_m_s",
 )
 
+#: design quantities of the summary the integrators take over every step: the corrected
+#: midspan moment (:func:`cranedyn.model.design.corrected_moment`) and the trolley's range
+DESIGN_EXTREMES = (
+    "max_midspan_moment_corrected_Nm",
+    "min_trolley_position_m",
+    "max_trolley_position_m",
+)
+
 #: summary keys that the integrators take over every step (``Result.extremes``), so that they
 #: stay exact when the stored time histories are decimated (``simulation.output_every``)
 STEP_EXTREMES = (
@@ -55,6 +63,7 @@ STEP_EXTREMES = (
     "max_trolley_deflection_m",
     "max_midspan_moment_Nm",
     *STOP_STATE,
+    *DESIGN_EXTREMES,
 )
 
 #: name -> (unit, long name) of the histories at the girder sections, shape (time, section)
@@ -90,7 +99,9 @@ def run_summary(stats: dict[str, Any]) -> dict[str, Any]:
 #: summary keys that :func:`_history_summary` takes from the time histories (the state at the
 #: stop and what follows it aside)
 _FROM_HISTORIES = tuple(
-    key for key in STEP_EXTREMES if key not in (*STOP_STATE, "max_abs_swing_after_stop_rad")
+    key
+    for key in STEP_EXTREMES
+    if key not in (*STOP_STATE, *DESIGN_EXTREMES, "max_abs_swing_after_stop_rad")
 )
 
 

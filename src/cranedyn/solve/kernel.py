@@ -56,7 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from ..errors import CranedynError, SimulationError
+from ..errors import CranedynError, SimulationError, not_finite
 from ..model.drive import D_A, D_V, D_X
 from ..result import STEP_EXTREMES, STOP_STATE, stop_threshold
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
@@ -100,6 +100,7 @@ HISTORY_COLUMNS = (
 E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
 E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 E_STOP_ANGLE, E_STOP_RATE, E_STOP_WDOT = range(10, 13)  # the state at the stop (not extremes)
+E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESIGN_EXTREMES
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = STEP_EXTREMES
@@ -118,7 +119,7 @@ _JIT = {
 _INLINE = {**_JIT, "inline": "always"}
 
 # Kernel status codes.
-OK, DIVERGED, NO_CONVERGENCE = 0, 1, 2
+OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE = 0, 1, 2, 3
 
 #: steps per chunk: the motion is sampled one chunk at a time, so memory does not grow with
 #: the duration (a chunk's Drive and its temporaries are a few MB)
@@ -341,7 +342,7 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d, a, y):
 # model beyond ``_terms``, ``_outputs`` and the border size ``nb``.
 @njit(**_JIT)
 def _run(
-    model, nb, linear, par, tz, w2, k, s_mid, c_mid,
+    model, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
     t, ds, de, on_span, restart,
     first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
@@ -523,6 +524,24 @@ def _run(
             extremes[E_MAX_ROPE] = max(extremes[E_MAX_ROPE], rope)
             extremes[E_MAX_TROLLEY] = max(extremes[E_MAX_TROLLEY], under)
             extremes[E_MAX_MOMENT] = max(extremes[E_MAX_MOMENT], moment)
+            # The midspan moment with the static correction of the truncated modes
+            # (model.design.corrected_moment): the wheel load times the exact static moment
+            # at midspan, min(x, L − x)/2, less its N-mode series Σ c_i φ_i(x).
+            corrected = moment
+            if loaded:
+                series = 0.0
+                for i in range(n):
+                    series += c_static[i] * phi[i]
+                corrected += wheel * (0.5 * min(xp, span - xp) - series)
+            extremes[E_MAX_MOMENT_CORRECTED] = max(extremes[E_MAX_MOMENT_CORRECTED], corrected)
+            extremes[E_MIN_X] = min(extremes[E_MIN_X], xp)
+            extremes[E_MAX_X] = max(extremes[E_MAX_X], xp)
+            # The outputs are checked here, once: a finite acceleration can still give an
+            # overflowing load or moment (the sum is not finite if any term is not).
+            if not np.isfinite(mid + under + angle + rate + wheel + rope + corrected):
+                # the local index of the step that ends at grid point `rec` (-1: row 0)
+                counters[0], counters[1], counters[2] = j_out, NOT_FINITE, rec - first_row - 1
+                return
             if rec % every == 0 or rec == last_row:
                 rows_h[j_out, 0] = tp
                 rows_h[j_out, 1] = xp
@@ -576,6 +595,10 @@ def _parameters(model):
         k,
         np.sin(kx),
         k**2 * np.sin(kx),
+        # the N-mode series of the static midspan moment per newton at x: Σ c_i sin(k_i x)
+        # (model.design.modal_static_moment)
+        2.0 * np.sin(kx) / (girder.length * k**2),
+        float(girder.length),
     )
 
 
@@ -608,7 +631,10 @@ class KernelRun:
 
 
 def _fail(code: int, time: float, delta: float, settings: NewmarkSettings):
-    """Raise the same SimulationError as the reference integrator."""
+    """Raise the same SimulationError as the reference integrator (and, for outputs that are
+    not finite, as the check of a Result's histories)."""
+    if code == NOT_FINITE:
+        raise not_finite(time, "the outputs of that step")
     if code == DIVERGED:
         raise SimulationError(
             f"the solution diverged at t = {time:.6g} s (non-finite acceleration); reduce "
@@ -628,6 +654,7 @@ def _new_extremes() -> np.ndarray:
     e[E_T_MAX_MID] = 0.0
     e[E_MIN_WHEEL] = np.inf
     e[E_STOP_ANGLE : E_STOP_WDOT + 1] = np.nan
+    e[E_MIN_X] = np.inf
     return e
 
 
@@ -674,7 +701,7 @@ def run(
     SimulationError
         As :func:`cranedyn.solve.reference.integrate`, with the same message.
     """
-    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid = _parameters(model)
+    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = _parameters(model)
     n = grid.n_steps
     every = int(output_every)
     rows = output_rows(n, every)
@@ -700,7 +727,7 @@ def run(
         if stop_row > n and t[-1] >= threshold:
             stop_row = lo + int(np.searchsorted(t, threshold, side="left"))
         _run(
-            model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
+            model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
             drive.t, drive.start, drive.end, drive.on_span, drive.restart,
             lo, n, every, stop_row, settings.gamma, settings.beta, settings.tol, settings.max_iter,
             u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
@@ -732,7 +759,7 @@ def integrate(
 
     Returns every step, like the reference; :func:`run` is the memory-lean path.
     """
-    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid = _parameters(model)
+    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = _parameters(model)
     n, dof = drive.n_steps, model.n_dof
     rows_h = np.empty((n + 1, 1 + len(HISTORY_COLUMNS)))
     rows_state = np.empty((n + 1, 3, dof))
@@ -741,7 +768,7 @@ def integrate(
     iterations = np.zeros(n, dtype=np.int64)
     u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(dof)
     _run(
-        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid,
+        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
         drive.t, drive.start, drive.end, drive.on_span, np.asarray(drive.restart, dtype=bool),
         0, n, 1, n + 1, settings.gamma, settings.beta, settings.tol, settings.max_iter,
         u, vel, acc, _new_extremes(), iterations, rows_h, rows_state, counters, info,

@@ -247,6 +247,7 @@ def _simulate_streamed(
             "newton_iterations": run.newton_iterations,
             "integrator": "kernel",
             "dt": dt,
+            "finite_checked": True,  # the kernel checks every output of every step
         },
         extremes=run.extremes,
     )
