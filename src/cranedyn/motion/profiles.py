@@ -47,6 +47,9 @@ class TrolleyMotion:
     breakpoints: np.ndarray
     end_time: float
     stop_time: float | None
+    #: True if the trolley never turns back: x(t) is monotone, so between two times it lies
+    #: between its positions at them (the drive sampling uses it)
+    monotone: bool = False
 
     def evaluate(self, t: np.ndarray | float, side: int = -1) -> Kinematics:
         """Kinematics at times ``t`` (s).
@@ -86,6 +89,9 @@ PEAK_FACTOR = {"constant": 1.0, "ramp": 2.0, "sine": math.pi / 2}
 class SymmetricMove(TrolleyMotion):
     """Accelerate / cruise / decelerate with the constant, ramp or sine acceleration curve.
 
+    The speed never changes sign (every curve's acceleration phase is >= 0), so the move is
+    :attr:`~TrolleyMotion.monotone`.
+
     Parameters
     ----------
     profile : {"constant", "ramp", "sine"}
@@ -119,6 +125,7 @@ class SymmetricMove(TrolleyMotion):
         if profile == "ramp":
             points += [t_a / 2, t_a + t_c + t_a / 2]
         self.breakpoints = np.unique(np.array(points))
+        self.monotone = True
 
     def evaluate(self, t, side=-1):
         t = np.asarray(t, dtype=float)
@@ -169,6 +176,7 @@ class UniformMotion(TrolleyMotion):
         self.peak_acceleration = 0.0
         crossings = [(edge - start) / speed for edge in (0.0, span)]
         self.breakpoints = np.unique([0.0] + [c for c in crossings if c > 0])
+        self.monotone = True
 
     def evaluate(self, t, side=-1):
         t = np.asarray(t, dtype=float)

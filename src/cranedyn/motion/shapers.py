@@ -117,6 +117,9 @@ class ShapedMotion(TrolleyMotion):
         self.end_time = base.end_time + shift
         self.stop_time = base.stop_time + shift
         self.breakpoints = np.unique(np.add.outer(self.delays, base.breakpoints).ravel())
+        # A sum of delayed copies with positive weights of a motion that never turns back
+        # never turns back either (its speed is a positive sum of speeds of one sign).
+        self.monotone = bool(base.monotone and np.all(self.amplitudes >= 0))
         self._rest = base.evaluate(np.array([0.0]), side=-1).x[0]
         fine = np.linspace(0.0, self.stop_time, 4001)
         probe = np.union1d(fine, self.breakpoints)

@@ -74,7 +74,6 @@ class Drive:
     def sample(cls, motion, t: np.ndarray, span: float) -> Drive:
         """Sample a :class:`~cranedyn.motion.TrolleyMotion` on the grid ``t`` for a span (m)."""
         left = motion.evaluate(t, side=-1)
-        middle = motion.evaluate((t[:-1] + t[1:]) / 2).x
         restart = np.isin(t[:-1], motion.breakpoints)
         restart[0] = True
         # The one-sided limits differ only at breakpoints (the TrolleyMotion contract), so the
@@ -85,7 +84,7 @@ class Drive:
             t=t,
             start=drive_row(left.x[:-1], left.v[:-1], a_start),
             end=drive_row(left.x[1:], left.v[1:], left.a[1:]),
-            on_span=(middle > 0) & (middle < span),
+            on_span=_on_span(motion, t, left.x, span),
             restart=restart,
         )
 
@@ -117,6 +116,26 @@ class Drive:
     def a_end(self) -> np.ndarray:
         """Trolley acceleration (m/s²) at the end of each step, shape (n,)."""
         return self.end[:, D_A]
+
+
+def _on_span(motion, t: np.ndarray, x: np.ndarray, span: float) -> np.ndarray:
+    """Whether the trolley is on the girder (0 < x < L) in the middle of each step.
+
+    A motion that never turns back (``motion.monotone``) is between its step-end positions
+    in the middle of the step, so only the steps with an end off the open span need their
+    midpoint evaluated: for a move on the span, none.
+    """
+    inside = (x > 0) & (x < span)
+    if getattr(motion, "monotone", False):
+        on = inside[:-1] & inside[1:]
+        unsure = ~on
+    else:
+        on = np.zeros(len(t) - 1, dtype=bool)
+        unsure = np.ones(len(t) - 1, dtype=bool)
+    if unsure.any():
+        middle = motion.evaluate(((t[:-1] + t[1:]) / 2)[unsure]).x
+        on[unsure] = (middle > 0) & (middle < span)
+    return on
 
 
 def output_rows(n_steps: int, every: int) -> np.ndarray:
