@@ -43,3 +43,26 @@ def test_a_failing_case_is_named(cases):
     bad = cases[1].replace({"simulation.max_newton_iter": 1, "simulation.newton_tol": 1e-15})
     with pytest.raises(cranedyn.SimulationError, match="^case 1: Newton did not converge"):
         cranedyn.simulate_many([cases[0], bad])
+
+
+def test_mixed_models_modes_and_integrators_each_equal_simulate(short_qd300):
+    """Cases are grouped by payload model and modes for the kernel; the rest run alone."""
+    mixed = [
+        short_qd300,
+        short_qd300.replace({"simulation.model": "mass"}),
+        short_qd300.replace({"simulation.modes": 6}),
+        short_qd300.replace({"simulation.integrator": "reference", "simulation.duration": 0.5}),
+        short_qd300.replace({"payload.cable_length": 12.0}),
+    ]
+    for scenario, result in zip(mixed, cranedyn.simulate_many(mixed), strict=True):
+        assert result.summary() == cranedyn.simulate(scenario).summary()
+
+
+def test_a_failing_case_leaves_the_others_of_its_batch(cases):
+    from cranedyn.solve.simulate import run_cases
+
+    bad = cases[1].replace({"simulation.max_newton_iter": 1, "simulation.newton_tol": 1e-15})
+    outcomes = run_cases([cases[0], bad, cases[2]])
+    assert isinstance(outcomes[1], cranedyn.SimulationError)
+    for i in (0, 2):
+        assert outcomes[i].summary() == cranedyn.simulate(cases[i]).summary()

@@ -55,6 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
+from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import CranedynError, SimulationError, not_finite
 from ..model.drive import D_A, D_V, D_X
@@ -658,6 +659,53 @@ def _new_extremes() -> np.ndarray:
     return e
 
 
+@njit(**_JIT)
+def _run_cases(
+    model, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+    t, ds, de, on_span, restart, point_at, step_at, row_at,
+    first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
+    u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
+):  # fmt: skip
+    """One chunk of steps of several cases (same N and payload block) in one call.
+
+    Case ``c`` has its scalars and per-mode arrays at index ``c`` (``pars[c]`` is its
+    parameter tuple as an array), its grid points at ``t[point_at[c]:point_at[c + 1]]``, its
+    steps at ``[step_at[c]:step_at[c + 1]]`` of the step arrays and its kept rows at
+    ``[row_at[c]:row_at[c + 1]]``; a case with no step in the chunk is skipped. Each case runs
+    :func:`_run` on its slices: the cases of a sweep batch cost one compiled call per chunk.
+    """
+    for c in range(model.size):
+        p0, p1 = point_at[c], point_at[c + 1]
+        s0, s1 = step_at[c], step_at[c + 1]
+        r0, r1 = row_at[c], row_at[c + 1]
+        if p1 - p0 < 2:
+            continue
+        _run(
+            model[c], nb[c], linear[c], to_fixed_tuple(pars[c], N_PAR),
+            tz[c], w2[c], k[c], s_mid[c], c_mid[c], c_static[c], span[c],
+            t[p0:p1], ds[s0:s1], de[s0:s1], on_span[s0:s1], restart[s0:s1],
+            first_row[c], last_row[c], every[c], stop_row[c],
+            gamma[c], beta[c], tol[c], max_iter[c],
+            u[c], vel[c], acc[c], extremes[c], iterations[s0:s1],
+            rows_h[r0:r1], rows_state[r0:r1], counters[c], info[c],
+        )  # fmt: skip
+
+
+@dataclass
+class Job:
+    """One case for :func:`run_many`: what :func:`run` takes, by name."""
+
+    model: object
+    motion: object
+    grid: object
+    span: float
+    u0: np.ndarray
+    v0: np.ndarray
+    settings: NewmarkSettings
+    output_every: int = 1
+    stop_time: float | None = None
+
+
 def run(
     model,
     motion,
@@ -701,55 +749,130 @@ def run(
     SimulationError
         As :func:`cranedyn.solve.reference.integrate`, with the same message.
     """
-    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = _parameters(model)
-    n = grid.n_steps
-    every = int(output_every)
-    rows = output_rows(n, every)
-    duration = grid.duration
-    stops = stop_time is not None and stop_time <= duration
+    job = Job(model, motion, grid, span, u0, v0, settings, output_every, stop_time)
+    (outcome,) = run_many([job], progress, chunk_steps)
+    if isinstance(outcome, BaseException):
+        raise outcome
+    return outcome
+
+
+def run_many(
+    jobs: list[Job], progress=None, chunk_steps: int = CHUNK_STEPS
+) -> list[KernelRun | SimulationError]:
+    """:func:`run` for several cases with the same number of modes and the same payload
+    model, one compiled call (:func:`_run_cases`) per chunk of steps for all of them.
+
+    Returns, in order, each case's :class:`KernelRun`, or the :class:`SimulationError` it
+    failed with (the other cases go on). ``progress(done, total)`` counts the steps of all.
+    """
+    if not jobs:
+        return []
+    count = len(jobs)
+    params = [_parameters(job.model) for job in jobs]
+    if len({(p[0], p[6].size) for p in params}) > 1:
+        raise ValueError("run_many needs cases of one payload model and one number of modes")
+    n_steps = np.array([job.grid.n_steps for job in jobs], dtype=np.int64)
+    every = np.array([int(job.output_every) for job in jobs], dtype=np.int64)
+    rows = [output_rows(int(n), int(e)) for n, e in zip(n_steps, every, strict=True)]
+    row_at = np.concatenate([[0], np.cumsum([len(r) for r in rows])]).astype(np.int64)
     # The same "after the stop" test as Result.summary; the row is found chunk by chunk.
-    threshold = stop_threshold(stop_time, duration) if stops else np.inf
-    stop_row = n + 1
-    rows_h = np.empty((len(rows), 1 + len(HISTORY_COLUMNS)))
-    rows_state = np.empty((len(rows), 1, model.n_dof))
-    extremes = _new_extremes()
-    counters = np.zeros(3, dtype=np.int64)
-    info = np.zeros(1)
-    u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(model.n_dof)
-    iterations = np.zeros(min(chunk_steps, n), dtype=np.int64)
-    total_iterations = 0
-    for lo in range(0, n, chunk_steps):
-        hi = min(lo + chunk_steps, n)
-        t = grid.points(lo, hi + 1)
-        drive = Drive.sample(motion, t, span)
-        # Drive.sample marks its first step as a restart; only a real breakpoint is one.
-        drive.restart[0] = lo == 0 or bool(np.isin(t[0], motion.breakpoints))
-        if stop_row > n and t[-1] >= threshold:
-            stop_row = lo + int(np.searchsorted(t, threshold, side="left"))
-        _run(
-            model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
-            drive.t, drive.start, drive.end, drive.on_span, drive.restart,
-            lo, n, every, stop_row, settings.gamma, settings.beta, settings.tol, settings.max_iter,
+    stops = [job.stop_time is not None and job.stop_time <= job.grid.duration for job in jobs]
+    threshold = [
+        stop_threshold(job.stop_time, job.grid.duration) if stop else np.inf
+        for job, stop in zip(jobs, stops, strict=True)
+    ]
+    stop_row = n_steps + 1
+    dof = jobs[0].model.n_dof
+    rows_h = np.empty((int(row_at[-1]), 1 + len(HISTORY_COLUMNS)))
+    rows_state = np.empty((int(row_at[-1]), 1, dof))
+    extremes = np.stack([_new_extremes() for _ in jobs])
+    counters = np.zeros((count, 3), dtype=np.int64)
+    info = np.zeros((count, 1))
+    u = np.array([np.asarray(job.u0, float) for job in jobs])
+    vel = np.array([np.asarray(job.v0, float) for job in jobs])
+    acc = np.zeros((count, dof))
+    columns = [np.array([p[i] for p in params]) for i in range(11)]
+    model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span = columns
+    settings = [job.settings for job in jobs]
+    gamma = np.array([s.gamma for s in settings])
+    beta = np.array([s.beta for s in settings])
+    tol = np.array([s.tol for s in settings])
+    max_iter = np.array([s.max_iter for s in settings], dtype=np.int64)
+    iterations_total = np.zeros(count, dtype=np.int64)
+    failed: list[SimulationError | None] = [None] * count
+    total, done = int(n_steps.sum()), 0
+    for lo in range(0, int(n_steps.max()), chunk_steps):
+        drives = []
+        for c, job in enumerate(jobs):
+            hi = min(lo + chunk_steps, int(n_steps[c]))
+            if failed[c] is not None or lo >= hi:
+                drives.append(None)
+                continue
+            t = job.grid.points(lo, hi + 1)
+            drive = Drive.sample(job.motion, t, job.span)
+            # Drive.sample marks its first step as a restart; only a real breakpoint is one.
+            drive.restart[0] = lo == 0 or bool(np.isin(t[0], job.motion.breakpoints))
+            if stop_row[c] > n_steps[c] and t[-1] >= threshold[c]:
+                stop_row[c] = lo + int(np.searchsorted(t, threshold[c], side="left"))
+            drives.append(drive)
+        live = [d for d in drives if d is not None]
+        if not live:
+            break  # every case left has failed
+        point_at = _offsets([0 if d is None else len(d.t) for d in drives])
+        step_at = _offsets([0 if d is None else d.n_steps for d in drives])
+        iterations = np.zeros(int(step_at[-1]), dtype=np.int64)
+        _run_cases(
+            model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+            np.concatenate([d.t for d in live]),
+            np.concatenate([d.start for d in live]),
+            np.concatenate([d.end for d in live]),
+            np.concatenate([d.on_span for d in live]),
+            np.concatenate([np.asarray(d.restart, dtype=bool) for d in live]),
+            point_at, step_at, row_at,
+            np.full(count, lo, dtype=np.int64), n_steps, every, stop_row,
+            gamma, beta, tol, max_iter,
             u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
         )  # fmt: skip
-        if counters[1] != OK:
-            step = int(counters[2])
-            _fail(int(counters[1]), float(drive.t[step + 1]), float(info[0]), settings)
-        total_iterations += int(iterations[: hi - lo].sum())
+        for c, drive in enumerate(drives):
+            if drive is None:
+                continue
+            iterations_total[c] += int(iterations[step_at[c] : step_at[c + 1]].sum())
+            if counters[c, 1] != OK:
+                step = int(counters[c, 2])
+                try:
+                    _fail(int(counters[c, 1]), float(drive.t[step + 1]), float(info[c, 0]),
+                          settings[c])  # fmt: skip
+                except SimulationError as exc:
+                    failed[c] = exc
+            done += drive.n_steps
         if progress is not None:
-            progress(hi, n)
-    summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes), strict=True))
-    if not stops:
-        for key in ("max_abs_swing_after_stop_rad", *STOP_STATE):
-            summary[key] = None
-    return KernelRun(
-        rows=rows,
-        time=rows_h[:, 0],
-        histories={name: rows_h[:, j + 1] for j, name in enumerate(HISTORY_COLUMNS)},
-        u=rows_state[:, 0, :],
-        extremes=summary,
-        newton_iterations=total_iterations,
-    )
+            progress(done, total)
+    out: list[KernelRun | SimulationError] = []
+    for c in range(count):
+        if failed[c] is not None:
+            out.append(failed[c])
+            continue
+        summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes[c]), strict=True))
+        if not stops[c]:
+            for key in ("max_abs_swing_after_stop_rad", *STOP_STATE):
+                summary[key] = None
+        mine_h = rows_h[row_at[c] : row_at[c + 1]]
+        out.append(
+            KernelRun(
+                rows=rows[c],
+                time=mine_h[:, 0],
+                histories={name: mine_h[:, j + 1] for j, name in enumerate(HISTORY_COLUMNS)},
+                u=rows_state[row_at[c] : row_at[c + 1], 0, :],
+                extremes=summary,
+                newton_iterations=int(iterations_total[c]),
+            )
+        )
+    return out
+
+
+def _offsets(sizes: list[int]) -> np.ndarray:
+    """Start of each of consecutive blocks of ``sizes``, and the end: shape (len + 1,)."""
+    return np.concatenate([[0], np.cumsum(sizes)]).astype(np.int64)
 
 
 def integrate(

@@ -236,6 +236,12 @@ def _simulate_streamed(
         stop_time=motion.stop_time,
         progress=progress,
     )
+    return _kernel_result(scenario, model, motion, grid, run, dt)
+
+
+def _kernel_result(scenario: Scenario, model, motion, grid, run, dt: float) -> Result:
+    """The Result of a kernel run (:class:`cranedyn.solve.kernel.KernelRun`) at step ``dt``
+    (s) on ``grid``."""
     return Result(
         scenario=scenario,
         time=run.time,
@@ -290,22 +296,90 @@ def simulate_many(
 
 def run_cases(scenarios: Sequence[Scenario], summary_only: bool = False) -> list[Any]:
     """:func:`simulate_many` that never raises for a failing case: its exception takes the
-    Result's place in the list (for the sweep workers, where a failing case is data)."""
-    out: list[Any] = []
-    for scenario in scenarios:
+    Result's place in the list (for the sweep workers, where a failing case is data).
+
+    Kernel cases of one payload model and one number of modes run together
+    (:func:`cranedyn.solve.kernel.run_many`); the others (the reference integrator, a
+    tolerance, an error estimate: several runs each) one by one.
+    """
+    out: list[Any] = [None] * len(scenarios)
+    groups: dict[tuple[str, int], list[int]] = {}
+    for i, scenario in enumerate(scenarios):
+        sim = scenario.simulation
+        if sim.integrator == "kernel" and sim.tolerance is None and not sim.error_estimate:
+            groups.setdefault((sim.model, sim.modes), []).append(i)
+            continue
         try:
-            out.append(_guarded_case(scenario, summary_only))
+            out[i] = _guarded_case(scenario, summary_only)
         except Exception as exc:  # noqa: BLE001 - handed back to the caller
-            out.append(exc)
+            out[i] = exc
+    for members in groups.values():
+        ran = _kernel_cases([scenarios[i] for i in members], summary_only)
+        for i, outcome in zip(members, ran, strict=True):
+            out[i] = outcome
+    return out
+
+
+def _kernel_cases(scenarios: Sequence[Scenario], summary_only: bool) -> list[Any]:
+    """Kernel runs of one payload model and one number of modes, in one batch."""
+    from . import kernel as kernels
+
+    out: list[Any] = [None] * len(scenarios)
+    jobs, members, setups = [], [], []
+    for i, scenario in enumerate(scenarios):
+        try:
+            setup = _guarded_setup(scenario)
+        except Exception as exc:  # noqa: BLE001 - handed back to the caller
+            out[i] = exc
+            continue
+        model, motion, grid, u0, v0, settings = setup
+        every = _rows_every(scenario, summary_only) or scenario.simulation.output_every
+        span = scenario.girder.length
+        jobs.append(
+            kernels.Job(model, motion, grid, span, u0, v0, settings, every, motion.stop_time)
+        )
+        members.append(i)
+        setups.append(setup)
+    try:
+        with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+            ran = kernels.run_many(jobs)
+    except Exception as exc:  # noqa: BLE001 - e.g. a model without a kernel: every case fails
+        ran = [exc] * len(jobs)
+    for i, setup, outcome in zip(members, setups, ran, strict=True):
+        if isinstance(outcome, BaseException):
+            out[i] = outcome
+            continue
+        scenario = scenarios[i]
+        model, motion, grid = setup[:3]
+        try:
+            result = _kernel_result(scenario, model, motion, grid, outcome, scenario.simulation.dt)
+            out[i] = _checked(result)
+        except Exception as exc:  # noqa: BLE001 - handed back to the caller
+            out[i] = exc
     return out
 
 
 @numerical_failures_as_errors
+def _guarded_setup(scenario: Scenario):
+    return _setup(scenario)
+
+
+@numerical_failures_as_errors
+def _checked(result: Result) -> Result:
+    """``result`` after the finiteness checks of :func:`simulate`."""
+    return result
+
+
+@numerical_failures_as_errors
 def _guarded_case(scenario: Scenario, summary_only: bool) -> Result:
-    every = None
+    return _simulate_one(scenario, None, _rows_every(scenario, summary_only))
+
+
+def _rows_every(scenario: Scenario, summary_only: bool) -> int | None:
+    """The ``output_every`` of a summary-only run (rows 0 and the last only), or None."""
     if summary_only and not _summary_needs_rows(scenario):
-        every = MAX_STEPS + 1  # rows 0 and the last only (output_rows keeps the last)
-    return _simulate_one(scenario, None, every)
+        return MAX_STEPS + 1  # output_rows keeps the last row
+    return None
 
 
 def _summary_needs_rows(scenario: Scenario) -> bool:
