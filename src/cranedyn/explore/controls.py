@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import ScenarioError
+from ..scenario.schema import PROFILE_KEYS as NEEDED_KEYS
 
 #: most rows of time histories a run keeps for the plots (sets ``simulation.output_every``)
 MAX_ROWS = 2000
@@ -37,17 +38,12 @@ SHAPER_LABELS = {"none": "none", "zv": "ZV", "zvd": "ZVD", "zvdd": "ZVDD", "ei":
 #: the profile value of a scenario whose motion is a ``[[motion.moves]]`` sequence
 MOVES = "moves"
 
-#: the motion keys each profile takes from the controls; the controls' other motion keys are
-#: left out of the scenario (a table or a sequence of moves gives the positions itself)
+#: the motion keys each profile takes from the controls (those the schema says it needs); the
+#: controls' other motion keys are left out of the scenario (a table or a sequence of moves
+#: gives the positions itself)
 PROFILE_KEYS = {
-    "constant": ("motion.max_speed", "motion.accel_time", "motion.distance"),
-    "ramp": ("motion.max_speed", "motion.accel_time", "motion.distance"),
-    "sine": ("motion.max_speed", "motion.accel_time", "motion.distance"),
-    "scurve": ("motion.max_speed", "motion.max_accel", "motion.max_jerk", "motion.distance"),
-    "uniform": ("motion.max_speed", "motion.distance"),
-    "table": (),
-    MOVES: (),
-}
+    profile: tuple(f"motion.{key}" for key in keys) for profile, keys in NEEDED_KEYS.items()
+} | {"table": (), MOVES: ()}
 MOTION_KEYS = {key for keys in PROFILE_KEYS.values() for key in keys}
 MODEL_LABELS = {
     "force": "force (moving load)",

@@ -555,7 +555,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
     m, L = s.motion, s.girder.length
     if m.moves is not None:
         problems.extend(_moves_problems(s))
-    elif m.profile in _NEEDS:
+    elif m.profile in PROFILE_KEYS:
         problems.extend(_move_problems(m, "motion"))
     elif m.max_accel is not None or m.max_jerk is not None:
         key = "max_accel" if m.max_accel is not None else "max_jerk"
@@ -649,7 +649,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
 
 
 #: the keys each single-move profile needs, and the keys only some profiles use
-_NEEDS = {
+PROFILE_KEYS = {
     "constant": ("max_speed", "distance", "accel_time"),
     "ramp": ("max_speed", "distance", "accel_time"),
     "sine": ("max_speed", "distance", "accel_time"),
@@ -676,7 +676,7 @@ def _move_problems(m: Any, where: str) -> list[tuple[str, str]]:
             )
         ]
     problems = []
-    for key in _NEEDS[m.profile]:
+    for key in PROFILE_KEYS[m.profile]:
         if getattr(m, key) is None:
             unit = _unit_of(Scenario, ("motion", key))
             sign = "non-zero" if key == "distance" else "> 0"
