@@ -167,9 +167,9 @@ def test_run_warns_once_on_stderr_near_resonance(short_qd300, tmp_path, capsys):
     path.write_text(near.to_toml())
     main(["run", str(path), "--json"])  # returns normally: the exit code stays 0
     captured = capsys.readouterr()
-    lines = captured.err.strip().splitlines()
+    # the run's own warnings (e.g. dt_too_coarse_modes for this coarse run) follow it
+    lines = [x for x in captured.err.strip().splitlines() if "resonance" in x]
     assert len(lines) == 1 and lines[0].startswith("warning: cable length")
-    assert "resonance" in lines[0]
     json.loads(captured.out)
     # A zero margin switches the warning off; far from resonance there is none.
     assert resonance_warning(near.replace({"simulation.resonance_margin": 0.0})) is None

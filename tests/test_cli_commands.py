@@ -72,7 +72,8 @@ def test_run_csv_and_quiet(short_file, tmp_path, capsys):
     assert _cli(["run", str(short_file), "--csv", str(target), "--quiet"]) == 0
     captured = capsys.readouterr()
     assert str(target) in captured.out
-    assert captured.err == ""  # no progress bar when output is not a terminal
+    # no progress bar when output is not a terminal: only the run's one-line warnings
+    assert all(line.startswith("warning: ") for line in captured.err.splitlines())
     with target.open(newline="") as fh:
         rows = list(csv.reader(fh))
     assert rows[0][0] == "time_s" and "midspan_deflection_m" in rows[0]

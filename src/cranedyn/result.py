@@ -224,6 +224,7 @@ class Result:
         # Replacing any of the run's data makes a cached summary and section histories stale.
         self.__dict__.pop("_summary", None)
         self.__dict__.pop("_sections", None)
+        self.__dict__.pop("_warnings", None)
         object.__setattr__(self, name, value)
 
     def __getitem__(self, name: str) -> np.ndarray:
@@ -295,6 +296,18 @@ class Result:
             "trolley_stop_time_s": self.stop_time,
         }
         out.update(self.extremes)
+        if "min_rope_tension_N" not in out:
+            # from the kept rows (the integrators take it step by step when they know it),
+            # placed beside the maximum
+            low = float(h["rope_tension"].min())
+            out = {
+                **{k: v for k, v in out.items()},
+                "min_rope_tension_N": low,
+            }
+            order = list(out)
+            order.remove("min_rope_tension_N")
+            order.insert(order.index("max_rope_tension_N") + 1, "min_rope_tension_N")
+            out = {k: out[k] for k in order}
         if stops:
             out["residual_swing_amplitude_rad"] = free_swing_amplitude(
                 out["swing_angle_at_stop_rad"],
@@ -313,7 +326,21 @@ class Result:
         out.update(fatigue_summary(self))
         out["steps"] = int(self.stats.get("steps", len(t) - 1))
         out.update(run_summary(self.stats))
+        from .model.checks import run_warnings
+
+        found = run_warnings(self.scenario, out)
+        self.__dict__["_warnings"] = found
+        out["warnings"] = [w.code for w in found]
         return out
+
+    @property
+    def warnings(self) -> list:
+        """The run's warnings (:class:`cranedyn.model.checks.RunWarning`: ``code`` and a
+        one-line ``message``): lift-off, a slack rope, a time step too coarse for the swing or
+        the girder modes at ``simulation.accuracy``, the deflection limit exceeded. Their
+        codes are the summary's ``warnings``."""
+        self.summary()
+        return list(self.__dict__["_warnings"])
 
     # -- conversion and output ------------------------------------------------------------
     def to_xarray(self):

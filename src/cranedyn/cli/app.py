@@ -35,7 +35,12 @@ def _root() -> None:
 
 def _print_summary(summary: dict) -> None:
     for key, value in summary.items():
-        text = f"{value:.6g}" if isinstance(value, float) else str(value)
+        if isinstance(value, float):
+            text = f"{value:.6g}"
+        elif isinstance(value, list):
+            text = ", ".join(map(str, value)) or "none"
+        else:
+            text = str(value)
         typer.echo(f"  {key:<36} {text}")
 
 
@@ -63,7 +68,7 @@ def run(
     from ..scenario import load_scenario
     from ..solve.simulate import simulate
     from .progress import ProgressBar
-    from .study import output_file
+    from .study import output_file, print_warnings
 
     loaded = load_scenario(scenario)
     # --out writes netCDF whatever the name, so a name that says otherwise is a mistake.
@@ -73,6 +78,7 @@ def run(
     _warn_resonance(loaded)
     with ProgressBar("simulating", enabled=False if quiet else None) as bar:
         result = simulate(loaded, progress=bar.steps)
+    print_warnings(result)
     if out is not None:
         result.to_netcdf(out)
     if csv is not None:

@@ -30,6 +30,12 @@ DEMO_NUMBERS = (
 )
 
 
+def print_warnings(result) -> None:
+    """Each warning of a run (``Result.warnings``) as one line on stderr."""
+    for warning in result.warnings:
+        typer.echo(f"warning: {warning}", err=True)
+
+
 def output_folder(path: Path, option: str = "--out") -> Path:
     """Check that ``path`` can be used as an output folder (created if missing)."""
     if path.exists() and not path.is_dir():
@@ -88,6 +94,7 @@ def demo_command(out: Path, scenario: Path | None, quiet: bool) -> None:
         result = simulate(loaded, progress=bar.steps)
     elapsed = time.perf_counter() - started
     summary = result.summary()
+    print_warnings(result)
     with _writing(f"into '{out}'"):
         result.to_netcdf(out / "results.nc")
         result.to_csv(out / "time_histories.csv")

@@ -9,6 +9,7 @@ naming the field, the bad value, what is allowed and the unit.
 from __future__ import annotations
 
 import difflib
+import math
 import reprlib
 import tomllib
 import typing
@@ -303,6 +304,20 @@ class Simulation(_Section):
         ge=1,
         # no run has more steps (motion.MAX_STEPS): a larger k keeps the first and last row
         le=MAX_STEPS,
+    )
+    accuracy: float = _field(
+        0.01,
+        "1",
+        "largest relative period error the time step may give the swing and the highest "
+        "retained girder mode (the run warns beyond it)",
+        gt=0,
+    )
+    memory_budget: float = _field(
+        2e9,
+        "B",
+        "largest memory the time histories of a run may need; a run needing more is refused "
+        "before it starts (raise simulation.output_every)",
+        gt=0,
     )
     resonance_margin: float = _field(
         0.1,
@@ -800,6 +815,67 @@ def _check_consistency(s: Scenario) -> None:
     motion = trolley_motion(s)
     duration = s.simulation.duration if s.simulation.duration is not None else motion.end_time
     check_step_count(motion.breakpoints, duration, s.simulation.dt)
+    check_memory(s, duration / s.simulation.dt + len(motion.breakpoints))
+
+
+#: unknowns beyond the girder's N modal coordinates, per model
+_EXTRA_DOF = {"force": 0, "mass": 0, "pendulum": 1, "elastic_pendulum": 2}
+
+
+def _bytes_per_row(s: Scenario) -> float:
+    """Memory (bytes) per stored row of a run's histories; see :func:`history_bytes`."""
+    sim = s.simulation
+    dof = sim.modes + _EXTRA_DOF[sim.model]
+    if sim.integrator == "kernel":
+        return 16 * (11 + dof)
+    return 10 * (3 * dof + 4 * sim.modes + 18)
+
+
+def history_bytes(s: Scenario, steps: float) -> float:
+    """Memory (bytes) a run of ``steps`` steps needs for its time histories.
+
+    Counted from the arrays each integrator holds, 8 bytes per float, times the measured
+    ratio of peak memory to that count (docs/performance.md, "Memory of the histories"):
+
+    - kernel: per kept row the time, the 10 histories and the n_dof state (rows_h,
+      rows_state), and as much again for the summary's temporaries (measured 288 B per row for
+      n_dof = 11, against 16 (11 + n_dof) = 352 here);
+    - reference: per step u, u̇, ü (3 n_dof), the mode shapes at the trolley and q (4 N), the
+      sampled drive (7) and the histories (11), times 1.25 (measured 833 B per step for N = 10,
+      n_dof = 11, against 910 here), whatever ``output_every``.
+    """
+    sim = s.simulation
+    rows = steps / sim.output_every + 2 if sim.integrator == "kernel" else steps + 1
+    return rows * _bytes_per_row(s)
+
+
+def check_memory(s: Scenario, steps: float) -> None:
+    """Refuse a run whose histories would need more than ``simulation.memory_budget``."""
+    sim = s.simulation
+    need = history_bytes(s, steps)
+    if need <= sim.memory_budget:
+        return
+    budget = f"simulation.memory_budget = {sim.memory_budget:.3g} B"
+    size = f"about {need / 1e9:.3g} GB, more than {budget}"
+    if sim.integrator == "kernel":
+        # rows = steps / k + 2 must fit in the budget
+        room = sim.memory_budget / _bytes_per_row(s) - 2
+        fix = (
+            f"set simulation.output_every >= {math.ceil(steps / room)} (the summary still "
+            "covers every step), or raise simulation.memory_budget"
+            if room >= 1
+            else "raise simulation.memory_budget"
+        )
+        raise ScenarioError(
+            f"simulation.output_every = {sim.output_every} is not allowed for this run: its "
+            f"{steps:.3g} steps keep time histories of {size}; {fix}"
+        )
+    raise ScenarioError(
+        f"simulation.integrator = 'reference' is not allowed for this run: it keeps all "
+        f"{steps:.3g} steps in memory ({size}), whatever simulation.output_every; use "
+        "integrator 'kernel' with a larger simulation.output_every, a larger simulation.dt, "
+        "or raise simulation.memory_budget"
+    )
 
 
 def _section_problems(s: Scenario) -> list[tuple[str, str]]:

@@ -1,0 +1,148 @@
+"""Warnings about a run: input that is unphysical or under-resolved, said in one line each.
+
+A warning never stops a run; it is a :class:`RunWarning` with a stable ``code`` (listed in the
+summary's ``warnings``) and a one-line ``message`` (printed on stderr by the command line).
+
+Codes
+-----
+``wheel_lift_off``
+    The wheel load went negative: the trolley would lift off the girder (the model assumes it
+    stays on the rail).
+``slack_rope``
+    The rope tension went negative: a real rope would go slack (the rigid cable of
+    ``pendulum`` pushes; the elastic rope of ``elastic_pendulum`` is compressed).
+``dt_too_coarse_swing``, ``dt_too_coarse_modes``
+    The time step lets Newmark's period error of the swing, or of the highest retained girder
+    mode, exceed ``simulation.accuracy``.
+``deflection_limit_exceeded``
+    L / δ_max is below ``girder.deflection_limit_ratio``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .girder import ModalGirder
+
+
+@dataclass(frozen=True)
+class RunWarning:
+    """One warning: a stable ``code`` and a one-line ``message``."""
+
+    code: str
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.code}: {self.message}"
+
+
+def newmark_period_error(omega_dt, gamma: float = 0.5, beta: float = 0.25) -> np.ndarray:
+    """Relative period error ``T̄/T − 1`` of the Newmark method on an undamped oscillator.
+
+    ``omega_dt`` is Ω = ωΔt (array or scalar). The free response of Newmark(γ, β) on
+    ``ü + ω² u = 0`` is ``λⁿ`` with λ the roots of ``λ² − 2A₁λ + A₂ = 0``,
+    ``A₁ = 1 − (γ + ½)Ω² / (2D)``, ``A₂ = 1 − (γ − ½)Ω² / D``, ``D = 1 + βΩ²`` (Hilber and
+    Hughes 1978; Hughes, The Finite Element Method, 9.3). With λ = r e^{±iΩ̄} the numerical
+    period is 2πΔt/Ω̄, so the error is Ω/Ω̄ − 1, with ``cos Ω̄ = A₁/√A₂``. For γ = ½, β = ¼
+    this is ``(Ω/2) / arctan(Ω/2) − 1 ≈ Ω²/12``. Real roots (no oscillation left) give inf.
+    """
+    w = np.asarray(omega_dt, dtype=float)
+    d = 1 + beta * w**2
+    a1 = 1 - (gamma + 0.5) * w**2 / (2 * d)
+    a2 = 1 - (gamma - 0.5) * w**2 / d
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c = a1 / np.sqrt(a2)
+        error = np.where(np.abs(c) < 1, w / np.arccos(np.clip(c, -1, 1)) - 1, np.inf)
+    return np.where(w == 0, 0.0, error)
+
+
+def largest_step(omega: float, accuracy: float, gamma: float, beta: float) -> float:
+    """The largest Δt (s) for which the period error at ``omega`` (rad/s) is <= ``accuracy``."""
+    from scipy.optimize import brentq
+
+    # The error grows monotonically with Ω up to the loss of oscillation (below Ω = 2π, where
+    # Ω̄ reaches π for the trapezoidal rule at Ω → ∞, and sooner for γ > ½).
+    hi = 1.0
+    while newmark_period_error(hi, gamma, beta) < accuracy and hi < 1e6:
+        hi *= 2
+    w = brentq(lambda x: float(newmark_period_error(x, gamma, beta)) - accuracy, 0.0, hi)
+    return w / omega
+
+
+def time_step_warnings(scenario) -> list[RunWarning]:
+    """``dt_too_coarse_swing`` and ``dt_too_coarse_modes`` for a scenario, before it runs."""
+    sim = scenario.simulation
+    accuracy, dt = sim.accuracy, sim.dt
+    gamma, beta = sim.newmark_gamma, sim.newmark_beta
+    out = []
+    if sim.model in ("pendulum", "elastic_pendulum"):
+        # the swing's linear frequency on a rigid support; the girder barely changes it
+        omega = math.sqrt(sim.gravity / scenario.payload.cable_length)
+        error = float(newmark_period_error(omega * dt, gamma, beta))
+        if error > accuracy:
+            out.append(
+                RunWarning(
+                    "dt_too_coarse_swing",
+                    f"simulation.dt = {dt:g} s is too coarse for the swing (period "
+                    f"{2 * math.pi / omega:.3g} s): its period error is {error:.2g}, more than "
+                    f"simulation.accuracy = {accuracy:g}; dt <= "
+                    f"{largest_step(omega, accuracy, gamma, beta):.2g} s resolves it",
+                )
+            )
+    omega = ModalGirder.from_scenario(scenario).omega
+    errors = newmark_period_error(omega * dt, gamma, beta)
+    if errors[-1] > accuracy:
+        good = int(np.sum(errors <= accuracy))  # the error grows with the mode number
+        which = f"mode {len(omega)}" if good == len(omega) - 1 else (
+            f"modes {good + 1} to {len(omega)}")  # fmt: skip
+        advice = f"simulation.modes = {good} keeps only resolved modes, or " if good else ""
+        out.append(
+            RunWarning(
+                "dt_too_coarse_modes",
+                f"simulation.dt = {dt:g} s is too coarse for girder {which} of "
+                f"{len(omega)}: the period error of mode {len(omega)} (period "
+                f"{2 * math.pi / omega[-1]:.3g} s) is {errors[-1]:.2g}, more than "
+                f"simulation.accuracy = {accuracy:g}; {advice}dt <= "
+                f"{largest_step(omega[-1], accuracy, gamma, beta):.2g} s resolves every mode",
+            )
+        )
+    return out
+
+
+def run_warnings(scenario, summary: dict[str, Any]) -> list[RunWarning]:
+    """Every warning of a finished run, from its scenario and its summary (extremes over
+    every step: ``min_wheel_load_N``, ``min_rope_tension_N``, ``deflection_limit_exceeded``)."""
+    out = []
+    wheel = summary.get("min_wheel_load_N")
+    if wheel is not None and wheel < 0:
+        out.append(
+            RunWarning(
+                "wheel_lift_off",
+                f"the wheel load goes negative (min {wheel:.4g} N): the trolley would lift off "
+                "the girder, which the model does not allow for; the results past that "
+                "moment are not physical",
+            )
+        )
+    rope = summary.get("min_rope_tension_N")
+    if rope is not None and rope < 0 and scenario.simulation.model != "force":
+        out.append(
+            RunWarning(
+                "slack_rope",
+                f"the rope tension goes negative (min {rope:.4g} N): a real rope would go "
+                f"slack, which the {scenario.simulation.model} model does not allow for",
+            )
+        )
+    out.extend(time_step_warnings(scenario))
+    if summary.get("deflection_limit_exceeded"):
+        out.append(
+            RunWarning(
+                "deflection_limit_exceeded",
+                f"L / delta_max = {summary['deflection_ratio']:.4g} is below "
+                f"girder.deflection_limit_ratio = {summary['deflection_limit_ratio']:g}",
+            )
+        )
+    return out
