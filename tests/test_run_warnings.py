@@ -151,7 +151,7 @@ def test_warnings_survive_a_saved_file(tmp_path, short_qd300):
 
 
 def test_the_reviews_tiny_step_is_refused_naming_output_every(qd300):
-    # dt = 3.5e-6 s over the 70 s move: 2e7 steps, 7 GB of histories (it peaked at 5.9 GB)
+    # dt = 3.5e-6 s over the 70 s move: 2e7 steps, 8 GB estimated (it peaked at 5.9 GB)
     with pytest.raises(ScenarioError) as info:
         qd300.replace({"simulation.dt": 3.5e-6})
     text = str(info.value)
@@ -165,10 +165,11 @@ def test_the_reviews_tiny_step_is_refused_naming_output_every(qd300):
 
 def test_the_budget_is_configurable(qd300):
     small = {"simulation.memory_budget": 1e6}
-    with pytest.raises(ScenarioError, match="output_every >= 25"):
-        # 69 795 steps + 5 breakpoints at 16 (11 + 11) B per kept row: k = 25 keeps 2794 rows
+    with pytest.raises(ScenarioError, match="output_every >= 28"):
+        # 69 795 steps + 5 breakpoints at 16 (11 + 11 + 3) B per kept row: k = 28 keeps 2495
+        # rows (998 000 B), k = 27 2587 rows (1 034 800 B)
         qd300.replace(small)
-    assert qd300.replace({**small, "simulation.output_every": 25})
+    assert qd300.replace({**small, "simulation.output_every": 28})
     with pytest.raises(ScenarioError, match="^simulation.integrator = 'reference' is not"):
         qd300.replace({**small, "simulation.integrator": "reference"})
     with pytest.raises(ScenarioError, match="raise simulation.memory_budget$"):

@@ -826,9 +826,11 @@ def _bytes_per_row(s: Scenario) -> float:
     """Memory (bytes) per stored row of a run's histories; see :func:`history_bytes`."""
     sim = s.simulation
     dof = sim.modes + _EXTRA_DOF[sim.model]
+    # moment, stress and deflection at each output section (midspan by default)
+    sections = 3 * len(s.sections)
     if sim.integrator == "kernel":
-        return 16 * (11 + dof)
-    return 10 * (3 * dof + 4 * sim.modes + 18)
+        return 16 * (11 + dof + sections)
+    return 10 * (3 * dof + 4 * sim.modes + 18 + sections)
 
 
 def history_bytes(s: Scenario, steps: float) -> float:
@@ -837,12 +839,13 @@ def history_bytes(s: Scenario, steps: float) -> float:
     Counted from the arrays each integrator holds, 8 bytes per float, times the measured
     ratio of peak memory to that count (docs/performance.md, "Memory of the histories"):
 
-    - kernel: per kept row the time, the 10 histories and the n_dof state (rows_h,
-      rows_state), and as much again for the summary's temporaries (measured 288 B per row for
-      n_dof = 11, against 16 (11 + n_dof) = 352 here);
+    - kernel: per kept row the time, the 10 histories, the n_dof state (rows_h, rows_state)
+      and the 3 section histories per output section, and as much again for the summary's
+      temporaries (measured 289 B per row for n_dof = 11 and one section, against
+      16 (11 + n_dof + 3) = 400 here);
     - reference: per step u, u̇, ü (3 n_dof), the mode shapes at the trolley and q (4 N), the
-      sampled drive (7) and the histories (11), times 1.25 (measured 833 B per step for N = 10,
-      n_dof = 11, against 910 here), whatever ``output_every``.
+      sampled drive (7), the histories (11) and the section histories, times 1.25 (measured
+      833 B per step for N = 10, n_dof = 11, against 940 here), whatever ``output_every``.
     """
     sim = s.simulation
     rows = steps / sim.output_every + 2 if sim.integrator == "kernel" else steps + 1
