@@ -73,10 +73,11 @@ def largest_step(omega: float, accuracy: float, gamma: float, beta: float) -> fl
     return w / omega
 
 
-def time_step_warnings(scenario) -> list[RunWarning]:
-    """``dt_too_coarse_swing`` and ``dt_too_coarse_modes`` for a scenario, before it runs."""
+def time_step_warnings(scenario, dt: float | None = None) -> list[RunWarning]:
+    """``dt_too_coarse_swing`` and ``dt_too_coarse_modes`` for a scenario at the step ``dt``
+    (s; default ``simulation.dt``)."""
     sim = scenario.simulation
-    accuracy, dt = sim.accuracy, sim.dt
+    accuracy, dt = sim.accuracy, sim.dt if dt is None else dt
     gamma, beta = sim.newmark_gamma, sim.newmark_beta
     out = []
     if sim.model in ("pendulum", "elastic_pendulum"):
@@ -136,7 +137,8 @@ def run_warnings(scenario, summary: dict[str, Any]) -> list[RunWarning]:
                 f"slack, which the {scenario.simulation.model} model does not allow for",
             )
         )
-    out.extend(time_step_warnings(scenario))
+    # the step the run took (simulation.tolerance chooses it)
+    out.extend(time_step_warnings(scenario, summary.get("dt_s")))
     if summary.get("deflection_limit_exceeded"):
         out.append(
             RunWarning(
