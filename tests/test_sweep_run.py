@@ -187,6 +187,54 @@ def test_export_csv_and_parquet(small, tmp_path):
         export_summary(path, tmp_path / "summary.xlsx")
 
 
+def test_export_keeps_whole_numbers_and_booleans(small, tmp_path):
+    sweep, path, _ = small
+    csv = export_summary(path, tmp_path / "summary.csv")
+    header, first = csv.read_text().splitlines()[:2]
+    row = dict(zip(header.split(","), first.split(","), strict=True))
+    expected = direct_result(sweep.cases[0].scenario).summary()
+    assert row["steps"] == str(expected["steps"]) and row["modes"] == str(expected["modes"])
+    parquet = pd.read_parquet(export_summary(path, tmp_path / "summary.parquet"))
+    assert str(parquet["steps"].dtype) == "Int64" and str(parquet["modes"].dtype) == "Int64"
+    assert parquet["max_midspan_deflection_m"].dtype == np.float64
+
+
+def test_summary_table_turns_kinds_back_and_failures_into_na():
+    import xarray as xr
+
+    from cranedyn.sweep.run import metric_kinds
+    from cranedyn.sweep.store import summary_table
+
+    assert metric_kinds({"a": True, "b": 3, "c": 1.0, "d": None}) == {"a": "bool", "b": "int"}
+    ds = xr.Dataset(
+        {
+            "status": ("case", np.array(["done", "failed"], dtype=object)),
+            "error": ("case", np.array(["", "x"], dtype=object)),
+            "flag": ("case", [1.0, np.nan], {"value_kind": "bool"}),
+            "count": ("case", [7.0, np.nan], {"value_kind": "int"}),
+        },
+        coords={"case": [0, 1]},
+        attrs={"axes": [], "metrics": ["flag", "count"]},
+    )
+    table = summary_table(ds)
+    assert table["flag"].tolist()[0] is True and table["flag"].isna().tolist() == [False, True]
+    assert table["count"].tolist()[0] == 7 and str(table["count"].dtype) == "Int64"
+    assert table.to_csv(index=False).splitlines()[1:] == ["0,done,,True,7", "1,failed,x,,"]
+
+
+def test_xarray_opens_a_store_without_a_warning(small):
+    import warnings
+
+    import xarray as xr
+
+    _, path, _ = small
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # the "consolidated metadata" RuntimeWarning
+        ds = xr.open_zarr(str(path))
+    assert set(ds.attrs["metrics"]) <= set(ds.data_vars)
+    assert "max_midspan_deflection_m" in ds.data_vars
+
+
 def test_plots_lines_and_heatmap(small):
     _, path, _ = small
     ds = open_sweep(path)

@@ -38,6 +38,19 @@ def numeric_metrics(summary: Mapping[str, Any]) -> dict[str, float]:
     return out
 
 
+def metric_kinds(summary: Mapping[str, Any]) -> dict[str, str]:
+    """``"int"`` or ``"bool"`` for the summary entries that are whole numbers or booleans
+    (``steps``, ``modes``, ``deflection_limit_exceeded``): stored as floats like every metric,
+    exported back as what they are."""
+    kinds = {}
+    for key, value in summary.items():
+        if isinstance(value, (bool, np.bool_)):
+            kinds[key] = "bool"
+        elif isinstance(value, (int, np.integer)):
+            kinds[key] = "int"
+    return kinds
+
+
 def run_batch(
     cases: Sequence[tuple[int, dict[str, Any]]],
     history_time: np.ndarray | None = None,
@@ -58,10 +71,11 @@ def run_batch(
     -------
     list of dict
         One per case: ``index``, ``status`` (``done`` or ``failed``), ``error`` (message or
-        ``""``), ``metrics`` (name -> float) and ``histories`` (name -> array over
-        ``history_time``, NaN past the case's end; empty without a grid), ``seconds`` and
-        ``cpu_seconds`` (the batch's wall and CPU time on the worker, shared among its cases
-        in proportion to their steps: the kernel runs them in one call).
+        ``""``), ``metrics`` (name -> float), ``kinds`` (:func:`metric_kinds`) and
+        ``histories`` (name -> array over ``history_time``, NaN past the case's end; empty
+        without a grid), ``seconds`` and ``cpu_seconds`` (the batch's wall and CPU time on
+        the worker, shared among its cases in proportion to their steps: the kernel runs them
+        in one call).
     """
     import time
 
@@ -101,6 +115,7 @@ def run_batch(
                 "status": "done",
                 "error": "",
                 "metrics": numeric_metrics(outcome.summary()),
+                "kinds": metric_kinds(outcome.summary()),
                 "histories": histories,
                 **share,
             }

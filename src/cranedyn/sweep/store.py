@@ -136,7 +136,8 @@ class SweepStore:
 
         self.path = path
         self._lock_fd = lock_fd
-        self.group = zarr.open_group(str(path), mode="r+", zarr_format=3)
+        # The arrays' own metadata: the consolidated copy lags behind arrays created here.
+        self.group = zarr.open_group(str(path), mode="r+", zarr_format=3, use_consolidated=False)
         attrs = dict(self.group.attrs)
         self.attrs = attrs
         self.n = int(self.group["status"].shape[0])
@@ -307,6 +308,7 @@ class SweepStore:
                     dimension_names=("case", "time"),
                     attributes={"units": unit, "long_name": long_name},
                 )
+            _consolidate(tmp)
             os.rename(tmp, path)
         except BaseException:
             shutil.rmtree(tmp, ignore_errors=True)
@@ -347,13 +349,16 @@ class SweepStore:
         return {s: int(np.sum(self._status == s)) for s in (PENDING, DONE, FAILED)}
 
     # -- writing -------------------------------------------------------------------------
-    def _ensure_metric(self, name: str) -> None:
+    def _ensure_metric(self, name: str, kind: str | None = None) -> None:
         if name in self.metrics:
             return
         unit = metric_unit(name)
         attrs = {"long_name": name.replace("_", " ")}
         if unit:
             attrs["units"] = unit
+        if kind:
+            # stored as float64 (NaN for a failed case); exported as an integer or a boolean
+            attrs["value_kind"] = kind
         if name not in self.group:
             self.group.create_array(
                 name,
@@ -381,11 +386,17 @@ class SweepStore:
         else:
             where = idx
 
-        names = []
+        names, kinds = [], {}
         for o in outcomes:
             names.extend(k for k in o["metrics"] if k not in names)
+            kinds.update(o.get("kinds", {}))
+        known = len(self.metrics)
         for name in names:
-            self._ensure_metric(name)
+            self._ensure_metric(name, kinds.get(name))
+        if len(self.metrics) > known:
+            # New arrays: refresh the consolidated metadata, so that xr.open_zarr sees them
+            # (cranedyn's own readers read the arrays' own metadata and never depend on it).
+            _consolidate(self.path)
         data = {
             name: np.array([o["metrics"].get(name, np.nan) for o in outcomes], dtype=float)
             for name in self.metrics
@@ -433,6 +444,20 @@ class SweepStore:
                 array.oindex[where] = data[name]
 
 
+def _consolidate(path: Path) -> None:
+    """Write the store's consolidated metadata: ``xr.open_zarr(store)`` then opens it without
+    its "failed to open with consolidated metadata" warning, and with one read."""
+    import warnings
+
+    import zarr
+
+    with warnings.catch_warnings():
+        # zarr 3 says consolidated metadata is not yet part of the v3 specification; xarray
+        # and zarr-python read it, which is what the warning-free open needs.
+        warnings.simplefilter("ignore")
+        zarr.consolidate_metadata(str(path), zarr_format=3)
+
+
 # -- reading stores -------------------------------------------------------------------------
 def open_sweep(path: str | Path):
     """Open a sweep store as an :class:`xarray.Dataset` (lazily; call ``.load()`` to read).
@@ -468,7 +493,15 @@ def summary_table(ds):
         columns[name] = values.astype(object) if values.dtype.kind in "OTU" else values
     for name in ds.attrs.get("metrics", []):
         if name in ds.data_vars:
-            columns[name] = ds[name].values
+            values = ds[name].values
+            # whole numbers and booleans come back as pandas' nullable Int64 and boolean:
+            # a failed case is <NA>, not NaN in a float column
+            kind = {"int": "Int64", "bool": "boolean"}.get(ds[name].attrs.get("value_kind"))
+            if kind is not None:
+                values = pd.array(
+                    [pd.NA if np.isnan(v) else v for v in values.tolist()], dtype=kind
+                )
+            columns[name] = values
     return pd.DataFrame(columns)
 
 
