@@ -22,8 +22,53 @@ def _pick(name: str, allowed: Sequence[str], what: str, option: str) -> str:
 
 
 def _label(ds, name: str) -> str:
-    unit = ds[name].attrs.get("units")
-    return f"{name} ({unit})" if unit else name
+    """``long name (unit)`` of an axis or a metric: the scenario field's description (up to
+    its first remark in brackets or after a semicolon) or the metric's words, one unit."""
+    from .store import metric_long_name, metric_unit
+
+    attrs = ds[name].attrs
+    if name in ds.attrs.get("metrics", []):
+        words, unit = metric_long_name(name), metric_unit(name)
+    else:
+        words = str(attrs.get("long_name") or name)
+        words = words.split(" (")[0].split(";")[0].strip() or name
+        unit = attrs.get("units")
+    return f"{words} ({unit})" if unit else words
+
+
+#: line styles and markers that keep coincident lines visible one over another
+_STYLES = (("-", "o"), ("--", "s"), (":", "^"), ("-.", "D"), ((0, (5, 1)), "v"))
+
+
+def _coincident(curves: list[np.ndarray]) -> list[int | None]:
+    """For each curve, the index of an earlier curve it lies on (to 1e-9 of the data's
+    range, NaN where both are NaN), or None."""
+    finite = np.concatenate([c[np.isfinite(c)] for c in curves] or [np.zeros(1)])
+    span = float(np.ptp(finite)) if finite.size else 0.0
+    scale = max(span, float(np.max(np.abs(finite))) if finite.size else 0.0, 1e-300)
+    out: list[int | None] = []
+    for i, c in enumerate(curves):
+        match = None
+        for j in range(i):
+            same_nan = np.array_equal(np.isnan(c), np.isnan(curves[j]))
+            if same_nan and np.allclose(c, curves[j], rtol=0, atol=1e-9 * scale, equal_nan=True):
+                match = j
+                break
+        out.append(match)
+    return out
+
+
+def _fit(ax, values: np.ndarray, axis: str) -> None:
+    """Limits fitted to the data (5 % margins), also when the data hardly vary; no offset
+    notation on the ticks."""
+    v = np.asarray(values, dtype=float)
+    v = v[np.isfinite(v)]
+    if v.size == 0:
+        return
+    lo, hi = float(v.min()), float(v.max())
+    pad = 0.05 * (hi - lo) if hi > lo else 0.01 * max(abs(lo), 1e-12)
+    (ax.set_ylim if axis == "y" else ax.set_xlim)(lo - pad, hi + pad)
+    ax.ticklabel_format(axis=axis, useOffset=False, style="sci", scilimits=(-3, 4))
 
 
 def _parse_value(ds, key: str, text: Any) -> Any:
@@ -137,19 +182,49 @@ def plot_sweep(
     def positions(values):
         return [x_order.index(v) for v in values] if x_text else list(values)
 
+    notes_extra = []
     if y is None:
         groups = [(None, table)] if hue is None else list(table.groupby(hue, sort=True))
-        for value, group in groups:
-            group = group.set_index(x).reindex(x_order).reset_index()
-            label = (
-                None if hue is None else f"{value:.4g}" if isinstance(value, float) else str(value)
+        frames = [g.set_index(x).reindex(x_order).reset_index() for _, g in groups]
+        curves = [np.asarray(f[metric], dtype=float) for f in frames]
+        same = _coincident(curves)
+        names = [
+            None if hue is None else f"{v:.4g}" if isinstance(v, float) else str(v)
+            for v, _ in groups
+        ]
+        for k, (group, curve) in enumerate(zip(frames, curves, strict=True)):
+            style, marker = _STYLES[k % len(_STYLES)]
+            label = names[k]
+            if same[k] is not None and label is not None:
+                # drawn dashed over the other, with a hollow marker, and said in the legend
+                label += f" (= {names[same[k]]})"
+            ax.plot(
+                positions(group[x]),
+                curve,
+                linestyle=style,
+                marker=marker,
+                markersize=7 - 1.5 * min(k, 3),
+                markerfacecolor="none" if same[k] is not None else None,
+                label=label,
             )
-            ax.plot(positions(group[x]), group[metric], marker="o", label=label)
+        hidden = [
+            f"{names[k]} lies on {names[same[k]]}"
+            for k in range(len(curves))
+            if same[k] is not None
+        ]
+        if hidden and hue is not None:
+            notes_extra.append(f"{_label(ds, hue)}: {', '.join(hidden)}")
         if hue is not None:
-            ax.legend(title=_label(ds, hue), fontsize="small")
+            # outside the axes: a legend over the lines would hide data
+            ax.legend(
+                title=_label(ds, hue), fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1)
+            )
         ax.set_ylabel(_label(ds, metric))
         if log_x and not x_text:
             ax.set_xscale("log")
+        _fit(ax, np.concatenate(curves), "y")
+        if not x_text and not log_x:
+            _fit(ax, np.asarray(x_order, dtype=float), "x")
     else:
         grid = table.pivot(index=y, columns=x, values=metric)
         grid = grid.reindex(columns=x_order)
@@ -180,7 +255,7 @@ def plot_sweep(
         ax.set_xticks(range(len(x_order)), [str(v) for v in x_order])
     ax.set_xlabel(_label(ds, x))
     title = ds.attrs.get("title") or "sweep"
-    notes = [f"{k} = {v}" for k, v in chosen.items()]
+    notes = [f"{k} = {v}" for k, v in chosen.items()] + notes_extra
     if failed:
         notes.append(f"{failed} failed case(s) left blank")
     ax.set_title(title + ("\n" + "; ".join(notes) if notes else ""), fontsize="medium")

@@ -63,6 +63,16 @@ def metric_unit(name: str) -> str | None:
     return None
 
 
+def metric_long_name(name: str) -> str:
+    """A summary key in words, without its unit suffix: ``max_wheel_load_N`` -> ``max wheel
+    load`` (the unit goes into the units attribute, once)."""
+    for suffix, _ in _UNIT_SUFFIXES:
+        if name.endswith(suffix):
+            name = name[: -len(suffix)]
+            break
+    return name.replace("_", " ")
+
+
 def _field_info(key: str) -> tuple[str, str]:
     """(unit, description) of a dotted scenario key, from the schema."""
     from ..scenario.keys import field_info, field_unit
@@ -353,7 +363,7 @@ class SweepStore:
         if name in self.metrics:
             return
         unit = metric_unit(name)
-        attrs = {"long_name": name.replace("_", " ")}
+        attrs = {"long_name": metric_long_name(name)}
         if unit:
             attrs["units"] = unit
         if kind:
