@@ -28,8 +28,26 @@ class UserError(Exception):
     """An input error raised by the CLI itself (exit code 2)."""
 
 
+def _show_version(value: bool) -> None:
+    if value:
+        from .. import __version__
+
+        typer.echo(f"cranedyn {__version__}")
+        raise typer.Exit()
+
+
 @app.callback()
-def _root() -> None:
+def _root(
+    version: Annotated[
+        bool,
+        typer.Option(
+            "--version",
+            callback=_show_version,
+            is_eager=True,
+            help="Print the version and exit.",
+        ),
+    ] = False,
+) -> None:
     """Coupled dynamics of overhead cranes: flexible girder, trolley and swinging payload."""
 
 
