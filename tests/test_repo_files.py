@@ -32,7 +32,7 @@ def quick_start_outputs() -> list[str]:
     blocks = re.findall(r"```bash\n(.*?)```", readme, flags=re.S)
     names = set()
     for block in blocks:
-        for option, name in re.findall(r"(--out|-o|--csv)\s+(\S+)", block):
+        for name in re.findall(r"(?:--out|-o|--csv)\s+(\S+)", block):
             names.add(name)
         for metric in re.findall(r"sweep-plot \S+ --metric (\S+)", block):
             names.add(f"{metric}.png")  # its default --out
@@ -54,6 +54,7 @@ def test_gitignore_covers_what_the_quick_start_writes():
         )
         assert found.returncode == 0, f"{name} is not ignored by .gitignore"
     # ... but the figures and tables the repository ships are not ignored
-    for kept in ("docs/images/paper_fig06_phase_planes.png", "src/cranedyn/examples/table_move.csv"):
+    shipped = ("docs/images/paper_fig06_phase_planes.png", "src/cranedyn/examples/table_move.csv")
+    for kept in shipped:
         found = subprocess.run(["git", "check-ignore", "--no-index", "-q", kept], cwd=ROOT)
         assert found.returncode == 1, f"{kept} is ignored"
