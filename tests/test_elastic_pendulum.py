@@ -277,7 +277,7 @@ def moving_oscillator_reference(girder, m_u, m_s, k, c, g, speed, t_end, t_eval)
     with W = Σ φ_i q_i under the mass and Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + v² φ''ᵀq. Returns the spring
     force k (y − W) + c (ẏ − Ẇ) and the midspan deflection at ``t_eval``.
     """
-    n, m_b, om, z = girder.modes, girder.modal_mass, girder.omega, girder.damping_ratio
+    n, m_b, om, z = girder.modes, girder.modal_mass, girder.omega, girder.damping_ratios
     kw = girder.wavenumbers
 
     def parts(t, state):

@@ -160,7 +160,8 @@ def test_explorer_in_chromium(chromium, explorer_url, tmp_path):
     _check_against_run(moved, summary)
     # the resonance readout is what cranedyn run warns (or says there is no warning)
     resonance = moved["resonance"][0]
-    warned = [line for line in stderr.splitlines() if line.startswith("warning:")]
+    # (the run's own warnings, e.g. dt_too_coarse_modes, are lines of their own)
+    warned = [line for line in stderr.splitlines() if line.startswith("warning: cable")]
     assert resonance == warned[0] if warned else resonance.startswith("none")
 
     # the copied command runs the same scenario with no file around

@@ -62,7 +62,7 @@ class CraneModel:
         self.girder, self.block = girder, block
         self.m_b = girder.modal_mass
         self.omega = girder.omega
-        self.zeta = girder.damping_ratio
+        self.zeta = girder.damping_ratios  # ζ_i, shape (N,)
         self.N = girder.modes
 
     # The block's masses and name, as the model's (the kernel and the outputs read them here).

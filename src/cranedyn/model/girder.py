@@ -26,26 +26,32 @@ class ModalGirder:
         ρA (kg/m).
     modes : int
         Number of modes N.
-    damping_ratio : float
-        Modal damping ratio ζ, the same for every mode.
+    damping_ratio : float or tuple of float
+        Modal damping ratio ζ: one for every mode, or one per mode (length ``modes``).
     """
 
     length: float
     flexural_rigidity: float
     mass_per_length: float
     modes: int
-    damping_ratio: float = 0.0
+    damping_ratio: float | tuple[float, ...] = 0.0
 
     @classmethod
     def from_scenario(cls, scenario) -> ModalGirder:
+        """The girder of a scenario, with the ratio of each mode from whichever damping the
+        scenario gives (:mod:`cranedyn.scenario.damping`)."""
+        from ..scenario.damping import damping_ratios, modal_frequencies
+
         g = scenario.girder
-        return cls(
-            g.length,
-            g.youngs_modulus * g.second_moment,
-            g.density * g.area,
-            scenario.simulation.modes,
-            g.damping_ratio,
-        )
+        rigidity, mu = g.youngs_modulus * g.second_moment, g.density * g.area
+        n = scenario.simulation.modes
+        zeta = damping_ratios(g, modal_frequencies(g.length, rigidity, mu, n))
+        return cls(g.length, rigidity, mu, n, tuple(float(z) for z in zeta))
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """ζ_i (1) of every mode, shape (N,)."""
+        return np.broadcast_to(np.asarray(self.damping_ratio, dtype=float), (self.modes,)).copy()
 
     @property
     def wavenumbers(self) -> np.ndarray:

@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Any, Literal
 
+import numpy as np
 from pydantic import (
     BaseModel,
     BeforeValidator,
@@ -91,6 +92,24 @@ class Girder(_Section):
     area: float = _field(..., "m^2", "cross-section area A", gt=0)
     second_moment: float = _field(..., "m^4", "second moment of area I", gt=0)
     damping_ratio: float = _field(0.0, "1", "modal damping ratio, same for every mode", ge=0, lt=1)
+    modal_damping: tuple[_Number, ...] | None = _field(
+        None,
+        "1",
+        "damping ratio of each mode, from mode 1 (higher modes take the last value), each >= 0 "
+        "and < 1",
+    )
+    rayleigh_alpha: float | None = _field(
+        None, "1/s", "Rayleigh damping C = alpha M + beta K: the mass coefficient alpha", ge=0
+    )
+    rayleigh_beta: float | None = _field(
+        None, "s", "Rayleigh damping C = alpha M + beta K: the stiffness coefficient beta", ge=0
+    )
+    rayleigh_frequencies: tuple[_Number, ...] | None = _field(
+        None, "Hz", "Rayleigh damping: the two frequencies f_1, f_2 where rayleigh_ratios hold"
+    )
+    rayleigh_ratios: tuple[_Number, ...] | None = _field(
+        None, "1", "Rayleigh damping: the damping ratios at rayleigh_frequencies"
+    )
     section_modulus: float | tuple[float, ...] | None = _field(
         None,
         "m^3",
@@ -567,6 +586,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
     def problem(key: str, message: str) -> None:
         problems.append((key, message))
 
+    _damping_problems(s, problem)
     m, L = s.motion, s.girder.length
     if m.moves is not None:
         problems.extend(_moves_problems(s))
@@ -801,6 +821,87 @@ def _shaper_problems(m: Motion) -> list[tuple[str, str]]:
                 )
             )
     return problems
+
+
+def _damping_problems(s: Scenario, problem) -> None:
+    """One damping description, each usable: a ratio, a ratio per mode, or Rayleigh's."""
+    from .damping import damping_ratios, modal_frequencies
+
+    g = s.girder
+    given = [
+        key
+        for key, on in (
+            ("girder.damping_ratio", g.damping_ratio > 0),
+            ("girder.modal_damping", g.modal_damping is not None),
+            (
+                "girder.rayleigh_alpha/beta",
+                g.rayleigh_alpha is not None or g.rayleigh_beta is not None,
+            ),
+            (
+                "girder.rayleigh_frequencies/ratios",
+                g.rayleigh_frequencies is not None or g.rayleigh_ratios is not None,
+            ),
+        )
+        if on
+    ]
+    if len(given) > 1:
+        problem(
+            given[1].split("/")[0],
+            f"{given[1]} conflicts with {given[0]}: give the girder's damping one way (a ratio, "
+            "a ratio per mode, Rayleigh's alpha and beta, or Rayleigh's two frequencies and "
+            "ratios)",
+        )
+        return
+    if g.modal_damping is not None:
+        bad = [(k, z) for k, z in enumerate(g.modal_damping) if not 0 <= z < 1]
+        if not g.modal_damping or bad:
+            k, z = bad[0] if bad else (0, None)
+            what = f"entry {k + 1} (mode {k + 1}) is {z!r}" if bad else "it is empty"
+            problem(
+                "girder.modal_damping",
+                f"girder.modal_damping = {_show(list(g.modal_damping))} is not allowed: {what}; "
+                "must be a list of damping ratios >= 0 and < 1, from mode 1 (dimensionless)",
+            )
+            return
+    pair = (g.rayleigh_frequencies, g.rayleigh_ratios)
+    if any(v is not None for v in pair):
+        f, z = pair
+        if f is None or z is None:
+            absent = "rayleigh_frequencies" if f is None else "rayleigh_ratios"
+            problem(
+                f"girder.{absent}",
+                f"girder.{absent}: missing required value; Rayleigh damping from two "
+                "frequencies needs girder.rayleigh_frequencies (Hz) and girder.rayleigh_ratios, "
+                "two of each",
+            )
+            return
+        if len(f) != 2 or not all(v > 0 for v in f) or f[0] == f[1]:
+            problem(
+                "girder.rayleigh_frequencies",
+                f"girder.rayleigh_frequencies = {_show(list(f))} is not allowed: must be two "
+                "different frequencies > 0 (unit: Hz)",
+            )
+            return
+        if len(z) != 2 or not all(0 <= v < 1 for v in z):
+            problem(
+                "girder.rayleigh_ratios",
+                f"girder.rayleigh_ratios = {_show(list(z))} is not allowed: must be two damping "
+                "ratios >= 0 and < 1 (dimensionless)",
+            )
+            return
+    omega = modal_frequencies(
+        g.length, g.youngs_modulus * g.second_moment, g.density * g.area, s.simulation.modes
+    )
+    zeta = damping_ratios(g, omega)
+    if (zeta < 0).any():
+        k = int(np.argmax(zeta < 0))
+        problem(
+            "girder.rayleigh_ratios",
+            f"girder.rayleigh_ratios = {_show(list(g.rayleigh_ratios))} at "
+            f"girder.rayleigh_frequencies = {_show(list(g.rayleigh_frequencies))} Hz is not "
+            f"allowed: it gives mode {k + 1} ({omega[k] / (2 * np.pi):.4g} Hz) the negative "
+            f"damping ratio {zeta[k]:.3g}; choose ratios that give every mode zeta >= 0",
+        )
 
 
 def _check_consistency(s: Scenario) -> None:
