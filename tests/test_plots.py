@@ -170,3 +170,54 @@ def test_simulate_reports_progress(short_qd300):
     cranedyn.simulate(short_qd300, progress=lambda done, total: seen.append((done, total)))
     assert seen and seen[-1][0] == seen[-1][1] > 0
     assert [d for d, _ in seen] == sorted(d for d, _ in seen)
+
+
+def test_loads_are_drawn_as_the_change_from_static(result):
+    fig = plots.time_histories(result)
+    s = result.scenario
+    g = s.simulation.gravity
+    wheel, rope = fig.axes[5], fig.axes[6]
+    static_wheel = (s.trolley.mass + s.payload.mass) * g  # N, the weight on the wheels
+    assert f"{static_wheel * 1e-3:.5g} kN" in wheel.get_title()
+    assert f"{s.payload.mass * g * 1e-3:.5g} kN" in rope.get_title()
+    np.testing.assert_allclose(
+        wheel.lines[0].get_ydata(), (result.wheel_load - static_wheel) * 1e-3, rtol=1e-12
+    )
+    np.testing.assert_allclose(
+        rope.lines[0].get_ydata(), (result.rope_tension - s.payload.mass * g) * 1e-3, rtol=1e-12
+    )
+
+
+def test_the_moment_panel_and_the_files_carry_the_corrected_moment(result, tmp_path):
+    """The demo prints max_midspan_moment_corrected_Nm; its figure and files show that same
+    moment, and the modal sum beside it, labelled."""
+    summary = result.summary()
+    panel = plots.time_histories(result).axes[7]
+    corrected, modal = panel.lines[:2]
+    assert "static correction" in corrected.get_label() and "modal sum" in modal.get_label()
+    assert max(corrected.get_ydata()) == pytest.approx(
+        summary["max_midspan_moment_corrected_Nm"] * 1e-6, rel=1e-12
+    )
+    np.testing.assert_allclose(modal.get_ydata(), result.midspan_moment * 1e-6)
+    import csv
+
+    with open(result.to_csv(tmp_path / "h.csv"), newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    stored = max(float(r["midspan_moment_corrected_Nm"]) for r in rows)
+    assert stored == pytest.approx(summary["max_midspan_moment_corrected_Nm"], rel=1e-9)
+    ds = result.to_xarray()
+    assert ds["midspan_moment_corrected"].attrs["units"] == "N m"
+    assert float(ds["midspan_moment_corrected"].max()) == pytest.approx(
+        summary["max_midspan_moment_corrected_Nm"], rel=1e-12
+    )
+    # the correction is P [M_exact − M_N] at the load: a point load at midspan on the simply
+    # supported span has M = P L / 4 (Roark, table 8.1, case 1e), which the corrected moment
+    # reaches and the modal sum of 3 modes misses by 4/(π² N)-ish
+    mid = int(np.argmin(np.abs(result.trolley_position - s_length(result) / 2)))
+    exact = result.wheel_load[mid] * s_length(result) / 4
+    assert corrected.get_ydata()[mid] * 1e6 == pytest.approx(exact, rel=0.02)
+    assert modal.get_ydata()[mid] * 1e6 < 0.95 * exact
+
+
+def s_length(result) -> float:
+    return result.scenario.girder.length

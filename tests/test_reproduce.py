@@ -85,7 +85,11 @@ def test_html_report_references_existing_files(quick_report):
     assert sorted(parser.images) == sorted(f"{stem}.png" for stem in report.FIGURES)
     for ref in parser.images + parser.links:
         target = quick_report / ref
+        if ref.endswith("/"):  # a folder: the scenario files
+            assert target.is_dir() and any(target.glob("*.toml")), ref
+            continue
         assert target.is_file() and target.stat().st_size > 0, ref
+    assert "scenarios/" in parser.links
     assert parser.tables == 1
     assert parser.headings == len(studies.STUDIES) + 1  # a section per study + the table
     assert "ASSUMED" in page and "Quick mode" in page
@@ -99,7 +103,12 @@ def test_every_study_figure_has_units_a_title_and_a_legend():
     for stem, fig in report.study_figures(res):
         stems.append(stem)
         assert fig.get_suptitle() or any(ax.get_title() for ax in fig.axes), stem
-        assert fig.legends or any(ax.get_legend() for ax in fig.axes), stem
+        if "difference" in stem:
+            # small multiples: each panel's title names its cable; no legend over the data
+            assert not fig.legends and not any(ax.get_legend() for ax in fig.axes), stem
+            assert all(ax.get_title().startswith("l = ") for ax in fig.axes if ax.lines), stem
+        else:
+            assert fig.legends or any(ax.get_legend() for ax in fig.axes), stem
         for ax in (ax for ax in fig.axes if ax.lines):
             assert unit.search(ax.get_ylabel()), (stem, ax.get_ylabel())
             assert ax.get_xlabel() == "" or unit.search(ax.get_xlabel()), (stem, ax.get_xlabel())
@@ -351,3 +360,50 @@ def test_report_on_a_user_crane_says_so(quick_report):
     page = report.render_html(rows, [], False, "study", crane="my 50 t crane")
     assert "my 50 t crane" in page
     assert "chosen to match the paper" not in page  # the assumed-set remark is not repeated
+
+
+def test_difference_figures_have_one_panel_per_cable_and_fig5_zooms_on_each_peak():
+    res = studies.run_studies(studies.plan(quick=True), quick=True)
+    figures = dict(report.study_figures(res))
+    for profile, number in (("constant", "08"), ("sine", "11"), ("ramp", "12")):
+        cables = sorted(k for k in res.runs if k.startswith(f"4.2.3/{profile}/l="))
+        fig = figures[f"fig{number}_difference_{profile}"]
+        panels = [ax for ax in fig.axes if ax.lines]
+        assert len(panels) == len(cables)
+        for ax, key in zip(
+            panels, sorted(cables, key=lambda k: float(k.rsplit("=")[1])), strict=True
+        ):
+            t, d = res.differences[key]
+            assert ax.get_title().startswith("l = " + key.rsplit("=", 1)[1] + " m")
+            np.testing.assert_allclose(ax.lines[0].get_ydata(), np.asarray(d) * 1e3)
+    fig5 = figures["fig05_speeds"]
+    zooms = [ax for ax in fig5.axes if "near its maximum" in ax.get_title()]
+    speeds = [k for k in res.runs if k.startswith("4.2.1/")]
+    assert len(zooms) == len(speeds) == 3
+    for ax, key in zip(zooms, speeds, strict=True):
+        r = res.runs[key]
+        t_peak = float(r.time[int(np.argmax(r.midspan_deflection))])
+        lo, hi = ax.get_xlim()
+        # each panel is centred on its own run's peak and shows a neighbourhood of it, not the
+        # whole run squeezed into a sliver of the deflection axis
+        assert lo < t_peak < hi and abs((lo + hi) / 2 - t_peak) < 1e-9
+        assert 0.04 * r.time[-1] <= hi - lo <= 0.5 * r.time[-1]
+        y0, y1 = ax.get_ylim()
+        peak = r.summary()["max_midspan_deflection_m"] * 1e3
+        assert y0 < peak < y1 and y1 - y0 < 0.2 * peak
+    assert len({ax.get_xlim() for ax in zooms}) == 3  # the peaks come at different times
+
+
+def test_reproduce_on_another_crane_sets_no_paper_deflection_beside_it(qd300):
+    crane = qd300.replace({"trolley.mass": 5e4, "payload.mass": 1e5, "title": "mine"})
+    res = studies.run_studies(studies.plan(quick=True, crane=crane), quick=True, crane="mine")
+    rows = studies.table_rows(res)
+    speeds = [r for r in rows if r["study"] == "4.2.1"]
+    assert speeds and all(r["paper"] is None for r in speeds)
+    assert all("the paper's crane differs" in r["note"] for r in speeds)
+    # the motion's own numbers (peak accelerations) do not depend on the crane: still compared
+    assert all(r["paper"] is not None for r in rows if r["quantity"] == "peak trolley acceleration")
+    fig5 = dict(report.study_figures(res))["fig05_speeds"]
+    assert not any("paper" in t.get_text() for ax in fig5.axes for t in ax.texts)
+    paragraph = report.study_paragraphs(rows, crane="mine")["4.2.1"]
+    assert "34.65" not in paragraph and "not set beside" in paragraph

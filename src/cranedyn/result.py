@@ -78,6 +78,15 @@ SECTION_VARIABLES: dict[str, tuple[str, str]] = {
 }
 
 
+#: unit and long name of the corrected midspan moment in files
+#: (:meth:`Result.midspan_moment_corrected`)
+CORRECTED_MOMENT = (
+    "N m",
+    "bending moment at midspan with the static correction of the truncated modes (sagging "
+    "positive)",
+)
+
+
 def stop_threshold(stop_time: float, duration: float) -> float:
     """Grid points at or after this time (s) count as "after the stop" at ``stop_time`` (s):
     a round-off below it, so that the grid point on the stop itself is included."""
@@ -242,6 +251,24 @@ class Result:
                 return found[name]
         raise AttributeError(name)
 
+    def midspan_moment_corrected(self) -> np.ndarray:
+        """Midspan bending moment (N m, sagging positive) with the static correction of the
+        truncated modes, at every kept row, shape (n,): the moment whose maximum is the
+        summary's ``max_midspan_moment_corrected_Nm`` (``midspan_moment`` is the modal sum
+        alone, about 4/(π² N) low under a point load near midspan)."""
+        from .model.design import corrected_moment
+        from .model.girder import ModalGirder
+
+        girder = ModalGirder.from_scenario(self.scenario)
+        h = self.histories
+        return corrected_moment(
+            girder,
+            self.modal_coordinates,
+            girder.length / 2,
+            h["wheel_load"],
+            h["trolley_position"],
+        )
+
     # -- girder sections ------------------------------------------------------------------
     @property
     def sections(self) -> np.ndarray:
@@ -357,6 +384,12 @@ class Result:
             name: ("time", self.histories[name], {"units": unit, "long_name": long})
             for name, (unit, long) in VARIABLES.items()
         }
+        unit, long = CORRECTED_MOMENT
+        data_vars["midspan_moment_corrected"] = (
+            "time",
+            self.midspan_moment_corrected(),
+            {"units": unit, "long_name": long},
+        )
         for name, values in self.section_histories().items():
             unit, long = SECTION_VARIABLES[name]
             data_vars[name] = (("time", "section"), values, {"units": unit, "long_name": long})
@@ -400,7 +433,10 @@ class Result:
         header = ["time_s"] + [
             f"{n}_{VARIABLES[n][0].replace('/', '_per_').replace(' ', '')}" for n in names
         ]
-        table = np.column_stack([self.time] + [self.histories[n] for n in names])
+        header.append("midspan_moment_corrected_Nm")
+        table = np.column_stack(
+            [self.time] + [self.histories[n] for n in names] + [self.midspan_moment_corrected()]
+        )
 
         def write(tmp: Path) -> None:
             np.savetxt(tmp, table, delimiter=",", header=",".join(header), comments="", fmt="%.10g")

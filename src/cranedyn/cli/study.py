@@ -26,7 +26,7 @@ DEMO_NUMBERS = (
     ("max_wheel_load_N", 1e-3, "kN", "max wheel load"),
     ("max_rope_tension_N", 1e-3, "kN", "max rope tension"),
     # the modal moment alone misses ~4/(pi^2 N) of a point load's moment: print the corrected one
-    ("max_midspan_moment_corrected_Nm", 1e-6, "MN m", "max midspan moment"),
+    ("max_midspan_moment_corrected_Nm", 1e-6, "MN m", "max midspan moment (corrected)"),
 )
 
 

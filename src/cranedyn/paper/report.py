@@ -129,7 +129,12 @@ def study_figures(res: studies.StudyResults):
     speeds = {
         f"v_max = {v:g} m/s": runs[f"4.2.1/v={v:g}"] for v in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM
     }
-    paper = {f"v_max = {v:g} m/s": mm for v, mm in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM.items()}
+    # the paper's maxima are for its crane: not drawn beside another crane's
+    paper = (
+        {f"v_max = {v:g} m/s": mm for v, mm in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM.items()}
+        if res.crane is None
+        else None
+    )
     yield (
         "fig05_speeds",
         plots.deflection_comparison(
@@ -252,8 +257,13 @@ def study_paragraphs(rows: list[dict[str, Any]], crane: str | None = None) -> di
         ),
         "4.2.1": (
             f"The crane moves at three maximum speeds with a 5 s acceleration time (Fig. 5). "
-            f"Maximum midspan deflections: {speed_text}; the paper reports 34.65, 34.68 and "
-            "34.69 mm. As in the paper, the speed barely changes the maximum: the accelerations "
+            f"Maximum midspan deflections: {speed_text}"
+            + (
+                "; the paper reports 34.65, 34.68 and 34.69 mm for its crane. "
+                if crane is None
+                else " (the paper's numbers are for its own crane and are not set beside these). "
+            )
+            + "As in the paper, the speed barely changes the maximum: the accelerations "
             "are small. "
             + (
                 "The crane's parameters are assumed (the paper's table is lost), with I chosen "
@@ -329,7 +339,8 @@ def render_html(
         "rad.</p>",
         '<p class="note">The paper\'s parameter table is lost. Where its numbers are not '
         "preserved in its text, the runs use the representative QD-300t/31m set (marked "
-        "ASSUMED in the table and in the scenario files under <code>scenarios/</code>).</p>",
+        'ASSUMED in the table and in the scenario files under <a href="scenarios/">'
+        "<code>scenarios/</code></a>: rerun any of them with <code>cranedyn run</code>).</p>",
     ]
     if quick:
         parts.append(

@@ -488,7 +488,7 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
         )
     )
 
-    # 4.2.1: speeds
+    # 4.2.1: speeds; the paper's deflections belong to its crane, not to a user's
     for speed, paper in PAPER_SPEEDS_MAX_DEFLECTION_MM.items():
         r = runs[f"4.2.1/v={speed:g}"]
         rows.append(
@@ -498,8 +498,8 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
                 f"v_max = {speed:g} m/s",
                 r.summary()["max_midspan_deflection_m"] * 1e3,
                 "mm",
-                paper,
-                assumed,
+                paper if res.crane is None else None,
+                assumed if res.crane is None else f"{assumed}; the paper's crane differs",
             )
         )
 

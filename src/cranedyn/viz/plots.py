@@ -29,6 +29,13 @@ def _figure(rows: int = 1, cols: int = 1, size=(8.0, 4.5), **kwargs):
     return fig, axes
 
 
+def _figure_only(size=(8.0, 4.5)):
+    """A figure without axes (for layouts of its own), constrained layout."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=size, layout="constrained")
+
+
 def save_figure(fig, path: str | Path, dpi: int = 120) -> Path:
     """Save a figure atomically; the format follows the extension of ``path``."""
     path = Path(path)
@@ -63,7 +70,9 @@ def time_histories(result: Result):
     """Eight panels of one run against time.
 
     Midspan and under-trolley deflection (mm), swing angle (rad), trolley position (m), speed
-    (m/s) and acceleration (m/s²), wheel load and rope tension (kN), midspan moment (MN m).
+    (m/s) and acceleration (m/s²), the change of wheel load and rope tension from their static
+    values (kN), and the midspan moment (MN m) with the static correction (the summary's
+    design moment) beside the modal sum alone.
     """
     t = result.time
     h = result.histories
@@ -93,14 +102,38 @@ def time_histories(result: Result):
         (ax[2], h["trolley_position"], "position x_c (m)", "trolley position", 1.0),
         (ax[3], h["trolley_velocity"], "speed v (m/s)", "trolley speed", 1.0),
         (ax[4], h["trolley_acceleration"], "acceleration a (m/s²)", "trolley acceleration", 1.0),
-        (ax[5], h["wheel_load"], "wheel load P (kN)", "wheel load on the girder", 1e-3),
-        (ax[6], h["rope_tension"], "rope tension T (kN)", "rope tension", 1e-3),
-        (ax[7], h["midspan_moment"], "moment M (MN m)", "midspan bending moment", 1e-6),
     ]
     for i, (a, y, ylabel, title, scale) in enumerate(panels):
         a.plot(t, y * scale, color=f"C{i + 3}", label=title)
         a.set_ylabel(ylabel)
         a.set_title(title)
+    # The loads barely move about their static values: drawn as the change from static, with
+    # the static value in the title, so the dynamics are visible.
+    s = result.scenario
+    g = s.simulation.gravity
+    on = h["wheel_load"] != 0  # zero while the trolley is off the span
+    for a, y, static, symbol, title, colour in (
+        (ax[5], h["wheel_load"], (s.trolley.mass + s.payload.mass) * g, "P", "wheel load", 6),
+        (ax[6], h["rope_tension"], s.payload.mass * g, "T", "rope tension", 7),
+    ):
+        change = np.where(on, y - static, np.nan) if symbol == "P" else y - static
+        a.plot(t, change * 1e-3, color=f"C{colour}")
+        a.axhline(0, color="0.6", lw=0.6)
+        a.set_ylabel(f"{symbol} − static (kN)")
+        a.set_title(f"{title}: change from static {static * 1e-3:.5g} kN")
+    moment = result.midspan_moment_corrected()
+    ax[7].plot(t, moment * 1e-6, color="C8", label="with the static correction (design)")
+    ax[7].plot(
+        t,
+        h["midspan_moment"] * 1e-6,
+        "--",
+        color="0.4",
+        lw=1.0,
+        label=f"modal sum of {s.simulation.modes} modes",
+    )
+    ax[7].set_ylabel("moment M (MN m)")
+    ax[7].set_title("midspan bending moment")
+    ax[7].legend(loc="lower center", fontsize="x-small")
     for a in ax:
         a.grid(True, alpha=0.3)
         # nearly constant loads would otherwise be drawn as "+2.94e3" offsets
@@ -271,45 +304,72 @@ def _zoom_on_peak(ax, curves) -> None:
     ax.set_ylim(bottom, top + 0.25 * (top - bottom))
 
 
+def _peak_window(t: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """A time window (s) around the maximum of ``y``: the stretch where it stays within 2 % of
+    its peak-to-trough range below the maximum, widened to at least 4 % of the run."""
+    k = int(np.argmax(y))
+    band = 0.02 * float(np.ptp(y)) or 1e-12
+    near = y >= y[k] - band
+    lo = hi = k
+    while lo > 0 and near[lo - 1]:
+        lo -= 1
+    while hi < len(y) - 1 and near[hi + 1]:
+        hi += 1
+    half = max(0.75 * (t[hi] - t[lo]), 0.02 * (t[-1] - t[0]))
+    mid = float(t[k])
+    return mid - half, mid + half
+
+
 def deflection_comparison(results: Mapping[str, Result], title: str, paper_mm=None):
     """Midspan deflection of several runs, one curve each (the paper's Fig. 5).
 
-    The lower panel zooms on the peaks. ``paper_mm`` optionally maps the same labels to a
-    published maximum (mm), drawn as a dotted horizontal line.
+    Below the full histories, one panel per run zooms on the neighbourhood in time of that
+    run's own maximum (the peaks come at different times). ``paper_mm`` optionally maps the
+    same labels to a published maximum (mm), drawn there as a dotted horizontal line.
     """
-    fig, axes = _figure(2, 1, size=(8.0, 7.0), height_ratios=[3, 2])
-    full, zoom = axes[0, 0], axes[1, 0]
-    peaks = []
+    n = len(results)
+    fig = _figure_only(size=(max(8.0, 3.2 * n), 7.4))
+    grid = fig.add_gridspec(2, n, height_ratios=[3, 2])
+    full = fig.add_subplot(grid[0, :])
+    zooms, extent = [], []
     for i, (label, r) in enumerate(results.items()):
+        t, w = r.time, r.midspan_deflection * MM
         peak = r.summary()["max_midspan_deflection_m"] * MM
-        peaks.append(peak)
-        for ax in (full, zoom):
-            ax.plot(
-                r.time,
-                r.midspan_deflection * MM,
-                color=f"C{i}",
-                label=f"{label}: max {peak:.2f} mm" if ax is full else None,
-            )
+        full.plot(t, w, color=f"C{i}", label=f"{label}: max {peak:.3f} mm")
+        zoom = fig.add_subplot(grid[1, i])
+        lo, hi = _peak_window(t, w)
+        inside = (t >= lo) & (t <= hi)
+        zoom.plot(t[inside], w[inside], color=f"C{i}")
+        zoom.plot([t[int(np.argmax(w))]], [peak], "o", color=f"C{i}", ms=4)
+        values = [peak, *w[inside]]
         if paper_mm and label in paper_mm:
-            zoom.axhline(
-                paper_mm[label],
-                color=f"C{i}",
-                ls=":",
-                lw=1.2,
-                label=f"paper's max for {label}: {paper_mm[label]:.2f} mm",
+            zoom.axhline(paper_mm[label], color="k", ls=":", lw=1.2)
+            zoom.annotate(
+                f"paper: {paper_mm[label]:.2f} mm",
+                (0.02, paper_mm[label]),
+                xycoords=("axes fraction", "data"),
+                textcoords="offset points",
+                xytext=(0, 3),
+                fontsize="x-small",
             )
-    for ax in (full, zoom):
-        ax.set_xlabel("time t (s)")
-        ax.set_ylabel("midspan deflection (mm, downward +)")
-        ax.grid(True, alpha=0.3)
+            values.append(paper_mm[label])
+        zooms.append(zoom)
+        extent += values
+        zoom.set_xlim(lo, hi)
+        zoom.set_title(f"{label}: near its maximum", fontsize="small")
+        zoom.set_xlabel("time t (s)")
+        zoom.ticklabel_format(axis="y", useOffset=False)
+        zoom.grid(True, alpha=0.3)
+        zoom.set_ylabel("midspan deflection (mm, downward +)" if i == 0 else "(mm)")
+    # one deflection scale for every zoom: the peaks compare across the panels
+    span = max(extent) - min(extent)
+    for zoom in zooms:
+        zoom.set_ylim(min(extent) - 0.1 * span, max(extent) + 0.25 * span)
+    full.set_xlabel("time t (s)")
+    full.set_ylabel("midspan deflection (mm, downward +)")
+    full.grid(True, alpha=0.3)
     full.set_title(title)
     full.legend(loc="lower center", fontsize="small")
-    zoom.set_title("near the maximum")
-    top = max(peaks + list((paper_mm or {}).values()))
-    bottom = min(peaks) - max(0.1, 0.5 * (top - min(peaks)))
-    zoom.set_ylim(bottom, top + 1.0 * (top - bottom))
-    if paper_mm:
-        zoom.legend(loc="upper right", fontsize="x-small")
     return fig
 
 
@@ -362,26 +422,36 @@ def with_without(with_swing: Mapping[str, Result], without: Result, title: str):
 
 
 def differences(curves: Mapping[str, Sequence[np.ndarray]], title: str):
-    """With-minus-without midspan deflection (mm) per label: Figs. 8/11/12.
+    """With-minus-without midspan deflection (mm): Figs. 8/11/12, one panel per cable.
 
-    ``curves`` maps a label to ``(time (s), difference (m))``.
+    ``curves`` maps a label to ``(time (s), difference (m))``. Small multiples with a shared
+    time axis; each panel's title names its cable and its largest difference, so no legend
+    covers the data. Each panel has its own deflection scale (the differences grow with the
+    cable length by orders of magnitude).
     """
-    fig, axes = _figure(size=(8.0, 4.8))
-    ax = axes[0, 0]
+    n = len(curves)
+    cols = 1 if n <= 3 else 2
+    rows = -(-n // cols)
+    fig, axes = _figure(
+        rows, cols, size=(8.0 if cols == 1 else 11.0, 1.9 * rows + 1.0), sharex=True
+    )
+    flat = axes.ravel()
     for i, (label, (t, d)) in enumerate(curves.items()):
-        d = np.asarray(d)
-        ax.plot(
-            t,
-            d * MM,
-            color=f"C{i}",
-            lw=1.0,
-            label=f"{label} (max |Δ| {np.max(np.abs(d)) * MM:.3g} mm)",
-        )
-    ax.set_xlabel("time t (s)")
-    ax.set_ylabel("with − without swing (mm)")
-    ax.set_title(title)
-    ax.legend(loc="best", fontsize="small")
-    ax.grid(True, alpha=0.3)
+        d = np.asarray(d) * MM
+        ax = flat[i]
+        ax.plot(t, d, color=f"C{i}", lw=1.0)
+        ax.axhline(0, color="0.6", lw=0.6)
+        ax.set_title(f"{label}: max |Δ| {np.max(np.abs(d)):.3g} mm", fontsize="small")
+        ax.set_ylabel("Δ (mm)")
+        ax.grid(True, alpha=0.3)
+    for ax in flat[n:]:
+        ax.set_visible(False)
+    for ax in axes[-1]:
+        ax.set_xlabel("time t (s)")
+    if n % cols:
+        flat[n - 1].xaxis.set_tick_params(labelbottom=True)
+        flat[n - 1].set_xlabel("time t (s)")
+    fig.suptitle(f"{title}\nmidspan deflection with swing − without (mm)")
     return fig
 
 
