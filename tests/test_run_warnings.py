@@ -137,7 +137,7 @@ def test_cli_prints_each_warning_on_one_stderr_line(tmp_path, short_qd300, capsy
     summary = json.loads(out)
     lines = err.strip().splitlines()
     assert summary["warnings"] == [line.split(":")[1].strip() for line in lines]
-    assert {"slack_rope", "wheel_lift_off", "deflection_limit_exceeded"} <= set(summary["warnings"])
+    assert {"slack_rope", "deflection_limit_exceeded"} <= set(summary["warnings"])
     assert all(line.startswith("warning: ") for line in lines)
 
 

@@ -889,10 +889,13 @@ def _damping_problems(s: Scenario, problem) -> None:
                 "ratios >= 0 and < 1 (dimensionless)",
             )
             return
-    omega = modal_frequencies(
-        g.length, g.youngs_modulus * g.second_moment, g.density * g.area, s.simulation.modes
-    )
-    zeta = damping_ratios(g, omega)
+    if g.rayleigh_frequencies is None:
+        return  # ratios >= 0 and alpha, beta >= 0: every mode's ratio is >= 0
+    with np.errstate(all="ignore"):  # absurd magnitudes are the run's to report
+        omega = modal_frequencies(
+            g.length, g.youngs_modulus * g.second_moment, g.density * g.area, s.simulation.modes
+        )
+        zeta = damping_ratios(g, omega)
     if (zeta < 0).any():
         k = int(np.argmax(zeta < 0))
         problem(
