@@ -111,7 +111,7 @@ def test_demo_writes_figures_and_summary(short_file, tmp_path, capsys):
     assert f"{summary['max_midspan_deflection_m'] * 1e3:.5g} mm" in text
     # the design moment, with the static correction of the truncated modes, not the modal sum
     moment = f"{summary['max_midspan_moment_corrected_Nm'] * 1e-6:.5g} MN m"
-    assert f"max midspan moment{' ' * 15}{moment}" in text
+    assert f"{'max midspan moment (corrected)':<32} {moment}" in text
     assert summary["max_midspan_moment_corrected_Nm"] > summary["max_midspan_moment_Nm"]
     assert str(out) in text
 
