@@ -329,8 +329,8 @@ def _screen(problem: Problem, target: float):
             # residual limit, spread over t_c, start the polish too.
             near = np.flatnonzero(residual[:k] <= 1.5 * target)
             near = near[within_peaks(near)] if len(near) else near
-            near = near[np.unique(lead_f[near], return_index=True)[1]][:: max(1, len(near) // 12)]
-            starts = [(tau_f[i], tj_f[i], lead_f[i]) for i in near[:12]]
+            near = near[np.unique(lead_f[near], return_index=True)[1]][:: max(1, len(near) // 6)]
+            starts = [(tau_f[i], tj_f[i], lead_f[i]) for i in near[:6]]
             return (tau_f[k], tj_f[k], lead_f[k]), starts, None
     return None, [], _why_infeasible(problem, tau_f, tj_f, lead_f, residual, target)
 
@@ -414,6 +414,7 @@ def _refine(problem: Problem, start, target: float):
         found = minimize(
             total,
             x0,
+            jac=lambda x: np.ones_like(x),  # the move time is the sum of the times
             method="SLSQP",
             bounds=bounds,
             constraints=[{"type": "ineq", "fun": checks}],
@@ -429,7 +430,7 @@ def _refine(problem: Problem, start, target: float):
 def shortest_move(problem: Problem, target: float | None = None, refine: bool = True):
     """The shortest move of a family meeting the closed-form limits: (Move, None) or
     (None, reason). ``target`` (rad) replaces ``limits.max_residual`` for the residual.
-    ``refine``: polish with SLSQP from the grid's best move and from up to 12 faster grid moves
+    ``refine``: polish with SLSQP from the grid's best move and from up to 6 faster grid moves
     that nearly meet the residual limit (else return the grid's best as it is)."""
     target = problem.limits.max_residual if target is None else target
     if problem.family == "trapezoid" and problem.limits.max_jerk is not None:
