@@ -329,10 +329,27 @@ def _screen(problem: Problem, target: float):
             # residual limit, spread over t_c, start the polish too.
             near = np.flatnonzero(residual[:k] <= 1.5 * target)
             near = near[within_peaks(near)] if len(near) else near
-            near = near[np.unique(lead_f[near], return_index=True)[1]][:: max(1, len(near) // 6)]
-            starts = [(tau_f[i], tj_f[i], lead_f[i]) for i in near[:6]]
+            starts = _spread_starts(
+                near[np.argsort(residual[near], kind="stable")],
+                tau_f,
+                tj_f,
+                lead_f,
+                problem.shortest_period() / 4,
+            )
             return (tau_f[k], tj_f[k], lead_f[k]), starts, None
     return None, [], _why_infeasible(problem, tau_f, tj_f, lead_f, residual, target)
+
+
+def _spread_starts(ranked, tau, tj, lead, apart: float, count: int = 6) -> list:
+    """Up to ``count`` grid moves from ``ranked`` (best first), no two closer than ``apart``
+    (s) in both τ and t_c: the starts of the polish, one per promising region."""
+    chosen: list[int] = []
+    for i in ranked:
+        if all(abs(tau[i] - tau[j]) > apart or abs(lead[i] - lead[j]) > apart for j in chosen):
+            chosen.append(int(i))
+            if len(chosen) == count:
+                break
+    return [(tau[i], tj[i], lead[i]) for i in chosen]
 
 
 def _why_infeasible(problem, tau, tj, lead, residual, target) -> str:
@@ -431,7 +448,8 @@ def shortest_move(problem: Problem, target: float | None = None, refine: bool = 
     """The shortest move of a family meeting the closed-form limits: (Move, None) or
     (None, reason). ``target`` (rad) replaces ``limits.max_residual`` for the residual.
     ``refine``: polish with SLSQP from the grid's best move and from up to 6 faster grid moves
-    that nearly meet the residual limit (else return the grid's best as it is)."""
+    that come closest to the residual limit, in distinct regions (else return the grid's best
+    as it is)."""
     target = problem.limits.max_residual if target is None else target
     if problem.family == "trapezoid" and problem.limits.max_jerk is not None:
         return None, _why_infeasible(problem, *(np.ones(1),) * 3, np.zeros(1), target)
