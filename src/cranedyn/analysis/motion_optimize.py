@@ -599,7 +599,7 @@ def _distance(scenario) -> float:
     return abs(float(scenario.motion.distance))
 
 
-def optimize_family(scenario, family: str, limits: Limits, scheduler=None, polish: int = 4):
+def optimize_family(scenario, family: str, limits: Limits, scheduler=None, polish: int = 6):
     """The shortest move of one family meeting ``limits``, checked by simulation."""
     problem = _problem(family, scenario, limits)
     target = limits.max_residual
@@ -620,8 +620,9 @@ def optimize_family(scenario, family: str, limits: Limits, scheduler=None, polis
         residual = max(r["residual"] for r in runs)
         if residual <= limits.max_residual:
             break
-        # Tighten the closed-form target by the simulated excess, with a margin.
-        target = target * 0.98 * limits.max_residual / residual
+        # Tighten the closed-form target by the simulated excess and a 0.2 % margin: a larger
+        # step can close a narrow feasible island the limit only just allows.
+        target = target * 0.998 * limits.max_residual / residual
     else:
         return FamilyResult(
             family,
