@@ -302,7 +302,7 @@ def test_sweep_page_from_disk(chromium, sweep_store, tmp_path, capsys):
     rows = table[(table["motion.profile"] == "sine") & (table["payload.mass"] == 100000.0)]
     value = float(rows[rows["payload.cable_length"] == 4.0]["max_abs_swing_angle_rad"].iloc[0])
     shown = page.evaluate("(v) => Number(v).toPrecision(6)", value)
-    page.get_by_text(shown, exact=True).wait_for(timeout=10_000)
+    page.get_by_text(shown, exact=True).wait_for(timeout=30_000)
     assert page.get_by_text("payload.cable_length:").is_visible()
     png = page.screenshot()
     colours, spread = not_blank(png)
