@@ -1,7 +1,9 @@
 """Sweep throughput: cases per second on a LocalCluster against the same cases in a plain loop.
 
-Target (docs/performance.md): 1,000 QD-300t/31m cases (dt = 1 ms, N = 10) in <= 60 s on a
-2-core machine, with scheduling and store overhead <= 20 % of the kernel time.
+Target (docs/performance.md): 1,000 QD-300t/31m cases (dt = 1 ms, N = 10) in <= 20 s on a
+2-core machine, with everything beyond the compiled kernel (scenarios, motion sampling, the
+Result, scheduling, the store) <= 10 % of the kernel time (``overhead_vs_kernel``; the kernel
+time is the time inside the compiled calls for the same cases in this process).
 
     python benchmarks/bench_sweep.py                    # 1,000 cases, 2 workers
     python benchmarks/bench_sweep.py --cases 100 --json
@@ -23,7 +25,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import logging
 import shutil
 import tempfile
 import time
@@ -32,7 +33,8 @@ from pathlib import Path
 import numpy as np
 
 import cranedyn
-from cranedyn.sweep.run import run_sweep
+from cranedyn.solve import kernel
+from cranedyn.sweep.run import local_cluster, run_sweep
 from cranedyn.sweep.spec import default_batch_size, load_sweep
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
@@ -89,25 +91,41 @@ def main() -> None:
     loop_time = time.perf_counter() - start
     loop_cpu = time.process_time() - cpu
     per_case = loop_time / len(picks)
+    # The compiled kernel alone: the same cases in batches of simulate_many (summary only, as
+    # the sweep runs them), with the time inside the compiled calls summed.
+    compiled = {"wall": 0.0, "cpu": 0.0}
+    inner = kernel._run_cases
+
+    def timed_kernel(*a):
+        t0, c0 = time.perf_counter(), time.process_time()
+        inner(*a)
+        compiled["wall"] += time.perf_counter() - t0
+        compiled["cpu"] += time.process_time() - c0
+
+    kernel._run_cases = timed_kernel
+    try:
+        batch = sweep.batch_size or default_batch_size(n)
+        chosen = [sweep.cases[i].scenario for i in picks]
+        start, cpu = time.perf_counter(), time.process_time()
+        for lo in range(0, len(chosen), batch):
+            cranedyn.simulate_many(chosen[lo : lo + batch], summary_only=True)
+        many_time = time.perf_counter() - start
+        many_cpu = time.process_time() - cpu
+    finally:
+        kernel._run_cases = inner
+    kernel_per_case = compiled["wall"] / len(picks)
+    kernel_cpu_per_case = compiled["cpu"] / len(picks)
 
     # One-time imports of the store's libraries are start-up, not per-case overhead.
     import xarray  # noqa: F401
     import zarr  # noqa: F401
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
     folder = Path(tempfile.mkdtemp(prefix="bench-sweep-"))
     try:
         t0 = time.perf_counter()
-        with (
-            LocalCluster(
-                n_workers=args.workers,
-                threads_per_worker=1,
-                processes=True,
-                dashboard_address=":0",
-                silence_logs=logging.ERROR,
-            ) as cluster,
-            Client(cluster) as client,
-        ):
+        # cranedyn sweep's own cluster set-up (sweep.run.local_cluster)
+        with local_cluster(args.workers) as cluster, Client(cluster) as client:
             client.run(_warm_up)
             startup = time.perf_counter() - t0
             workers_cpu = sum(client.run(time.process_time).values())
@@ -141,6 +159,13 @@ def main() -> None:
         "sweep_cases_per_s": n / wall,
         "speedup_vs_loop": (n / wall) * per_case,
         "overhead_fraction": wall * args.workers / kernel_total - 1.0,
+        "many_s_per_case": many_time / len(picks),
+        "many_cpu_s_per_case": many_cpu / len(picks),
+        "kernel_s_per_case": kernel_per_case,
+        "kernel_cpu_s_per_case": kernel_cpu_per_case,
+        # the target's measure: everything beyond the compiled kernel's own time
+        "overhead_vs_kernel": wall * args.workers / (kernel_per_case * n) - 1.0,
+        "overhead_vs_kernel_cpu": (client_cpu + workers_cpu) / (kernel_cpu_per_case * n) - 1.0,
         "worker_case_s_per_case": report.case_seconds / n,
         "worker_case_cpu_s_per_case": report.case_cpu_seconds / n,
         "overhead_fraction_in_sweep": wall * args.workers / report.case_seconds - 1.0,
