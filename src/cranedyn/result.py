@@ -64,6 +64,8 @@ STEP_EXTREMES = (
     "max_midspan_moment_Nm",
     *STOP_STATE,
     *DESIGN_EXTREMES,
+    # appended after the design extremes, so that the kernel's indices of the others stay
+    "min_rope_tension_N",
 )
 
 #: name -> (unit, long name) of the histories at the girder sections, shape (time, section)
@@ -121,7 +123,13 @@ _SUMMARY_ORDER = (
     "residual_swing_amplitude_rad",
     "max_abs_swing_after_stop_rad",
     *STOP_STATE,
-    *_FROM_HISTORIES[3:],
+    *(k for k in _FROM_HISTORIES[3:] if k != "min_rope_tension_N"),
+)
+# the minimum rope tension beside the maximum
+_SUMMARY_ORDER = (
+    *_SUMMARY_ORDER[: _SUMMARY_ORDER.index("max_rope_tension_N") + 1],
+    "min_rope_tension_N",
+    *_SUMMARY_ORDER[_SUMMARY_ORDER.index("max_rope_tension_N") + 1 :],
 )
 
 
@@ -140,6 +148,7 @@ def _history_summary(h: dict[str, np.ndarray], t: np.ndarray, stop_time: float |
         "max_wheel_load_N": float(h["wheel_load"].max()),
         "min_wheel_load_N": float(h["wheel_load"].min()),
         "max_rope_tension_N": float(h["rope_tension"].max()),
+        "min_rope_tension_N": float(h["rope_tension"].min()),
         "max_trolley_deflection_m": float(h["trolley_deflection"].max()),
         "max_midspan_moment_Nm": float(h["midspan_moment"].max()),
     }
@@ -323,18 +332,6 @@ class Result:
             "trolley_stop_time_s": self.stop_time,
         }
         out.update(self.extremes)
-        if "min_rope_tension_N" not in out:
-            # from the kept rows (the integrators take it step by step when they know it),
-            # placed beside the maximum
-            low = float(h["rope_tension"].min())
-            out = {
-                **{k: v for k, v in out.items()},
-                "min_rope_tension_N": low,
-            }
-            order = list(out)
-            order.remove("min_rope_tension_N")
-            order.insert(order.index("max_rope_tension_N") + 1, "min_rope_tension_N")
-            out = {k: out[k] for k in order}
         if stops:
             out["residual_swing_amplitude_rad"] = free_swing_amplitude(
                 out["swing_angle_at_stop_rad"],

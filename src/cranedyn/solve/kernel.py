@@ -102,6 +102,7 @@ E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
 E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 E_STOP_ANGLE, E_STOP_RATE, E_STOP_WDOT = range(10, 13)  # the state at the stop (not extremes)
 E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESIGN_EXTREMES
+E_MIN_ROPE = 16
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = STEP_EXTREMES
@@ -523,6 +524,7 @@ def _run(
             extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
             extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
             extremes[E_MAX_ROPE] = max(extremes[E_MAX_ROPE], rope)
+            extremes[E_MIN_ROPE] = min(extremes[E_MIN_ROPE], rope)
             extremes[E_MAX_TROLLEY] = max(extremes[E_MAX_TROLLEY], under)
             extremes[E_MAX_MOMENT] = max(extremes[E_MAX_MOMENT], moment)
             # The midspan moment with the static correction of the truncated modes
@@ -656,6 +658,7 @@ def _new_extremes() -> np.ndarray:
     e[E_MIN_WHEEL] = np.inf
     e[E_STOP_ANGLE : E_STOP_WDOT + 1] = np.nan
     e[E_MIN_X] = np.inf
+    e[E_MIN_ROPE] = np.inf
     return e
 
 
