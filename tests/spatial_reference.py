@@ -92,27 +92,14 @@ def _equations(n_vertical: int, n_lateral: int):
     lag = T - Vp
 
     m_b = rho * A * L / 2
-    damping = (
-        [
-            -2
-            * zeta
-            * (i * sp.pi / L) ** 2
-            * sp.sqrt(E * I / (rho * A))
-            * m_b
-            * sp.diff(q[i - 1], _t)
-            for i in range(1, n_vertical + 1)
-        ]
-        + [
-            -2
-            * zeta_z
-            * (j * sp.pi / L) ** 2
-            * sp.sqrt(E * Iz / (rho * A))
-            * m_b
-            * sp.diff(r[j - 1], _t)
-            for j in range(1, n_lateral + 1)
-        ]
-        + [0, 0]
-    )
+
+    def modal_damping(ratio, stiffness, coord, i):
+        omega = (i * sp.pi / L) ** 2 * sp.sqrt(stiffness / (rho * A))
+        return -2 * ratio * omega * m_b * sp.diff(coord, _t)
+
+    damping = [modal_damping(zeta, E * I, q[i - 1], i) for i in range(1, n_vertical + 1)]
+    damping += [modal_damping(zeta_z, E * Iz, r[j - 1], j) for j in range(1, n_lateral + 1)]
+    damping += [0, 0]
     eoms = [
         sp.diff(sp.diff(lag, sp.diff(c, _t)), _t) - sp.diff(lag, c) - Q
         for c, Q in zip(coords, damping, strict=True)
