@@ -75,8 +75,8 @@ def _equations(n_vertical: int, n_lateral: int):
     xc, Y, ell = sp.Function("xc")(_t), sp.Function("Y")(_t), sp.Function("ell")(_t)
     coords = [*q, *r, thx, thy]
 
-    w = sum((sp.sin(i * sp.pi * _x / L) * q[i - 1] for i in range(1, n_vertical + 1)), 0)
-    v = sum((sp.sin(j * sp.pi * _x / L) * r[j - 1] for j in range(1, n_lateral + 1)), 0)
+    w = sum((sp.sin(i * sp.pi * _x / L) * q[i - 1] for i in range(1, n_vertical + 1)), sp.S.Zero)
+    v = sum((sp.sin(j * sp.pi * _x / L) * r[j - 1] for j in range(1, n_lateral + 1)), sp.S.Zero)
     beam_T = rho * A / 2 * sp.integrate(sp.diff(w, _t) ** 2, (_x, 0, L))
     beam_T += rho * A / 2 * sp.integrate((sp.diff(Y, _t) + sp.diff(v, _t)) ** 2, (_x, 0, L))
     beam_V = E * I / 2 * sp.integrate(sp.diff(w, _x, 2) ** 2, (_x, 0, L))
@@ -156,6 +156,10 @@ class Solution:
     r: np.ndarray  # (n, Nl) lateral modal coordinates (m)
     theta_x: np.ndarray
     theta_y: np.ndarray
+    q_rate: np.ndarray  # (n, Nv) m/s
+    r_rate: np.ndarray  # (n, Nl) m/s
+    theta_x_rate: np.ndarray  # rad/s
+    theta_y_rate: np.ndarray  # rad/s
     midspan_deflection: np.ndarray  # m, down positive
     lateral_midspan_deflection: np.ndarray  # m, +y
     trolley_deflection: np.ndarray  # m, down positive, under the trolley
@@ -238,6 +242,10 @@ def solve(
         r=r,
         theta_x=states[:, n - 2],
         theta_y=states[:, n - 1],
+        q_rate=states[:, n : n + n_vertical],
+        r_rate=states[:, n + n_vertical : 2 * n - 2],
+        theta_x_rate=states[:, 2 * n - 2],
+        theta_y_rate=states[:, 2 * n - 1],
         midspan_deflection=q @ mid_v,
         lateral_midspan_deflection=r @ mid_l,
         trolley_deflection=trolley_w,
