@@ -174,3 +174,19 @@ def test_the_budget_is_configurable(qd300):
         qd300.replace({**small, "simulation.integrator": "reference"})
     with pytest.raises(ScenarioError, match="raise simulation.memory_budget$"):
         qd300.replace({"simulation.memory_budget": 100.0})
+
+
+def test_slack_rope_is_seen_between_kept_rows(short_qd300):
+    """The kernel takes the smallest rope tension over every step, so a decimated run (and a
+    summary-only sweep case) warns as the full run does. Thrown from the bottom at 1.88 rad/s
+    the payload rises to about 2.5 rad (l θ̇²/2 = g (1 − cos θ)), where T = m_p g cos θ < 0:
+    the slack comes between kept rows, not at t = 0."""
+    high = short_qd300.replace({"payload.initial_rate": 1.88})
+    full = cranedyn.simulate(high).summary()
+    sparse = cranedyn.simulate(high.replace({"simulation.output_every": 400})).summary()
+    assert sparse["min_rope_tension_N"] == pytest.approx(full["min_rope_tension_N"], rel=1e-12)
+    assert "slack_rope" in sparse["warnings"]
+    reference = cranedyn.simulate(high.replace({"simulation.integrator": "reference"}))
+    assert reference.summary()["min_rope_tension_N"] == pytest.approx(
+        full["min_rope_tension_N"], rel=1e-9
+    )
