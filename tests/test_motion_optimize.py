@@ -240,7 +240,14 @@ def test_json_keys_are_the_contract(optimised):
     trapezoid = data["families"][0]
     assert not trapezoid["feasible"] and "max_jerk binds" in trapezoid["reason"]
     assert (folder / "pareto_front.png").stat().st_size > 10_000
-    assert any(p["on_front"] for p in data["pareto_front"])
+    front = [p for p in data["pareto_front"] if p["on_front"]]
+    assert front
+    for p in front:
+        # The robust range's ends are where the closed form reaches the limit; the simulation
+        # agrees with it to 2e-3 (the trapezoid test above), so 1 % covers it.
+        assert p["simulated_residual_rad"] <= 0.004 * 1.01
+        lo, hi = p["robust_range_m"]
+        assert hi - lo == pytest.approx(p["robustness_m"], rel=1e-12)
 
 
 def test_the_limits_hold_on_the_actual_shaped_motion(optimised):

@@ -661,21 +661,34 @@ class FrontPoint:
     """One point of the Pareto front: a family's shortest move for a cable-length range.
 
     ``robustness_m``: the width of the contiguous cable-length range around the centre on which
-    the closed-form residual stays within the limit."""
+    the closed-form residual stays within the limit; ``robust_range_m`` its ends (m). The
+    points on the front are simulated at both ends: ``simulated_residual_rad`` is the larger
+    residual there (None off the front)."""
 
     family: str
     half_width: float
     move_time_s: float
     robustness_m: float
+    robust_range_m: tuple[float, float] = (0.0, 0.0)
     on_front: bool = False
+    simulated_residual_rad: float | None = None
+    move: Move | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
-        return dict(self.__dict__)
+        out = {k: v for k, v in self.__dict__.items() if k != "move"}
+        out["robust_range_m"] = list(self.robust_range_m)
+        return out
 
 
 def robustness(problem: Problem, move: Move, centre: float, limit: float) -> float:
     """Width (m) of the contiguous cable-length range around ``centre`` (m) on which the
     closed-form residual of ``move`` stays within ``limit`` (rad), searched out to ±60 %."""
+    low, high = robust_range(problem, move, centre, limit)
+    return high - low
+
+
+def robust_range(problem: Problem, move: Move, centre: float, limit: float):
+    """The ends (m) of the range of :func:`robustness`."""
     share = np.linspace(0.0, 0.6, 601)
     widths = []
     for sign in (-1, 1):
@@ -697,14 +710,14 @@ def robustness(problem: Problem, move: Move, centre: float, limit: float) -> flo
             if len(bad)
             else centre * share[-1]
         )
-    return float(sum(widths))
+    return float(centre - widths[0]), float(centre + widths[1])
 
 
-def pareto_front(scenario, limits: Limits, families) -> list[FrontPoint]:
+def pareto_front(scenario, limits: Limits, families, scheduler=None) -> list[FrontPoint]:
     """Move time against robustness: for each family and each cable-length range of
     :data:`FRONT_HALF_WIDTHS` around the range's centre, the shortest move (closed form, the
     grid's best point, not refined); the points no other point beats in both are
-    ``on_front``."""
+    ``on_front``, and those are simulated at both ends of their robust range."""
     centre = sum(limits.cable_range) / 2
     points = []
     for family in families:
@@ -715,14 +728,9 @@ def pareto_front(scenario, limits: Limits, families) -> list[FrontPoint]:
             move, _ = shortest_move(problem, refine=False)
             if move is None:
                 continue
-            points.append(
-                FrontPoint(
-                    family,
-                    half,
-                    move.move_time,
-                    robustness(problem, move, centre, limits.max_residual),
-                )
-            )
+            low, high = robust_range(problem, move, centre, limits.max_residual)
+            points.append(FrontPoint(family, half, move.move_time, high - low, (low, high),
+                                     move=move))  # fmt: skip
     for p in points:
         p.on_front = not any(
             q.move_time_s <= p.move_time_s
@@ -730,7 +738,20 @@ def pareto_front(scenario, limits: Limits, families) -> list[FrontPoint]:
             and (q.move_time_s < p.move_time_s or q.robustness_m > p.robustness_m)
             for q in points
         )
+    front = [p for p in points if p.on_front and p.robustness_m > 0]
+    runs = _run_all(
+        [move_scenario(scenario, p.move, limits_range(p, centre), length)
+         for p in front for length in p.robust_range_m],
+        scheduler,
+    )  # fmt: skip
+    for k, p in enumerate(front):
+        p.simulated_residual_rad = max(r["residual"] for r in runs[2 * k : 2 * k + 2])
     return points
+
+
+def limits_range(point: FrontPoint, centre: float) -> tuple[float, float]:
+    """The cable-length range a front point's shaper was designed for."""
+    return (centre * (1 - point.half_width), centre * (1 + point.half_width))
 
 
 def check_inputs(scenario, limits: Limits, families) -> None:
@@ -859,5 +880,5 @@ def optimize_motion(scenario, limits: Limits, families=FAMILIES, scheduler=None,
         reasons = "; ".join(f"{r.family}: {r.reason}" for r in results)
         raise CranedynError(f"no move meets the limits: {reasons}")
     best = min(feasible, key=lambda r: r.move_time_s)
-    points = pareto_front(scenario, limits, families) if front else []
+    points = pareto_front(scenario, limits, families, scheduler) if front else []
     return Optimisation(limits, results, points, best)

@@ -107,11 +107,14 @@ def optimize_motion_command(
     typer.echo(f"  best: {best.family}, {best.move_time_s:.5g} s")
     front = [p for p in report.front if p.on_front]
     if front:
-        typer.echo("  Pareto front, move time against robust cable-length range (closed form):")
+        typer.echo("  Pareto front, move time against robust cable-length range:")
         for p in sorted(front, key=lambda p: p.move_time_s):
+            lo, hi = p.robust_range_m
+            simulated = _fmt(p.simulated_residual_rad)
             typer.echo(
                 f"    {p.family:<10} {p.move_time_s:>8.5g} s  residual <= limit over "
-                f"{p.robustness_m:.3g} m of cable length"
+                f"{p.robustness_m:.3g} m of cable length ({lo:.4g}..{hi:.4g} m; simulated at "
+                f"the ends: {simulated} rad)"
             )
     if written:
         typer.echo(f"  best move written to {written} (cranedyn run reproduces it)")
