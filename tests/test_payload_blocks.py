@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from cranedyn.model.crane import MODELS
-from cranedyn.model.drive import drive_row
+from cranedyn.model.drive import DRIVE_COLUMNS, drive_row
 from cranedyn.model.girder import ModalGirder
 from cranedyn.solve import kernel
 
@@ -40,17 +40,23 @@ def test_compiled_block_matches_reference_block(name):
         row = drive_row(rng.uniform(0, 31), rng.normal(), rng.normal())
         p = model.point(row, True)
         gdt, bdt2 = rng.uniform(1e-3, 1e-2), rng.uniform(1e-6, 1e-4)
-        r, e, f = (np.full(kernel.MAX_BLOCK, np.nan) for _ in range(3))
-        d = np.full((kernel.MAX_BLOCK, kernel.MAX_BLOCK), np.nan)
-        load, alpha = kernel._terms(
-            model_id, w_dd, row[None, :], 0, u, v, acc, n, gdt, bdt2, par, r, e, f, d
-        )
         y, yd, ydd = u[n:], v[n:], acc[n:]
+        padded = [tuple(np.pad(w, (0, kernel.MAX_BLOCK - k))) for w in (y, yd, ydd)]
+        load, alpha, r, e, f, d = kernel._terms(model_id, w_dd, tuple(row), *padded, gdt, bdt2, par)
         ref = block.partials(w_dd, y, yd, ydd, p)
         weights = (1.0, gdt, bdt2)
         scale = abs(block.load(w_dd, y, yd, ydd, p)) + 1.0
         assert load == pytest.approx(block.load(w_dd, y, yd, ydd, p), rel=1e-12)
         assert alpha == pytest.approx(-ref.load_w, rel=1e-12, abs=1e-12 * scale)
+        r, e, f, d = np.array(r), np.array(e), np.array(f), np.array(d)
+        # past the block's size everything is zero
+        assert not r[k:].any() and not e[k:].any() and not f[k:].any()
+        assert not d[k:].any() and not d[:, k:].any()
+        out = kernel._outputs(model_id, w_dd, tuple(row), *padded, par)
+        ref_out = block.outputs(np.array([w_dd]), y[None], yd[None], ydd[None], p)
+        assert len(out) == len(kernel.BLOCK_OUTPUTS)
+        for j, key in enumerate(kernel.BLOCK_OUTPUTS):
+            assert out[j] == pytest.approx(ref_out[key][0], rel=1e-12, abs=1e-12), key
         if k == 0:
             continue
         e_ref = -sum(w * part for w, part in zip(weights, ref.load_y, strict=True))
@@ -58,11 +64,11 @@ def test_compiled_block_matches_reference_block(name):
         res = block.residual(w_dd, y, yd, ydd, p)
         for got, want in ((r[:k], res), (e[:k], e_ref), (f[:k], ref.res_w), (d[:k, :k], d_ref)):
             np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
-        out = np.empty(len(kernel.BLOCK_OUTPUTS))
-        kernel._outputs(model_id, w_dd, row[None, :], 0, u, v, acc, n, par, out)
-        ref_out = block.outputs(np.array([w_dd]), y[None], yd[None], ydd[None], p)
-        for j, key in enumerate(kernel.BLOCK_OUTPUTS):
-            assert out[j] == pytest.approx(ref_out[key][0], rel=1e-12, abs=1e-12), key
+
+
+def test_drive_tuple_has_every_column():
+    rows = np.arange(2.0 * len(DRIVE_COLUMNS)).reshape(2, -1)
+    assert kernel._drive(rows, 1) == tuple(rows[1])
 
 
 @pytest.mark.parametrize("nb", range(kernel.MAX_BLOCK + 1))
@@ -77,12 +83,13 @@ def test_border_solve_matches_lapack(nb):
         order = np.concatenate([rng.permutation(nb), np.arange(nb, m)])
         d, r, f = d[order], r[order], f[order]
         s, sigma, rho = rng.uniform(0.5, 2.0), rng.uniform(0.1, 1.0), rng.normal()
-        y = np.zeros(m)
-        ey = kernel._border_solve(nb, s, sigma, rho, r, e, f, d, np.zeros((m, m + 1)), y)
+        d_rows = tuple(tuple(row) for row in d)
+        ey, y = kernel._border_solve(nb, s, sigma, rho, tuple(r), tuple(e), tuple(f), d_rows)
         schur = d[:nb, :nb] - np.outer(f[:nb], e[:nb]) * sigma / s
         want = np.linalg.solve(schur, -r[:nb] - f[:nb] * rho / s) if nb else np.zeros(0)
         # Tolerance: the Schur matrices are well conditioned (condition < 100, a diagonally
         # dominant matrix with its rows permuted), so the two eliminations differ by at most a
         # few hundred ulps.
         np.testing.assert_allclose(y[:nb], want, rtol=1e-12, atol=1e-13)
+        assert not any(y[nb:])
         assert ey == pytest.approx(float(e[:nb] @ want), rel=1e-11, abs=1e-12)

@@ -30,23 +30,26 @@ Adding a payload block
 ----------------------
 Write, next to the blocks below (the contract is docs/model.md, "Payload blocks"):
 
-1. ``_<name>_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)``: for the girder
-   acceleration under the trolley ``w_dd``, the drive row ``dr[j]`` (columns
-   :data:`cranedyn.model.drive.DRIVE_COLUMNS`: ``dr[j, D_A]`` is the trolley's acceleration) and
-   the block's unknowns ``u[o:o + k]`` (rates ``v[o:]``, accelerations ``acc[o:]``), return the
-   wheel load ``P`` and ``α = −∂P/∂Ẅ``, and fill the residual ``r[i]``, ``e[j] = −dP/dy_j``,
-   ``f[i] = ∂r_i/∂Ẅ`` and ``d[i, j] = dr_i/dy_j``, where ``d/dy = ∂/∂ÿ + gdt ∂/∂ẏ + bdt2 ∂/∂y``
-   (the Newmark weights). They must match ``load``, ``residual`` and ``partials`` of the
-   block in :mod:`cranedyn.model.payloads` (the tests compare the two integrators to 1e-10).
-2. ``_<name>_outputs(w_dd, dr, j, u, v, acc, o, par, out)``: fill ``out`` (columns
-   :data:`BLOCK_OUTPUTS`) as the block's ``outputs``.
+1. ``_<name>_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)``: for the girder acceleration under
+   the trolley ``w_dd``, the drive row ``dv`` (a tuple in the order of
+   :data:`cranedyn.model.drive.DRIVE_COLUMNS`: ``dv[D_A]`` is the trolley's acceleration) and
+   the block's unknowns, rates and accelerations ``y, yd, ydd`` (tuples of :data:`MAX_BLOCK`
+   floats, zero past its k), return ``(P, α, r, e, f, d)``: the wheel load, ``α = −∂P/∂Ẅ``, the
+   residual ``r[i]``, ``e[j] = −dP/dy_j``, ``f[i] = ∂r_i/∂Ẅ`` and ``d[i][j] = dr_i/dy_j``,
+   where ``d/dy = ∂/∂ÿ + gdt ∂/∂ẏ + bdt2 ∂/∂y`` (the Newmark weights); r, e, f are tuples of
+   MAX_BLOCK floats and d a tuple of MAX_BLOCK such tuples, zero past k (``Z4``, ``Z44``). They
+   must match ``load``, ``residual`` and ``partials`` of the block in
+   :mod:`cranedyn.model.payloads` (``tests/test_payload_blocks.py`` compares them).
+2. ``_<name>_outputs(w_dd, dv, y, yd, ydd, par)``: return the tuple of :data:`BLOCK_OUTPUTS`,
+   as the block's ``outputs``.
 3. Give it the next id in :data:`MODEL_IDS` and one branch in ``_terms`` and ``_outputs``; if it
    needs constants of its own, list them in :data:`BLOCK_CONSTANTS` (they arrive in
    ``par[P_X:]``).
 4. Add it to the model lists of ``tests/test_kernel.py``: the equivalence tests then cover it.
 
-The blocks are ``inline="always"``: numba copies them into ``_run``, so the arrays they take
-cost no call and no reference counting there.
+Floats and tuples only cross into a block: numba reference-counts every array passed to a
+compiled call, and at every Newton iteration that bookkeeping costs more than the block's
+arithmetic (measured: array arguments made the loop 30-50 % slower).
 """
 
 from __future__ import annotations
@@ -79,9 +82,8 @@ N_PAR = P_X + 5
 BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c")}
 P_K, P_CR = P_X, P_X + 1  # elastic rope: axial stiffness k (N/m) and damping c (N s/m)
 
-#: what a block's ``_outputs`` fills, in this order
+#: what a block's ``_outputs`` returns, in this order
 BLOCK_OUTPUTS = ("swing_angle", "swing_rate", "wheel_load", "rope_tension")
-O_ANGLE, O_RATE, O_WHEEL, O_ROPE = range(4)
 
 #: columns of the history rows, in the order of :data:`cranedyn.result.VARIABLES`
 HISTORY_COLUMNS = (
@@ -131,189 +133,191 @@ CHUNK_STEPS = 1 << 14
 # -- the payload blocks ---------------------------------------------------------------------
 # Every block couples to the girder only through the girder acceleration under the trolley,
 # Ẅ = φᵀq̈ + h: the girder rows are m_b(q̈ + 2ζωq̇ + ω²q) − φ P with P the wheel load, and the
-# block adds its k unknowns y (θ for the pendulum) at u[o:o + k]. ``_<name>_terms`` returns
+# block adds its k unknowns y (θ for the pendulum) after the girder's. A block is two scalar
+# functions; everything crosses the call as floats and tuples of floats, so nothing is
+# reference-counted (arrays would be, at every Newton iteration). They take
+#
+#   w_dd            the girder acceleration under the trolley Ẅ (m/s²)
+#   dv              the drive row, a tuple of len(DRIVE_COLUMNS) floats (dv[D_A] = a)
+#   y, yd, ydd      the block's unknowns, rates and accelerations: tuples of MAX_BLOCK floats,
+#                   zero past the block's k
+#   gdt, bdt2       the Newmark weights γΔt, βΔt² (both 0 in the restart solve)
+#   par             the constants (P_*)
+#
+# and ``_<name>_terms`` returns ``(P, alpha, r, e, f, d)``:
 #
 #   P        the wheel load (N)
 #   alpha    −∂P/∂Ẅ (kg)
+#   r[i]     the block's residuals                                      (MAX_BLOCK floats)
+#   e[j]     −dP/dy_j, d/dy = ∂/∂ÿ + γΔt ∂/∂ẏ + βΔt² ∂/∂y                (MAX_BLOCK floats)
+#   f[i]     ∂r_i/∂Ẅ                                                     (MAX_BLOCK floats)
+#   d[i][j]  dr_i/dy_j, with the same Newmark weights          (MAX_BLOCK tuples of MAX_BLOCK)
 #
-# and fills
-#
-#   r[i]     the block's residuals
-#   e[j]     −∂P/∂y_j, combined with the Newmark weights (∂/∂ÿ + γΔt ∂/∂ẏ + βΔt² ∂/∂y)
-#   f[i]     ∂r_i/∂Ẅ
-#   d[i, j]  ∂r_i/∂y_j, combined with the Newmark weights
-#
-# ``_<name>_outputs`` fills ``out`` (:data:`BLOCK_OUTPUTS`; the wheel load before the on-span
-# mask).
+# padded with zeros past k (Z4, Z44). ``_<name>_outputs`` returns the tuple of
+# :data:`BLOCK_OUTPUTS` (the wheel load before the on-span mask).
+Z4 = (0.0,) * MAX_BLOCK
+Z44 = (Z4,) * MAX_BLOCK
 
 
-@njit(**_INLINE)
-def _force_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    return par[P_M] * par[P_G], 0.0
+@njit(**_JIT)
+def _force_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    return par[P_M] * par[P_G], 0.0, Z4, Z4, Z4, Z44
 
 
-@njit(**_INLINE)
-def _force_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    out[O_ANGLE], out[O_RATE] = 0.0, 0.0
-    out[O_WHEEL], out[O_ROPE] = par[P_M] * par[P_G], par[P_MP] * par[P_G]
+@njit(**_JIT)
+def _force_outputs(w_dd, dv, y, yd, ydd, par):
+    return 0.0, 0.0, par[P_M] * par[P_G], par[P_MP] * par[P_G]
 
 
-@njit(**_INLINE)
-def _mass_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+@njit(**_JIT)
+def _mass_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     m = par[P_M]
-    return m * (par[P_G] - w_dd), m
+    return m * (par[P_G] - w_dd), m, Z4, Z4, Z4, Z44
 
 
-@njit(**_INLINE)
-def _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out):
+@njit(**_JIT)
+def _mass_outputs(w_dd, dv, y, yd, ydd, par):
     g = par[P_G]
-    out[O_ANGLE], out[O_RATE] = 0.0, 0.0
-    out[O_WHEEL], out[O_ROPE] = par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
+    return 0.0, 0.0, par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
 
 
-@njit(**_INLINE)
-def _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+@njit(**_JIT)
+def _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.PendulumBlock, written for the single unknown θ.
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
-    a = dr[j, D_A]
-    th, thd, thdd = u[o], v[o], acc[o]
+    a = dv[D_A]
+    th, thd, thdd = y[0], yd[0], ydd[0]
     s, c = np.sin(th), np.cos(th)
     load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    r[0] = mp * l * (l * thdd + a * c + (g - w_dd) * s)
-    e[0] = -mp * l * (s + gdt * (2 * thd * c) + bdt2 * (thdd * c - thd**2 * s))
-    f[0] = -mp * l * s
-    d[0, 0] = mp * l**2 + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
-    return load, m
+    r1 = mp * l * (l * thdd + a * c + (g - w_dd) * s)
+    e1 = -mp * l * (s + gdt * (2 * thd * c) + bdt2 * (thdd * c - thd**2 * s))
+    f1 = -mp * l * s
+    d11 = mp * l**2 + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
+    return (
+        load,
+        m,
+        (r1, 0.0, 0.0, 0.0),
+        (e1, 0.0, 0.0, 0.0),
+        (f1, 0.0, 0.0, 0.0),
+        ((d11, 0.0, 0.0, 0.0), Z4, Z4, Z4),
+    )
 
 
-@njit(**_INLINE)
-def _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out):
+@njit(**_JIT)
+def _pendulum_outputs(w_dd, dv, y, yd, ydd, par):
     m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
-    a = dr[j, D_A]
-    th, thd, thdd = u[o], v[o], acc[o]
+    a = dv[D_A]
+    th, thd, thdd = y[0], yd[0], ydd[0]
     s, c = np.sin(th), np.cos(th)
-    out[O_ANGLE], out[O_RATE] = th, thd
-    out[O_WHEEL] = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    out[O_ROPE] = mp * (g * c - a * s - w_dd * c + l * thd**2)
+    load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
+    return th, thd, load, mp * (g * c - a * s - w_dd * c + l * thd**2)
 
 
-@njit(**_INLINE)
-def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+@njit(**_JIT)
+def _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.ElasticRopeBlock for the unknowns (s, θ).
     m, mp, g, kr, cr = par[P_M], par[P_MP], par[P_G], par[P_K], par[P_CR]
-    a = dr[j, D_A]
-    st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
+    a = dv[D_A]
+    st, th, std, thd, stdd, thdd = y[0], y[1], yd[0], yd[1], ydd[0], ydd[1]
     rho = par[P_L] + st
     s, c = np.sin(th), np.cos(th)
     load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
-    e[0] = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
-    e[1] = -(
+    e1 = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
+    e2 = -(
         mp * rho * s
         + gdt * (mp * (2 * std * s + 2 * rho * thd * c))
         + bdt2 * (mp * (stdd * s + 2 * std * thd * c + rho * thdd * c - rho * thd**2 * s))
     )
-    r[0] = mp * (stdd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
+    r1 = mp * (stdd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
     force = rho * thdd + 2 * std * thd + a * c + (g - w_dd) * s
-    r[1] = mp * rho * force
-    f[0] = mp * c
-    f[1] = -mp * rho * s
-    d[0, 0] = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
-    d[0, 1] = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
-    d[1, 0] = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
-    d[1, 1] = (
-        mp * rho**2 + gdt * (2 * mp * rho * std) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+    r2 = mp * rho * force
+    f1 = mp * c
+    f2 = -mp * rho * s
+    d11 = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
+    d12 = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
+    d21 = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
+    d22 = mp * rho**2 + gdt * (2 * mp * rho * std) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+    return (
+        load,
+        m,
+        (r1, r2, 0.0, 0.0),
+        (e1, e2, 0.0, 0.0),
+        (f1, f2, 0.0, 0.0),
+        ((d11, d12, 0.0, 0.0), (d21, d22, 0.0, 0.0), Z4, Z4),
     )
-    return load, m
 
 
-@njit(**_INLINE)
-def _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out):
+@njit(**_JIT)
+def _elastic_outputs(w_dd, dv, y, yd, ydd, par):
     m, mp, g = par[P_M], par[P_MP], par[P_G]
-    st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
+    st, th, std, thd, stdd, thdd = y[0], y[1], yd[0], yd[1], ydd[0], ydd[1]
     rho = par[P_L] + st
     s, c = np.sin(th), np.cos(th)
-    out[O_ANGLE], out[O_RATE] = th, thd
-    out[O_WHEEL] = m * (g - w_dd) - mp * (
-        stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c
-    )
-    out[O_ROPE] = par[P_K] * st + par[P_CR] * std
+    load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
+    return th, thd, load, par[P_K] * st + par[P_CR] * std
 
 
 @njit(**_INLINE)
-def _terms(model, w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    """Dispatch :data:`MODEL_IDS` -> the block's ``(P, α)``, filling r, e, f, d."""
+def _terms(model, w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    """Dispatch :data:`MODEL_IDS` -> the block's ``(P, α, r, e, f, d)``."""
     if model == 0:
-        return _force_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
+        return _force_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
     if model == 1:
-        return _mass_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
+        return _mass_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
     if model == 2:
-        return _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
-    return _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
+        return _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    return _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
 
 
 @njit(**_INLINE)
-def _outputs(model, w_dd, dr, j, u, v, acc, o, par, out):
-    """Dispatch :data:`MODEL_IDS` -> the block's outputs, into ``out``."""
+def _outputs(model, w_dd, dv, y, yd, ydd, par):
+    """Dispatch :data:`MODEL_IDS` -> the block's outputs (:data:`BLOCK_OUTPUTS`)."""
     if model == 0:
-        _force_outputs(w_dd, dr, j, u, v, acc, o, par, out)
-    elif model == 1:
-        _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out)
-    elif model == 2:
-        _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out)
-    else:
-        _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out)
+        return _force_outputs(w_dd, dv, y, yd, ydd, par)
+    if model == 1:
+        return _mass_outputs(w_dd, dv, y, yd, ydd, par)
+    if model == 2:
+        return _pendulum_outputs(w_dd, dv, y, yd, ydd, par)
+    return _elastic_outputs(w_dd, dv, y, yd, ydd, par)
+
+
+# Inlined into the step loop (numba IR inlining, straight-line code), so the arrays they read
+# add no call and no reference counting there.
+@njit(**_INLINE)
+def _drive(dr, j):
+    """Row ``j`` of the drive rows as a tuple, in the order of DRIVE_COLUMNS (one entry per
+    column: extend it with the columns)."""
+    return dr[j, D_X], dr[j, D_V], dr[j, D_A]
+
+
+@njit(**_INLINE)
+def _padded(w, n):
+    """``w[n:n + MAX_BLOCK]`` as a tuple, for a vector padded with zeros past the block."""
+    return w[n], w[n + 1], w[n + 2], w[n + 3]
+
+
+@njit(**_INLINE)
+def _unknowns(w, n, nb):
+    """The block's entries of a state vector ``w`` (after the n girder coordinates) as a tuple
+    of MAX_BLOCK floats, zero past its ``nb``."""
+    return (
+        w[n] if nb > 0 else 0.0,
+        w[n + 1] if nb > 1 else 0.0,
+        w[n + 2] if nb > 2 else 0.0,
+        w[n + 3] if nb > 3 else 0.0,
+    )
 
 
 # -- the girder loop ------------------------------------------------------------------------
-@njit(**_INLINE)
-def _shapes(k, x, on_span, phi, dphi, ddphi):
-    """φ, φ', φ'' at x by the angle-addition recurrence (zero off the span); True if the load
-    is on the girder. With φ_1 = sin(kx) exactly 0 every φ_i is 0: the load is then off the
-    girder (model.drive.LoadPoint.on_span tests φ != 0 in the same way)."""
-    n = k.size
-    loaded = False
-    if on_span:
-        s1, c1 = np.sin(k[0] * x), np.cos(k[0] * x)
-        loaded = s1 != 0.0
-        sn, cn = s1, c1
-        for i in range(n):
-            phi[i] = sn
-            dphi[i] = k[i] * cn
-            ddphi[i] = -(k[i] * k[i]) * sn
-            sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
-    else:
-        for i in range(n):
-            phi[i] = 0.0
-            dphi[i] = 0.0
-            ddphi[i] = 0.0
-    return loaded
-
-
-@njit(**_INLINE)
-def _border_solve(nb, s, sigma, rho, r, e, f, d, a, y):
-    """The block's Newton update y (first ``nb`` entries) from its Schur complement
-    ``(d − f eᵀ σ/s) y = −r − f ρ/s``; returns ``eᵀy``. One and two unknowns by closed form,
-    three and four by Gaussian elimination with partial pivoting (``a`` is work space,
-    shape (MAX_BLOCK, MAX_BLOCK + 1))."""
-    if nb == 0:
-        return 0.0
-    if nb == 1:
-        y[0] = (-r[0] - f[0] * rho / s) / (d[0, 0] - f[0] * e[0] * sigma / s)
-        return e[0] * y[0]
-    if nb == 2:
-        a11 = d[0, 0] - f[0] * e[0] * sigma / s
-        a12 = d[0, 1] - f[0] * e[1] * sigma / s
-        a21 = d[1, 0] - f[1] * e[0] * sigma / s
-        a22 = d[1, 1] - f[1] * e[1] * sigma / s
-        g1 = -r[0] - f[0] * rho / s
-        g2 = -r[1] - f[1] * rho / s
-        det = a11 * a22 - a12 * a21
-        y[0] = (g1 * a22 - a12 * g2) / det
-        y[1] = (a11 * g2 - a21 * g1) / det
-        return e[0] * y[0] + e[1] * y[1]
+@njit(**_JIT)
+def _border_elimination(nb, s, sigma, rho, r, e, f, d):
+    """:func:`_border_solve` for three and four unknowns: Gaussian elimination with partial
+    pivoting. A call of its own, with its own work array: only blocks that large pay for it."""
+    a = np.zeros((MAX_BLOCK, MAX_BLOCK + 1))
+    y = np.zeros(MAX_BLOCK)
     for i in range(nb):
         for jj in range(nb):
-            a[i, jj] = d[i, jj] - f[i] * e[jj] * sigma / s
+            a[i, jj] = d[i][jj] - f[i] * e[jj] * sigma / s
         a[i, nb] = -r[i] - f[i] * rho / s
     for col in range(nb):
         pivot = col
@@ -327,15 +331,40 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d, a, y):
             ratio = a[i, col] / a[col, col]
             for jj in range(col, nb + 1):
                 a[i, jj] -= ratio * a[col, jj]
-    ey = 0.0
     for i in range(nb - 1, -1, -1):
         acc = a[i, nb]
         for jj in range(i + 1, nb):
             acc -= a[i, jj] * y[jj]
         y[i] = acc / a[i, i]
+    return y[0], y[1], y[2], y[3]
+
+
+@njit(**_INLINE)
+def _border_solve(nb, s, sigma, rho, r, e, f, d):
+    """The block's Newton update from its Schur complement ``(d − f eᵀ σ/s) y = −r − f ρ/s``:
+    ``(eᵀy, y)``, y a tuple of MAX_BLOCK floats (zero past ``nb``). One and two unknowns by
+    closed form, three and four by :func:`_border_elimination`."""
+    if nb == 0:
+        return 0.0, Z4
+    if nb == 1:
+        y1 = (-r[0] - f[0] * rho / s) / (d[0][0] - f[0] * e[0] * sigma / s)
+        return e[0] * y1, (y1, 0.0, 0.0, 0.0)
+    if nb == 2:
+        a11 = d[0][0] - f[0] * e[0] * sigma / s
+        a12 = d[0][1] - f[0] * e[1] * sigma / s
+        a21 = d[1][0] - f[1] * e[0] * sigma / s
+        a22 = d[1][1] - f[1] * e[1] * sigma / s
+        g1 = -r[0] - f[0] * rho / s
+        g2 = -r[1] - f[1] * rho / s
+        det = a11 * a22 - a12 * a21
+        ya = (g1 * a22 - a12 * g2) / det
+        yb = (a11 * g2 - a21 * g1) / det
+        return e[0] * ya + e[1] * yb, (ya, yb, 0.0, 0.0)
+    y = _border_elimination(nb, s, sigma, rho, r, e, f, d)
+    ey = 0.0
     for i in range(nb):
         ey += e[i] * y[i]
-    return ey
+    return ey, y
 
 
 # One function on purpose: numba reference-counts every array passed to a compiled call, and at
@@ -373,19 +402,13 @@ def _run(
     hq = np.empty(n)
     hk = np.empty(n)
     delta = np.empty(dof)
-    new = np.empty(dof)
+    # The Newton iterate, padded with MAX_BLOCK zeros so that the block's unknowns are read
+    # without a test of its size (_padded).
+    new = np.zeros(dof + MAX_BLOCK)
     u_pred = np.empty(dof)
     v_pred = np.empty(dof)
-    u_new = np.empty(dof)
-    v_new = np.empty(dof)
-    # the block's terms (see "the payload blocks" above), its update and its outputs
-    r_y = np.zeros(MAX_BLOCK)
-    e_y = np.zeros(MAX_BLOCK)
-    f_y = np.zeros(MAX_BLOCK)
-    d_y = np.zeros((MAX_BLOCK, MAX_BLOCK))
-    schur = np.zeros((MAX_BLOCK, MAX_BLOCK + 1))
-    y = np.zeros(MAX_BLOCK)
-    out = np.zeros(len(BLOCK_OUTPUTS))
+    u_new = np.zeros(dof + MAX_BLOCK)
+    v_new = np.zeros(dof + MAX_BLOCK)
     d_gdt, d_bdt2 = -1.0, -1.0  # the Newmark weights that dinv holds D⁻¹ for
     j_out = counters[0]
     for step in range(t.size - 1):
@@ -395,8 +418,8 @@ def _run(
         # (the tangent with zero Newmark weights) from ü = 0. Phase 1: the Newmark step itself,
         # with the step's left limits at its end (``de``).
         for phase in range(0 if restart[step] else 1, 2):
-            dr = ds if phase == 0 else de
-            xp, vp, ap = dr[step, D_X], dr[step, D_V], dr[step, D_A]
+            dv = _drive(ds, step) if phase == 0 else _drive(de, step)
+            xp, vp, ap = dv[D_X], dv[D_V], dv[D_A]
             if phase == 0:
                 gdt, bdt2, iters, lin = 0.0, 0.0, 1, True
                 for i in range(dof):
@@ -411,7 +434,24 @@ def _run(
                     u_pred[i] = u[i] + dt * vel[i] + half * acc[i]
                     v_pred[i] = vel[i] + gdt1 * acc[i]
                     new[i] = acc[i]
-            loaded = _shapes(k, xp, on_span[step], phi, dphi, ddphi)
+            # φ, φ', φ'' at xp by the angle-addition recurrence (zero off the span).
+            # With φ_1 = sin(kx) exactly 0 every φ_i is 0: the load is then off the girder
+            # (model.drive.LoadPoint.on_span tests φ != 0 in the same way).
+            loaded = False
+            if on_span[step]:
+                s1, c1 = np.sin(k[0] * xp), np.cos(k[0] * xp)
+                loaded = s1 != 0.0
+                sn, cn = s1, c1
+                for i in range(n):
+                    phi[i] = sn
+                    dphi[i] = k[i] * cn
+                    ddphi[i] = -(k[i] * k[i]) * sn
+                    sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
+            else:
+                for i in range(n):
+                    phi[i] = 0.0
+                    dphi[i] = 0.0
+                    ddphi[i] = 0.0
             # The step-constant parts of the tangent. D = m_b(1 + γΔt 2ζω + βΔt²ω²) is the
             # diagonal of the girder block (it changes only with Δt); z = D⁻¹φ;
             # b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'') = dẄ/dq̈ along the Newmark update; σ = bᵀz.
@@ -439,8 +479,16 @@ def _run(
                     first += hq[i] * v_new[i]
                     second += hk[i] * u_new[i]
                 w_dd = direct + (first + second)
-                load, alpha = _terms(
-                    model, w_dd, dr, step, u_new, v_new, new, n, gdt, bdt2, par, r_y, e_y, f_y, d_y
+                load, alpha, r_y, e_y, f_y, d_y = _terms(
+                    model,
+                    w_dd,
+                    dv,
+                    _padded(u_new, n),
+                    _padded(v_new, n),
+                    _padded(new, n),
+                    gdt,
+                    bdt2,
+                    par,
                 )
                 # S δ = −R with S = [[D + α φ bᵀ, φ eᵀ], [f bᵀ, d]]: w = D⁻¹(−R_q), ρ = bᵀw,
                 # s = 1 + ασ. Sherman–Morrison: (D + αφbᵀ)⁻¹φ = z/s, bᵀ(D + αφbᵀ)⁻¹(−R_q) = ρ/s;
@@ -452,7 +500,7 @@ def _run(
                     delta[i] = -r * dinv[i]
                     rho += b[i] * delta[i]
                 s = 1.0 + alpha * sigma
-                ey = _border_solve(nb, s, sigma, rho, r_y, e_y, f_y, d_y, schur, y)
+                ey, y = _border_solve(nb, s, sigma, rho, r_y, e_y, f_y, d_y)
                 for i in range(nb):
                     delta[n + i] = y[i]
                 factor = (alpha * rho + ey) / s
@@ -500,8 +548,15 @@ def _run(
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
             w_dd = direct + (first + second)
-            _outputs(model, w_dd, dr, step, u, vel, acc, n, par, out)
-            angle, rate, wheel, rope = out[O_ANGLE], out[O_RATE], out[O_WHEEL], out[O_ROPE]
+            angle, rate, wheel, rope = _outputs(
+                model,
+                w_dd,
+                dv,
+                _unknowns(u, n, nb),
+                _unknowns(vel, n, nb),
+                _unknowns(acc, n, nb),
+                par,
+            )
             if not loaded:
                 wheel = 0.0
             moment = ei * curvature
