@@ -881,11 +881,7 @@ def run_many(
         iterations = np.zeros(int(step_at[-1]), dtype=np.int64)
         _run_cases(
             model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
-            np.concatenate([d.t for d in live]),
-            np.concatenate([d.start for d in live]),
-            np.concatenate([d.end for d in live]),
-            np.concatenate([d.on_span for d in live]),
-            np.concatenate([np.asarray(d.restart, dtype=bool) for d in live]),
+            *_joined(live),
             point_at, step_at, row_at,
             np.full(count, lo, dtype=np.int64), n_steps, every, stop_row,
             gamma, beta, tol, max_iter,
@@ -926,6 +922,19 @@ def run_many(
             )
         )
     return out
+
+
+def _joined(drives: list[Drive]) -> tuple[np.ndarray, ...]:
+    """The drives' ``t, start, end, on_span, restart`` one after the other (one drive: its
+    own arrays, not a copy)."""
+    fields = [
+        [d.t for d in drives],
+        [d.start for d in drives],
+        [d.end for d in drives],
+        [d.on_span for d in drives],
+        [np.asarray(d.restart, dtype=bool) for d in drives],
+    ]
+    return tuple(f[0] if len(f) == 1 else np.concatenate(f) for f in fields)
 
 
 def _offsets(sizes: list[int]) -> np.ndarray:
