@@ -143,8 +143,7 @@ def test_resonance_length_formula(quick_report):
     # The QD-300t/31m set of docs/model.md: L = 31 m, E = 2.06e11 Pa, I = 0.3238 m^4,
     # rho = 7850 kg/m^3, A = 0.24 m^2, g = 9.8 m/s^2.
     omega_1 = (math.pi / 31.0) ** 2 * math.sqrt(2.06e11 * 0.3238 / (7850.0 * 0.24))
-    length = 4 * 9.8 / omega_1**2
-    assert math.sqrt(9.8 / length) == pytest.approx(omega_1 / 2)  # the paper's statement
+    length = 4 * 9.8 / omega_1**2  # the paper's statement: sqrt(g / l) = omega_1 / 2
     rows = _table(quick_report)
     table_omega = _value(
         rows, "4.2.3", "girder fundamental frequency omega_1 (unloaded)", "(pi/L)^2 sqrt(EI/rho A)"
@@ -259,6 +258,16 @@ def test_swing_validation_difference_is_the_known_period_errors(quick_report):
     assert 0.5 * bound < difference < bound
 
 
+def _moving_mass_peak_mm() -> float:
+    """Peak midspan deflection (mm) of the §4.1.1 moving mass, from the independent solve_ivp
+    solution of the moving-mass equations (3 modes; mode 4 has a node at midspan)."""
+    from validation.test_moving_mass import MODES, reference_solution
+
+    sol = reference_solution()
+    t = np.linspace(0.0, sol.t[-1], 200001)
+    return float((np.sin(np.arange(1, MODES + 1) * np.pi / 2) @ sol.sol(t)[:MODES]).max()) * 1e3
+
+
 def test_moving_force_and_mass(quick_report):
     rows = _table(quick_report)
     force = _value(rows, "4.1.1", "max midspan deflection", "moving force (simulated)")
@@ -267,8 +276,13 @@ def test_moving_force_and_mass(quick_report):
     static = _value(rows, "4.1.1", "max midspan deflection", "static, load at midspan (PL^3/48EI)")
     # P L^3 / (48 E I) for 70 kg, g = 9.81, L = 10 m, E = 2.07e11 Pa, I = 1.04e-6 m^4
     assert static == pytest.approx(70 * 9.81 * 1e3 / (48 * 2.07e11 * 1.04e-6) * 1e3, rel=1e-5)
-    assert force == pytest.approx(series, rel=2e-3)  # quick mode: dt = 5 ms
-    assert static < force and abs(mass - force) < 0.05 * force
+    # quick mode, dt = 5 ms: the moving force is 1.2e-3 below Frýba's series; the same step
+    # bounds the moving mass against its own independent solution (solve_ivp of the
+    # moving-mass equations, tests/validation/test_moving_mass.py; measured 4e-4), which the
+    # moving force, 0.8 % away, would not meet
+    assert force == pytest.approx(series, rel=2e-3)
+    assert mass == pytest.approx(_moving_mass_peak_mm(), rel=2e-3)
+    assert static < mass < force
 
 
 @pytest.mark.parametrize(("alpha", "daf"), [(0.25, 1.258), (0.5, 1.705)])
@@ -320,7 +334,8 @@ def test_reproduce_cli_is_reentrant_and_deterministic(quick_report, capsys):
 
 def test_plan_covers_the_papers_studies():
     runs = studies.plan()
-    assert {k.split("/")[0] for k in runs} == set(studies.STUDIES)
+    # the paper's studies, and the paper-consistent variants of 4.2.1 and 4.2.3
+    assert {k.split("/")[0] for k in runs} == {*studies.STUDIES, "4.2.1p", "4.2.3p"}
     lengths = {
         s.payload.cable_length
         for k, s in runs.items()
@@ -336,6 +351,15 @@ def test_plan_covers_the_papers_studies():
         assert without.trolley.mass + without.payload.mass == pytest.approx(
             with_swing.trolley.mass + with_swing.payload.mass
         )
+    for speed in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM:  # the variant changes only the start
+        variant, as_run = runs[f"4.2.1p/v={speed:g}"], runs[f"4.2.1/v={speed:g}"]
+        assert variant.replace(studies.PAPER_CONSISTENT_SPEEDS) == variant
+        assert as_run.replace(studies.PAPER_CONSISTENT_SPEEDS) == variant
+    short = runs["4.2.3p/ramp/l=6"]
+    assert short.motion.accel_time == studies.PAPER_CONSISTENT_ACCEL_TIME
+    assert short.replace({"motion.accel_time": 5.0}) == runs["4.2.3/ramp/l=6"].replace(
+        {"simulation.duration": short.simulation.duration}
+    )
     assert runs["4.2.2/constant"].motion.accel_time == pytest.approx(
         2 * math.pi * math.sqrt(20.0 / 9.8), rel=1e-6
     )
@@ -407,3 +431,62 @@ def test_reproduce_on_another_crane_sets_no_paper_deflection_beside_it(qd300):
     assert not any("paper" in t.get_text() for ax in fig5.axes for t in ax.texts)
     paragraph = report.study_paragraphs(rows, crane="mine")["4.2.1"]
     assert "34.65" not in paragraph and "not set beside" in paragraph
+
+
+# -- the paper-consistent variants: the paper's two trends, reproduced -------------------------
+VARIANT = studies.PAPER_CONSISTENT + ": "
+SPEEDS = tuple(studies.PAPER_SPEEDS_MAX_DEFLECTION_MM)
+
+
+def test_paper_consistent_speeds_rise_like_the_papers(quick_report):
+    """Fig. 5: with a rest start and 1.3 % damping the maxima rise with speed by the paper's
+    0.04 mm (34.65 -> 34.69 mm, each given to 0.01 mm, so 0.04 ± 0.01 mm); the runs as the
+    example starts them (static) are flat. The variant keeps a 10 ms step in quick mode."""
+    rows = _table(quick_report)
+    rising = [_value(rows, "4.2.1", VARIANT + "max midspan deflection", f"v_max = {v:g} m/s")
+              for v in SPEEDS]  # fmt: skip
+    flat = [_value(rows, "4.2.1", "max midspan deflection", f"v_max = {v:g} m/s") for v in SPEEDS]
+    assert rising[0] < rising[1] < rising[2]
+    assert rising[2] - rising[0] == pytest.approx(0.04, abs=0.01)
+    assert max(flat) - min(flat) < 0.005
+
+
+def test_paper_consistent_short_acceleration_makes_the_shortest_cable_differ_most(quick_report):
+    """Figs. 8, 11, 12 with t_a = 1.5 s: the 6 m cable differs most, in every profile. Size,
+    for the constant curve (small angles, rigid support, the girder following the load
+    quasi-statically): the acceleration leaves a swing A = (2a₀/g)|sin(ωt_a/2)|, ω = √(g/l),
+    and the swing changes the wheel load by m_p g A² (at 2ω, far below the girder's
+    frequency), so the largest difference is δ m_p A²/m with δ the static midspan deflection
+    under m g at midspan. The ratio 6 m / 22 m of that estimate needs only A; the value itself
+    leaves out the deceleration's pulse and the girder's dynamics: 25 %."""
+    rows = _table(quick_report)
+    quantity = VARIANT + "max |with - without swing| midspan deflection"
+    for profile in studies.PROFILES:
+        short = _value(rows, "4.2.3", quantity, f"{profile}, l = 6 m")
+        long_ = _value(rows, "4.2.3", quantity, f"{profile}, l = 22 m")
+        assert short > 2.5 * long_, profile
+    qd = cranedyn.load_scenario(studies.example_path("qd300t31m.toml"))
+    g, m_p, m = qd.simulation.gravity, qd.payload.mass, qd.trolley.mass + qd.payload.mass
+    gd = qd.girder
+    static_mm = m * g * gd.length**3 / (48 * gd.youngs_modulus * gd.second_moment) * 1e3
+    t_a = studies.PAPER_CONSISTENT_ACCEL_TIME
+    a0 = qd.motion.max_speed / t_a
+
+    def estimate(length: float) -> float:
+        amplitude = 2 * a0 / g * abs(math.sin(math.sqrt(g / length) * t_a / 2))
+        return static_mm * m_p * amplitude**2 / m
+
+    short = _value(rows, "4.2.3", quantity, "constant, l = 6 m")
+    long_ = _value(rows, "4.2.3", quantity, "constant, l = 22 m")
+    assert short / long_ == pytest.approx(estimate(6.0) / estimate(22.0), rel=0.05)
+    assert short == pytest.approx(estimate(6.0), rel=0.25)
+    assert long_ == pytest.approx(estimate(22.0), rel=0.25)
+    # with the 5 s of section 4.2.1 the 6 m cable is left nearly still: the trend is absent,
+    # and the swing changes the deflection by less than 0.1 % of its maximum (the paper's
+    # "negligible")
+    as_run = "max |with - without swing| midspan deflection"
+    largest = max(float(r["value"]) for r in rows if r["quantity"] == as_run)
+    assert largest < 1e-3 * _value(rows, "4.2.1", "max midspan deflection", "v_max = 0.4167 m/s")
+    assert _value(rows, "4.2.3", as_run, "constant, l = 6 m") < _value(
+        rows, "4.2.3", as_run, "constant, l = 22 m"
+    )

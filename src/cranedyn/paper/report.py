@@ -94,6 +94,29 @@ FIGURES: dict[str, tuple[str, str, str]] = {
     ),
 }
 
+#: the file stem of a figure's paper-consistent variant, drawn beside it in the report
+VARIANT_SUFFIX = "_paper_consistent"
+_VARIANTS = {
+    "fig05_speeds": "Fig. 5, paper-consistent: the girder starts at rest, undeformed, with "
+    "1.3 % modal damping; the maxima rise with speed as in the paper.",
+    **{
+        stem: f"{FIGURES[stem][0]}, paper-consistent: acceleration time "
+        f"{studies.PAPER_CONSISTENT_ACCEL_TIME:g} s; the shortest cable differs most."
+        for stem in FIGURES
+        if FIGURES[stem][1] == "4.2.3"
+    },
+}
+FIGURES.update(
+    {
+        stem + VARIANT_SUFFIX: (
+            f"{FIGURES[stem][0]}, {studies.PAPER_CONSISTENT}",
+            FIGURES[stem][1],
+            text,
+        )
+        for stem, text in _VARIANTS.items()
+    }
+)
+
 TABLE_COLUMNS = ("study", "quantity", "case", "value", "unit", "paper", "note")
 
 
@@ -126,21 +149,22 @@ def study_figures(res: studies.StudyResults):
     ref = studies.run_swing_reference(swing)
     yield "fig04_swing_validation", plots.swing_validation(swing, ref)
 
-    speeds = {
-        f"v_max = {v:g} m/s": runs[f"4.2.1/v={v:g}"] for v in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM
-    }
     # the paper's maxima are for its crane: not drawn beside another crane's
     paper = (
         {f"v_max = {v:g} m/s": mm for v, mm in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM.items()}
         if res.crane is None
         else None
     )
-    yield (
-        "fig05_speeds",
-        plots.deflection_comparison(
-            speeds, "midspan deflection for three maximum speeds (acceleration time 5 s)", paper
-        ),
-    )
+    for study, suffix, how in (
+        ("4.2.1", "", "static start, undamped"),
+        ("4.2.1p", VARIANT_SUFFIX, f"{studies.PAPER_CONSISTENT}: rest start, ζ = 1.3 %"),
+    ):
+        speeds = {
+            f"v_max = {v:g} m/s": runs[f"{study}/v={v:g}"]
+            for v in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM
+        }
+        title = f"midspan deflection, three maximum speeds, t_a = 5 s\n({how})"
+        yield "fig05_speeds" + suffix, plots.deflection_comparison(speeds, title, paper)
 
     planes = {}
     for i, p in enumerate(studies.PROFILES):
@@ -155,25 +179,30 @@ def study_figures(res: studies.StudyResults):
     )
 
     numbers = {"constant": ("07", "08"), "sine": ("09", "11"), "ramp": ("10", "12")}
-    for profile in studies.PROFILES:
-        keys = [k for k in runs if k.startswith(f"4.2.3/{profile}/l=")]
-        labels = {k: "l = " + k.rsplit("=", 1)[1] + " m" for k in keys}
-        fig_with, fig_diff = numbers[profile]
-        yield (
-            f"fig{fig_with}_with_without_{profile}",
-            plots.with_without(
-                {labels[k]: runs[k] for k in keys},
-                runs[f"4.2.3/{profile}/without"],
-                f"midspan deflection with and without swing, {profile} acceleration",
-            ),
-        )
-        yield (
-            f"fig{fig_diff}_difference_{profile}",
-            plots.differences(
-                {labels[k]: res.differences[k] for k in keys},
-                f"with minus without swing, {profile} acceleration",
-            ),
-        )
+    short = studies.PAPER_CONSISTENT_ACCEL_TIME
+    for study, suffix, how in (
+        ("4.2.3", "", "t_a = 5 s"),
+        ("4.2.3p", VARIANT_SUFFIX, f"{studies.PAPER_CONSISTENT}: t_a = {short:g} s"),
+    ):
+        for profile in studies.PROFILES:
+            keys = [k for k in runs if k.startswith(f"{study}/{profile}/l=")]
+            labels = {k: "l = " + k.rsplit("=", 1)[1] + " m" for k in keys}
+            fig_with, fig_diff = numbers[profile]
+            yield (
+                f"fig{fig_with}_with_without_{profile}{suffix}",
+                plots.with_without(
+                    {labels[k]: runs[k] for k in keys},
+                    runs[f"{study}/{profile}/without"],
+                    f"midspan deflection with and without swing, {profile} acceleration\n({how})",
+                ),
+            )
+            yield (
+                f"fig{fig_diff}_difference_{profile}{suffix}",
+                plots.differences(
+                    {labels[k]: res.differences[k] for k in keys},
+                    f"with minus without swing, {profile} acceleration\n({how})",
+                ),
+            )
 
 
 def _format(value: Any) -> str:
@@ -222,7 +251,23 @@ def study_paragraphs(rows: list[dict[str, Any]], crane: str | None = None) -> di
     fryba = v("4.1.1", "max midspan deflection", "moving force (Fryba series)")
     swing_err = v("4.1.2", "max |simulated - rigid-support closed form|", "swing angle")
     swing_max = v("4.1.2", "max |swing angle|", "simulated")
-    speeds = [r for r in rows if r["study"] == "4.2.1"]
+    speeds = [
+        r for r in rows if r["quantity"] == "max midspan deflection" and r["study"] == "4.2.1"
+    ]
+    variant = f"{studies.PAPER_CONSISTENT}: "
+    rising = [
+        v("4.2.1", variant + "max midspan deflection", f"v_max = {s:g} m/s")
+        for s in studies.PAPER_SPEEDS_MAX_DEFLECTION_MM
+    ]
+    short = {
+        (p, length): v(
+            "4.2.3",
+            variant + "max |with - without swing| midspan deflection",
+            f"{p}, l = {length:g} m",
+        )
+        for p in studies.PROFILES
+        for length in (6.0, 22.0)
+    }
     speed_text = ", ".join(f"{r['value']:.2f} mm ({r['case']})" for r in speeds)
     res = {p: v("4.2.2", "residual swing amplitude", p) for p in studies.PROFILES}
     peaks = {p: v("4.2.2", "peak trolley acceleration", p) for p in studies.PROFILES}
@@ -264,7 +309,8 @@ def study_paragraphs(rows: list[dict[str, Any]], crane: str | None = None) -> di
                 else " (the paper's numbers are for its own crane and are not set beside these). "
             )
             + "As in the paper, the speed barely changes the maximum: the accelerations "
-            "are small. "
+            "are small; but these runs start from a static girder and are flat, while the "
+            "paper's maxima rise by 0.04 mm (see the paper-consistent variant below). "
             + (
                 "The crane's parameters are assumed (the paper's table is lost), with I chosen "
                 "to match the paper's static deflection, so only the near-independence of speed "
@@ -282,6 +328,40 @@ def study_paragraphs(rows: list[dict[str, Any]], crane: str | None = None) -> di
             f"curves end far from it ({res['sine']:.4f} and {res['ramp']:.4f} rad), as the "
             "paper observes: a constant acceleration lasting a whole period cancels its own "
             "swing, the smoother curves do not."
+        ),
+        "4.2.1p": (
+            f"Paper-consistent variant (Fig. 5, right): the same three runs with the girder "
+            f"starting at rest, undeformed (initial_girder = rest), and 1.3 % modal damping, a "
+            f"usual value for a steel girder. The maxima are {rising[0]:.3f}, {rising[1]:.3f} "
+            f"and {rising[2]:.3f} mm: they rise with speed by "
+            f"{rising[2] - rising[0]:.3f} mm, as the paper's 34.65, 34.68 and 34.69 mm do "
+            "(0.04 mm). What produces the trend: at the start the trolley and payload load the "
+            "girder suddenly, which sets it vibrating. The heavy load rides on the girder and "
+            "carries the vibration to midspan; there the loaded fundamental is about a quarter "
+            "of the bare girder's, so the modal damping (given for the bare girder's "
+            "frequencies) damps the vibration slowly, and a faster trolley reaches midspan "
+            "with more of it left. A moving force has no mass to lower the frequency and gives "
+            "no trend; a static start has no start-up vibration (today's runs, flat at "
+            "34.646 mm); an undamped rest start keeps all of it (about 40 mm, flat). The "
+            "paper's trend therefore says that its girder most likely started undeformed and "
+            "was lightly damped, physically or numerically (a Newmark γ above ½ damps much the "
+            "same); the exact numbers depend on that damping, on g and on the start."
+        ),
+        "4.2.3p": (
+            f"Paper-consistent variant (Figs. 7-12, right): the same runs with an acceleration "
+            f"time of {studies.PAPER_CONSISTENT_ACCEL_TIME:g} s, short against every cable's "
+            f"swing period (4.9 s at 6 m to 9.4 s at 22 m). Now the shortest cable differs "
+            f"most, as the paper finds: {short[('constant', 6.0)]:.3f} mm at 6 m against "
+            f"{short[('constant', 22.0)]:.3f} mm at 22 m (constant; sine "
+            f"{short[('sine', 6.0)]:.3f} / {short[('sine', 22.0)]:.3f}, ramp "
+            f"{short[('ramp', 6.0)]:.3f} / {short[('ramp', 22.0)]:.3f} mm). A short acceleration "
+            "is an impulse: it leaves a swing of amplitude A ≈ v_max/√(g l) whatever the curve, "
+            "and a swing of amplitude A changes the wheel load by m_p g A² = m_p v_max²/l at "
+            "twice the swing frequency, which the girder follows quasi-statically: the "
+            "difference falls as 1/l. With the 5 s of today's runs the acceleration lasts about "
+            "the 6 m cable's swing period and leaves that cable nearly still, so it differs "
+            "least. The paper's observation therefore points to an acceleration time short "
+            "against the swing periods, not the 5 s of its section 4.2.1."
         ),
         "4.2.3": (
             "Midspan deflection with payload swing (pendulum model) and without it (payload "
@@ -303,7 +383,7 @@ def study_paragraphs(rows: list[dict[str, Any]], crane: str | None = None) -> di
 
 
 _CSS = """
-body { font-family: system-ui, sans-serif; max-width: 60rem; margin: 2rem auto; padding: 0 1rem;
+body { font-family: system-ui, sans-serif; max-width: 72rem; margin: 2rem auto; padding: 0 1rem;
        color: #222; line-height: 1.45; }
 figure { margin: 1.5rem 0; } figure img { max-width: 100%; border: 1px solid #ddd; }
 figcaption { font-size: 0.92rem; color: #444; }
@@ -311,6 +391,7 @@ table { border-collapse: collapse; font-size: 0.85rem; width: 100%; }
 th, td { border: 1px solid #ccc; padding: 0.25rem 0.4rem; text-align: left; }
 th { background: #f2f2f2; } td.num { text-align: right; font-variant-numeric: tabular-nums; }
 .note { background: #fff8e1; padding: 0.5rem 0.8rem; border-left: 4px solid #f0b400; }
+.pair { display: flex; gap: 1rem; } .pair figure { flex: 1; margin: 1rem 0; }
 """
 
 
@@ -354,15 +435,27 @@ def render_html(
         if crane is not None and study.startswith("4.2"):
             where = f"the paper's motion and cable lengths; crane: {crane}"
         parts.append(f"<p><small>Parameters: {e(where)}.</small></p>")
+        if study + "p" in paragraphs:
+            parts.append(f"<p>{e(paragraphs[study + 'p'])}</p>")
+
+        def figure(name: str) -> str:
+            stem = Path(name).stem
+            number, _, caption = FIGURES[stem]
+            return (
+                f'<figure id="{e(stem)}"><img src="{e(name)}" alt="{e(number)}: '
+                f'{e(caption)}"><figcaption><b>{e(number)}.</b> {e(caption)}</figcaption>'
+                "</figure>"
+            )
+
         for name in figures:
             stem = Path(name).stem
-            number, fig_study, caption = FIGURES[stem]
-            if fig_study == study:
-                parts.append(
-                    f'<figure id="{e(stem)}"><img src="{e(name)}" alt="{e(number)}: '
-                    f'{e(caption)}"><figcaption><b>{e(number)}.</b> {e(caption)}</figcaption>'
-                    "</figure>"
-                )
+            if FIGURES[stem][1] != study or stem.endswith(VARIANT_SUFFIX):
+                continue  # another study's, or a variant drawn beside its figure below
+            variant = f"{stem}{VARIANT_SUFFIX}{Path(name).suffix}"
+            if variant in figures:  # as run (left) and paper-consistent (right)
+                parts.append(f'<div class="pair">{figure(name)}{figure(variant)}</div>')
+            else:
+                parts.append(figure(name))
     parts.append("<h2>Key numbers</h2>")
     parts.append(
         '<p>Also as <a href="table.csv">table.csv</a> and <a href="table.md">table.md</a>; '

@@ -15,6 +15,22 @@ The paper ("moving mass with pendulum swing passing a beam") studies, in order:
 Where the paper's parameters are lost, the shipped scenarios use the representative
 QD-300t/31m set and say so (``ASSUMED`` in their comments, and in :data:`STUDIES`).
 
+Two of the paper's trends depend on settings its text does not give. Beside the runs above,
+each is rerun in a *paper-consistent* variant with settings that reproduce it (keys
+``4.2.1p/...`` and ``4.2.3p/...``):
+
+- 4.2.1: the maxima rise with speed (34.65, 34.68, 34.69 mm) when the girder starts at rest,
+  undeformed, and is lightly damped (:data:`PAPER_CONSISTENT_SPEEDS`). The load's sudden
+  arrival sets the girder vibrating; the heavy trolley carries that vibration toward midspan,
+  where it lowers the loaded frequency and so the modal damping's effect; a faster trolley
+  gets there with less of it damped out. A static start has nothing to damp out (flat), an
+  undamped rest start keeps all of it (about 40 mm, flat).
+- 4.2.3: the shortest cable differs most when the acceleration is short against the swing
+  period (:data:`PAPER_CONSISTENT_ACCEL_TIME`): the acceleration then acts as an impulse that
+  leaves a swing of amplitude ``≈ v_max / √(g l)``, whose wheel-load oscillation
+  ``m_p g A² = m_p v_max² / l`` (at twice the swing frequency) falls as 1/l. With 5 s, about the
+  6 m cable's swing period, that cable is left nearly still instead.
+
 This module plans the runs (:func:`plan`), runs them (:func:`run_studies`), and reduces them to
 the table of key numbers (:func:`table_rows`). It also holds the closed-form references the
 figures compare with (:func:`fryba_midspan_deflection`, :func:`rigid_pendulum_swing`,
@@ -52,6 +68,17 @@ QUICK_DT = 0.05
 QUICK_MODES = 4
 #: seconds simulated after the move of section 4.2.3 ends, to show the free response
 SETTLE_TIME = 10.0
+#: section 4.2.1, paper-consistent variant: the girder starts at rest, undeformed, with 1.3 %
+#: modal damping (a steel crane girder's usual 1-2 %)
+PAPER_CONSISTENT_SPEEDS = {"simulation.initial_girder": "rest", "girder.damping_ratio": 0.013}
+#: its time step in the quick preview (s): the trend is 0.04 mm, which the coarse quick step
+#: would blur (it gives a rise of 0.4 mm); 3 runs at 10 ms cost about a second
+PAPER_CONSISTENT_QUICK_DT = 0.01
+#: section 4.2.3, paper-consistent variant: the acceleration time (s), short against every
+#: studied cable's swing period (4.9 s to 9.4 s)
+PAPER_CONSISTENT_ACCEL_TIME = 1.5
+#: the label of the variant in the table, the figures and the report
+PAPER_CONSISTENT = "paper-consistent"
 
 #: study id -> (title, figures, where its parameters come from)
 STUDIES: dict[str, dict[str, str]] = {
@@ -126,7 +153,8 @@ def plan(quick: bool = False, crane: Scenario | None = None) -> dict[str, Scenar
     -------
     dict of str to Scenario
         Keys like ``"4.2.3/sine/l=6"``; ``"4.2.3/<profile>/without"`` runs before the runs
-        with swing of the same profile.
+        with swing of the same profile. The paper-consistent variants have the study ids
+        ``4.2.1p`` and ``4.2.3p``.
     """
     runs: dict[str, Scenario] = {}
     mass = load_scenario(example_path("moving_mass_70kg.toml"))
@@ -137,22 +165,34 @@ def plan(quick: bool = False, crane: Scenario | None = None) -> dict[str, Scenar
     qd = _symmetric_move_on(load_scenario(example_path("qd300t31m.toml")), crane)
     for speed in PAPER_SPEEDS_MAX_DEFLECTION_MM:
         runs[f"4.2.1/v={speed:g}"] = qd.replace({"motion.max_speed": speed})
+    for speed in PAPER_SPEEDS_MAX_DEFLECTION_MM:
+        runs[f"4.2.1p/v={speed:g}"] = qd.replace(
+            {"motion.max_speed": speed, **PAPER_CONSISTENT_SPEEDS}
+        )
 
     period = _symmetric_move_on(load_scenario(example_path("qd300t31m_swing_period.toml")), crane)
     for profile in PROFILES:
         runs[f"4.2.2/{profile}"] = period.replace({"motion.profile": profile})
 
     lengths = QUICK_CABLE_LENGTHS if quick else CABLE_LENGTHS
-    for profile in PROFILES:
-        move = qd.replace({"motion.profile": profile})
-        end = _move_end(move)
-        move = move.replace({"simulation.duration": end + SETTLE_TIME})
-        runs[f"4.2.3/{profile}/without"] = move.replace({"simulation.model": "mass"})
-        for length in lengths:
-            runs[f"4.2.3/{profile}/l={length:g}"] = move.replace({"payload.cable_length": length})
+    short = qd.replace({"motion.accel_time": PAPER_CONSISTENT_ACCEL_TIME})
+    for study, crane_move in (("4.2.3", qd), ("4.2.3p", short)):
+        for profile in PROFILES:
+            move = crane_move.replace({"motion.profile": profile})
+            end = _move_end(move)
+            move = move.replace({"simulation.duration": end + SETTLE_TIME})
+            runs[f"{study}/{profile}/without"] = move.replace({"simulation.model": "mass"})
+            for length in lengths:
+                runs[f"{study}/{profile}/l={length:g}"] = move.replace(
+                    {"payload.cable_length": length}
+                )
 
     if quick:
         for key, scenario in runs.items():
+            if key.startswith("4.2.1p"):
+                # the variant's 0.04 mm trend needs its own step; all modes are cheap here
+                runs[key] = scenario.replace({"simulation.dt": PAPER_CONSISTENT_QUICK_DT})
+                continue
             # The short validation runs keep a time step fine enough for their fast beams.
             dt = 0.005 if key.startswith("4.1.1") else QUICK_DT
             modes = min(scenario.simulation.modes, QUICK_MODES)
@@ -199,8 +239,8 @@ class StudyResults:
     runs : dict of str to Result
         Every run of :func:`plan`, thinned with :func:`thin` (their summaries are exact).
     differences : dict of str to (ndarray, ndarray)
-        ``"4.2.3/<profile>/l=<l>"`` -> (time (s), with-minus-without midspan deflection (m)),
-        thinned.
+        ``"4.2.3/<profile>/l=<l>"`` (and ``"4.2.3p/..."``) -> (time (s), with-minus-without
+        midspan deflection (m)), thinned.
     max_difference : dict of str to float
         The same keys -> the largest |with - without| midspan deflection (m) over every step.
     quick : bool
@@ -237,7 +277,7 @@ def run_studies(
     from ..solve.simulate import simulate
 
     out = StudyResults(runs={}, quick=quick, crane=crane)
-    without: dict[str, np.ndarray] = {}
+    without: dict[tuple[str, str], np.ndarray] = {}
     keys = list(runs)
     for index, key in enumerate(keys):
 
@@ -247,12 +287,12 @@ def run_studies(
 
         result = simulate(runs[key], progress=report)
         parts = key.split("/")
-        if parts[0] == "4.2.3":
-            profile = parts[1]
+        if parts[0] in ("4.2.3", "4.2.3p"):
+            group = (parts[0], parts[1])  # the study and the profile
             if parts[2] == "without":
-                without[profile] = result.midspan_deflection
+                without[group] = result.midspan_deflection
             else:
-                diff = result.midspan_deflection - without[profile]
+                diff = result.midspan_deflection - without[group]
                 out.max_difference[key] = float(np.max(np.abs(diff)))
                 index = _thin_index(len(diff))
                 out.differences[key] = (result.time[index], diff[index])
@@ -488,20 +528,23 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
         )
     )
 
-    # 4.2.1: speeds; the paper's deflections belong to its crane, not to a user's
-    for speed, paper in PAPER_SPEEDS_MAX_DEFLECTION_MM.items():
-        r = runs[f"4.2.1/v={speed:g}"]
-        rows.append(
-            _row(
-                "4.2.1",
-                "max midspan deflection",
-                f"v_max = {speed:g} m/s",
-                r.summary()["max_midspan_deflection_m"] * 1e3,
-                "mm",
-                paper if res.crane is None else None,
-                assumed if res.crane is None else f"{assumed}; the paper's crane differs",
-            )
-        )
+    # 4.2.1: speeds, as the examples run and in the paper-consistent variant; the paper's
+    # deflections belong to its crane, not to a user's
+    variant = f"{PAPER_CONSISTENT}: "
+    differs = "" if res.crane is None else "; the paper's crane differs"
+    for study, quantity, note in (
+        ("4.2.1", "max midspan deflection", assumed + differs),
+        (
+            "4.2.1p",
+            variant + "max midspan deflection",
+            f"rest start, zeta = 1.3 %; {assumed}{differs}",
+        ),
+    ):
+        for speed, paper in PAPER_SPEEDS_MAX_DEFLECTION_MM.items():
+            r = runs[f"{study}/v={speed:g}"]
+            value = r.summary()["max_midspan_deflection_m"] * 1e3
+            shown = paper if res.crane is None else None
+            rows.append(_row("4.2.1", quantity, f"v_max = {speed:g} m/s", value, "mm", shown, note))
 
     # 4.2.2: acceleration curves with t_a = swing period
     for profile in PROFILES:
@@ -558,20 +601,24 @@ def table_rows(res: StudyResults) -> list[dict[str, Any]]:
             )
         )
 
-    # 4.2.3: with minus without swing
-    for key, value in res.max_difference.items():
-        _, profile, length = key.split("/")
-        rows.append(
-            _row(
-                "4.2.3",
-                "max |with - without swing| midspan deflection",
-                f"{profile}, {length.replace('l=', 'l = ')} m",
-                value * 1e3,
-                "mm",
-                None,
-                assumed,
+    # 4.2.3: with minus without swing, as the examples run and in the paper-consistent variant
+    short = f"t_a = {PAPER_CONSISTENT_ACCEL_TIME:g} s; {assumed}"
+    for study, prefix, note in (("4.2.3", "", assumed), ("4.2.3p", variant, short)):
+        for key, value in res.max_difference.items():
+            key_study, profile, length = key.split("/")
+            if key_study != study:
+                continue
+            rows.append(
+                _row(
+                    "4.2.3",
+                    prefix + "max |with - without swing| midspan deflection",
+                    f"{profile}, {length.replace('l=', 'l = ')} m",
+                    value * 1e3,
+                    "mm",
+                    None,
+                    note,
+                )
             )
-        )
 
     # resonance statement (4.2.3): girder fundamental frequency, resonance cable length
     s = runs["4.2.1/v=0.4167"].scenario
