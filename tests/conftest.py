@@ -6,8 +6,14 @@ import sys
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 import cranedyn
+
+# Every property test draws the same examples on every run (seeded by the test's own hash),
+# and keeps no example database between runs: a failure is reproducible, not a one-off.
+settings.register_profile("cranedyn", derandomize=True, database=None)
+settings.load_profile("cranedyn")
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "src" / "cranedyn" / "examples"
 

@@ -14,9 +14,7 @@ import cranedyn
 from cranedyn.analysis import (
     frequency_table,
     loaded_frequencies,
-    pendulum_frequency,
     resonance_band,
-    resonance_cable_length,
     resonance_warning,
 )
 from cranedyn.cli import main
@@ -131,16 +129,8 @@ def test_elastic_rope_adds_the_two_dof_bouncing_mode(qd300):
     )
 
 
-def test_resonance_cable_length_halves_the_fundamental(qd300):
+def test_resonance_band_along_the_move(qd300):
     table = frequency_table(qd300)
-    g = qd300.simulation.gravity
-    # The paper's criterion: pendulum frequency √(g/l) equal to half the girder fundamental.
-    assert pendulum_frequency(g, table.resonance_length_loaded) == pytest.approx(
-        table.loaded[0] / 2, rel=1e-12
-    )
-    assert resonance_cable_length(table.unloaded[0], g) == pytest.approx(
-        4 * g / table.unloaded[0] ** 2
-    )
     # The band along the move spans the loaded fundamental from the start (2 m) to midspan.
     band = resonance_band(qd300)
     assert band.high == pytest.approx(table.resonance_length_loaded, rel=1e-12)

@@ -187,7 +187,7 @@ def test_plot_of_a_model_without_swing(short_file, tmp_path, capsys):
     assert not (tmp_path / "mass_phase_plane.png").exists()
 
 
-def _on_a_terminal(args: list[str]) -> tuple[int, str]:
+def _on_a_terminal(args: list[str], env: dict | None = None) -> tuple[int, str]:
     """Run the CLI as a process whose stdin, stdout and stderr are a pseudo-terminal."""
     import pty
 
@@ -198,6 +198,7 @@ def _on_a_terminal(args: list[str]) -> tuple[int, str]:
         stdout=follower,
         stderr=follower,
         close_fds=True,
+        env={**os.environ, **(env or {})},
     )
     os.close(follower)
     chunks = []
@@ -216,16 +217,15 @@ def _on_a_terminal(args: list[str]) -> tuple[int, str]:
 def test_run_progress_bar_on_a_terminal_and_quiet(short_file, tmp_path):
     import cranedyn
 
-    # The readable reference integrator on 6,000 steps: over a second even on a fast machine
-    # (about 0.2 ms a step), well past the half second before a bar appears.
-    scenario = cranedyn.load_scenario(short_file).replace(
-        {"simulation.integrator": "reference", "simulation.dt": 0.002}
-    )
-    path = tmp_path / "slow.toml"
+    # No timing: with no delay before it appears, the bar is drawn at the first progress
+    # report, however fast or loaded the machine (the reference integrator reports every 1 %).
+    scenario = cranedyn.load_scenario(short_file).replace({"simulation.integrator": "reference"})
+    path = tmp_path / "run.toml"
     path.write_text(scenario.to_toml())
-    code, text = _on_a_terminal(["run", str(path)])
+    at_once = {"CRANEDYN_PROGRESS_DELAY": "0"}
+    code, text = _on_a_terminal(["run", str(path)], env=at_once)
     assert code == 0 and "max_midspan_deflection_m" in text
     assert "simulating" in text and "━" in text  # the rich bar was drawn
-    code, text = _on_a_terminal(["run", str(path), "--quiet"])
+    code, text = _on_a_terminal(["run", str(path), "--quiet"], env=at_once)
     assert code == 0 and "max_midspan_deflection_m" in text
     assert "simulating" not in text and "━" not in text

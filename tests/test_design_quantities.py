@@ -153,7 +153,15 @@ def test_summary_design_keys(qd300):
     )
     ratio = summary["deflection_ratio"]
     assert ratio == pytest.approx(qd300.girder.length / summary["max_design_deflection_m"])
-    assert 700 < ratio < 900  # L / δ with δ ≈ 34.7 mm + 3.3 mm self-weight
+    # closed forms: δ = PL³/48EI (load at midspan, the moving load's largest static effect)
+    # plus 5wL⁴/384EI for the self-weight; the run's dynamic increment and the 5-mode
+    # truncation (−0.072 % of the static value, docs/validation.md §6) stay within 0.2 %
+    gd = qd300.girder
+    load = (qd300.trolley.mass + qd300.payload.mass) * qd300.simulation.gravity
+    ei = gd.youngs_modulus * gd.second_moment
+    weight = gd.density * gd.area * qd300.simulation.gravity
+    closed = load * gd.length**3 / (48 * ei) + 5 * weight * gd.length**4 / (384 * ei)
+    assert ratio == pytest.approx(gd.length / closed, rel=2e-3)
     assert summary["deflection_limit_exceeded"] is True
     ok = cranedyn.simulate(s.replace({"girder.deflection_limit_ratio": 700.0})).summary()
     assert ok["deflection_limit_exceeded"] is False

@@ -221,9 +221,12 @@ def test_against_solve_ivp_on_the_symbolic_equations(lagrange):
         tension_err = abs(result.rope_tension[k] - tension) / tension
         errors.append((theta_err, tension_err))
     (th1, te1), (th2, te2) = errors
-    # Measured: 1.9e-7 rad and 2.1e-6 (relative tension) at dt = 2 ms.
+    # Newmark's average-acceleration rule is second order (Hughes, §9.1): the errors must fall
+    # about fourfold from dt = 4 ms to 2 ms; an error that does not fall would be a difference
+    # in the equations. The bounds are five times the errors measured at 2 ms (1.9e-7 rad,
+    # 2.1e-6 of the tension), room for round-off differences between machines.
+    assert 3.0 < th1 / th2 < 5.0 and 3.0 < te1 / te2 < 5.0
     assert th2 < 1e-6 and te2 < 1e-5
-    assert 3.0 < th1 / th2 < 5.0  # second order
 
 
 def test_bouncing_frequency_on_rigid_girder():
@@ -318,18 +321,24 @@ def test_without_swing_it_is_the_moving_oscillator():
             },  # fmt: skip
         }
     ).replace({"simulation.dt": 0.001, "simulation.duration": PARAMS["L"] / speed})
-    result = cranedyn.simulate(scenario)
     girder = build_model(scenario).girder
-    spring, midspan = moving_oscillator_reference(
-        girder, PARAMS["m_c"], PARAMS["m_p"], PARAMS["k"], PARAMS["c"], PARAMS["g"], speed,
-        PARAMS["L"] / speed, result.time,
-    )  # fmt: skip
-    assert np.abs(result.swing_angle).max() == 0.0  # nothing excites the swing
-    # Newmark's O(dt²) error is 4e-5 (tension) and 9e-5 (deflection) at dt = 1 ms, and falls
-    # fourfold when dt is halved (measured while writing this test).
-    np.testing.assert_allclose(result.rope_tension, spring, rtol=1e-4)
-    scale = np.abs(midspan).max()
-    assert np.abs(result.midspan_deflection - midspan).max() < 2e-4 * scale
+    errors = []
+    for dt in (0.001, 0.0005):
+        result = cranedyn.simulate(scenario.replace({"simulation.dt": dt}))
+        spring, midspan = moving_oscillator_reference(
+            girder, PARAMS["m_c"], PARAMS["m_p"], PARAMS["k"], PARAMS["c"], PARAMS["g"], speed,
+            PARAMS["L"] / speed, result.time,
+        )  # fmt: skip
+        assert np.abs(result.swing_angle).max() == 0.0  # nothing excites the swing
+        tension_err = np.max(np.abs(result.rope_tension - spring) / np.abs(spring))
+        scale = np.abs(midspan).max()
+        errors.append((tension_err, np.abs(result.midspan_deflection - midspan).max() / scale))
+    (te1, we1), (te2, we2) = errors
+    # Second order (Hughes, §9.1): the errors fall about fourfold when dt is halved, which a
+    # difference in the equations would not do; the bounds at dt = 1 ms are 2.5 times the
+    # measured 4e-5 (tension) and 9e-5 (deflection).
+    assert 3.0 < te1 / te2 < 5.0 and 3.0 < we1 / we2 < 5.0
+    assert te1 < 1e-4 and we1 < 2.2e-4
     # The sprung mass really oscillates: the spring force departs from m_p g.
     assert np.ptp(spring) > 0.01 * PARAMS["m_p"] * PARAMS["g"]
 

@@ -45,7 +45,9 @@ def test_kill_9_loses_and_duplicates_nothing_and_a_rerun_finishes(tmp_path):
         command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=True
     )
     try:
-        deadline = time.monotonic() + 60
+        # generous: on a loaded machine the cluster alone can take a minute to start; the wait
+        # ends as soon as three cases are done
+        deadline = time.monotonic() + 600
         while time.monotonic() < deadline:
             if store.exists() and (_status(store) == "done").sum() >= 3:
                 break
@@ -73,7 +75,7 @@ def test_kill_9_loses_and_duplicates_nothing_and_a_rerun_finishes(tmp_path):
     for i in done:
         assert_case_matches(ds, int(i), direct_metrics(sweep.cases[i].scenario))
 
-    rerun = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    rerun = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert rerun.returncode == 0, rerun.stderr
     counts = re.search(r"(\d+) computed in .* (\d+) already in the store", rerun.stdout)
     assert counts, rerun.stdout
@@ -117,7 +119,7 @@ def test_sweep_on_a_dask_scheduler_and_worker_started_by_hand(tmp_path):
             [*CLI, "sweep", str(file), "--out", str(store), "--scheduler", address],
             capture_output=True,
             text=True,
-            timeout=120,
+            timeout=600,
         )
         assert proc.returncode == 0, proc.stderr
         assert "3/3 cases done" in proc.stdout

@@ -76,7 +76,9 @@ def test_swing_after_the_acceleration_phase():
     cruise = (result.time > t_a) & (result.time < t_a + t_c)
     amplitude = np.hypot(result.swing_angle, result.swing_rate / OMEGA)[cruise]
     expected = 2 * a0 / G * abs(np.sin(OMEGA * t_a / 2))
-    np.testing.assert_allclose(amplitude, expected, rtol=1e-3)
+    # Newmark's error on the swing is of order (ω dt)² (its period error is (ω dt)²/12 and the
+    # amplitude is read with the exact ω): 3.9e-4 at dt = 0.02 s; measured 1.0e-4
+    np.testing.assert_allclose(amplitude, expected, rtol=(OMEGA * 0.02) ** 2)
 
 
 @pytest.mark.parametrize("integrator", ["kernel", "reference"])

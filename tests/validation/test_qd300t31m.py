@@ -3,13 +3,17 @@
 Source: the paper's §4.2.1 (accelerate/decelerate in 5 s; v_max = 0.25, 0.3333, 0.4167 m/s gave
 maximum central deflections of 34.65, 34.68, 34.69 mm). The paper's parameter table is lost:
 examples/qd300t31m.toml is an ASSUMED set whose I was chosen so that the quasi-static midspan
-deflection under trolley + payload, PL³/48EI, is the paper's ~34.65 mm.
+deflection under trolley + payload, PL³/48EI, is the paper's ~34.65 mm, so the level of the
+maxima is an input, not a result. What can be checked is the paper's trend: the maxima rise
+with speed by 0.04 mm (each value is given to 0.01 mm, so the rise is 0.04 ± 0.01 mm).
 
-Tolerance: the paper's three maxima exceed the static value by 0.00 to 0.04 mm, a dynamic
-increment of at most 0.1 %. That increment depends on what the assumed set cannot reproduce
-(girder mass, trolley/payload split, cable length, the paper's number of modes), so the check
-is agreement to 0.1 mm (0.3 %): it would catch a wrong static load path, a lost coupling term
-or a spurious dynamic amplification, but not the paper's 0.03 mm trend with speed.
+That trend appears when the girder starts at rest, undeformed, and is lightly damped (the
+paper-consistent settings of ``cranedyn reproduce``, ζ = 1.3 %): the load's arrival sets the
+girder vibrating, the heavy load carries the vibration to midspan, where it lowers the loaded
+frequency and with it the modal damping's effect, and a faster trolley arrives with more of it
+left. It needs the load's inertia: a moving force (no mass) with the same start and damping is
+flat, and so is the static start of the example. The runs use the study's own settings
+(10 modes, dt = 1 ms).
 """
 
 from __future__ import annotations
@@ -19,25 +23,40 @@ from pathlib import Path
 import pytest
 
 import cranedyn
+from cranedyn.paper.studies import PAPER_CONSISTENT_SPEEDS, PAPER_SPEEDS_MAX_DEFLECTION_MM
 
-EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "qd300t31m.toml"
-
-
-def test_assumed_parameters_give_the_papers_static_deflection():
-    scenario = cranedyn.load_scenario(EXAMPLE)
-    g, p = scenario.girder, scenario
-    load = (p.trolley.mass + p.payload.mass) * p.simulation.gravity
-    static = load * g.length**3 / (48 * g.youngs_modulus * g.second_moment)
-    assert static == pytest.approx(34.65e-3, abs=0.005e-3)
+EXAMPLE = Path(__file__).resolve().parents[2] / "src" / "cranedyn" / "examples" / "qd300t31m.toml"
+SPEEDS = tuple(PAPER_SPEEDS_MAX_DEFLECTION_MM)
 
 
-@pytest.mark.parametrize(("speed", "paper_mm"), [(0.25, 34.65), (0.3333, 34.68), (0.4167, 34.69)])
-def test_max_midspan_deflection_matches_the_paper(speed, paper_mm):
-    """The full 27 m move of the example file at each speed; dt = 0.02 s is 20 steps per
-    period of the loaded girder (the peak changes by < 1e-3 mm from dt = 0.05 s to 0.02 s)."""
-    scenario = cranedyn.load_scenario(EXAMPLE).replace(
-        {"motion.max_speed": speed, "simulation.dt": 0.02}
-    )
+def maxima_mm(**changes) -> list[float]:
+    scenario = cranedyn.load_scenario(EXAMPLE).replace(changes)
     assert scenario.motion.accel_time == 5.0 and scenario.simulation.modes == 10
-    summary = cranedyn.simulate(scenario).summary()
-    assert summary["max_midspan_deflection_m"] * 1e3 == pytest.approx(paper_mm, abs=0.1)
+    assert scenario.simulation.dt == 0.001
+    return [
+        cranedyn.simulate(scenario.replace({"motion.max_speed": v})).summary()[
+            "max_midspan_deflection_m"
+        ]
+        * 1e3
+        for v in SPEEDS
+    ]
+
+
+def test_rest_start_with_light_damping_rises_with_speed_like_the_paper():
+    rising = maxima_mm(**PAPER_CONSISTENT_SPEEDS)  # measured 34.648, 34.658, 34.680 mm
+    assert rising[0] < rising[1] < rising[2]
+    paper = list(PAPER_SPEEDS_MAX_DEFLECTION_MM.values())
+    assert rising[2] - rising[0] == pytest.approx(paper[2] - paper[0], abs=0.01)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"simulation.model": "force", **PAPER_CONSISTENT_SPEEDS},  # no inertia of the load
+        {},  # the example's static start
+    ],
+    ids=["moving-force", "static-start"],
+)
+def test_without_the_mechanism_the_maxima_are_flat(changes):
+    flat = maxima_mm(**changes)
+    assert max(flat) - min(flat) < 0.01  # a quarter of the paper's rise

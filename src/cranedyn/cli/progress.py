@@ -2,13 +2,27 @@
 
 The bar is drawn on stderr, only when both stdout and stderr are terminals (never in logs,
 pipes or tests), and only once the work has lasted longer than ``delay`` seconds, so quick runs
-print nothing extra. It disappears when the work ends.
+print nothing extra. It disappears when the work ends. The environment variable
+``CRANEDYN_PROGRESS_DELAY`` (seconds) sets that delay for every bar (0 draws at once).
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import time
+
+#: the delay (s) before a bar appears, unless ``CRANEDYN_PROGRESS_DELAY`` says otherwise
+DEFAULT_DELAY = 0.5
+
+
+def default_delay() -> float:
+    """``CRANEDYN_PROGRESS_DELAY`` (s) if it holds a number >= 0, else :data:`DEFAULT_DELAY`."""
+    try:
+        delay = float(os.environ.get("CRANEDYN_PROGRESS_DELAY", DEFAULT_DELAY))
+    except ValueError:
+        return DEFAULT_DELAY
+    return delay if delay >= 0 else DEFAULT_DELAY
 
 
 def terminal_output() -> bool:
@@ -25,8 +39,8 @@ class ProgressBar:
         Shown left of the bar.
     enabled : bool, optional
         Default: :func:`terminal_output`. False never draws anything.
-    delay : float
-        Seconds (s) of work before the bar appears.
+    delay : float, optional
+        Seconds (s) of work before the bar appears; default :func:`default_delay`.
     console : rich.console.Console, optional
         Where to draw (default: stderr).
 
@@ -37,11 +51,15 @@ class ProgressBar:
     """
 
     def __init__(
-        self, description: str, enabled: bool | None = None, delay: float = 0.5, console=None
+        self,
+        description: str,
+        enabled: bool | None = None,
+        delay: float | None = None,
+        console=None,
     ):
         self.description = description
         self.enabled = terminal_output() if enabled is None else enabled
-        self.delay = delay
+        self.delay = default_delay() if delay is None else delay
         self.console = console
         self._progress = None
         self._task = None
