@@ -188,17 +188,21 @@ def animate(
     animate_command(results, output, frames, fps, scale, swing_scale, quiet)
 
 
+#: the cluster options of the commands that run on dask.distributed (sweep, fatigue)
+SchedulerOption = Annotated[
+    str | None, typer.Option(help="Address of a running dask scheduler, e.g. tcp://host:8786.")
+]
+WorkersOption = Annotated[
+    int | None, typer.Option(help="Worker processes of the local cluster [one per core].")
+]
+
+
 @app.command()
 def sweep(
     sweep_file: Annotated[Path, typer.Argument(help="Sweep file (TOML): base scenario + axes.")],
     out: Annotated[Path, typer.Option("--out", "-o", help="Zarr store to create or resume.")],
-    scheduler: Annotated[
-        str | None,
-        typer.Option(help="Address of a running dask scheduler, e.g. tcp://host:8786."),
-    ] = None,
-    workers: Annotated[
-        int | None, typer.Option(help="Worker processes of the local cluster [one per core].")
-    ] = None,
+    scheduler: SchedulerOption = None,
+    workers: WorkersOption = None,
     save_histories: Annotated[
         bool, typer.Option("--save-histories", help="Also store the decimated time histories.")
     ] = False,
@@ -250,6 +254,31 @@ def sweep_plot(
     from ..sweep.plot import plot_command
 
     typer.echo(f"figure written to {plot_command(store, metric, x, hue, y, select or [], out)}")
+
+
+@app.command()
+def fatigue(
+    duty: Annotated[Path, typer.Argument(help="Duty file (TOML): base scenario + move classes.")],
+    json_: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+    plot: Annotated[
+        Path | None,
+        typer.Option("--plot", help="Folder for the stress-range histogram and damage figures."),
+    ] = None,
+    scheduler: SchedulerOption = None,
+    workers: WorkersOption = None,
+    quasi_static: Annotated[
+        bool,
+        typer.Option(
+            "--quasi-static/--no-quasi-static",
+            help="Also run the duty through the force model, for the share of the dynamics.",
+        ),
+    ] = True,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Fatigue of the girder over a duty of moves: damage per year, life, shares by class."""
+    from .fatigue import fatigue_command
+
+    fatigue_command(duty, json_, plot, scheduler, workers, quasi_static, quiet)
 
 
 def _warn_resonance(scenario) -> None:

@@ -55,6 +55,7 @@ def run_batch(
     cases: Sequence[tuple[int, dict[str, Any]]],
     history_time: np.ndarray | None = None,
     variables: Sequence[str] = (),
+    measure: Callable[[Any], Any] | None = None,
 ) -> list[dict[str, Any]]:
     """Simulate a batch of cases; runs on a worker. Never raises for a failing case.
 
@@ -66,6 +67,10 @@ def run_batch(
         Shared time grid (s) onto which the histories are interpolated; None: no histories.
     variables
         Names of the histories to keep.
+    measure
+        Optional ``measure(result)`` (a module-level function, so it pickles), whose return
+        value each done case carries as ``measured``: what a study needs beyond the summary.
+        Its cases keep their rows.
 
     Returns
     -------
@@ -91,7 +96,10 @@ def run_batch(
             outcomes[j] = exc
     # One call for the batch: the kernel runs the cases together; without saved histories
     # no case keeps its rows.
-    ran = run_cases([scenario for _, scenario in loaded], summary_only=history_time is None)
+    ran = run_cases(
+        [scenario for _, scenario in loaded],
+        summary_only=history_time is None and measure is None,
+    )
     for (j, _), outcome in zip(loaded, ran, strict=True):
         outcomes[j] = outcome
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
@@ -109,17 +117,18 @@ def run_batch(
         if history_time is not None:
             for name in variables:
                 histories[name] = np.interp(history_time, outcome.time, outcome[name], right=np.nan)
-        out.append(
-            {
-                "index": index,
-                "status": "done",
-                "error": "",
-                "metrics": numeric_metrics(outcome.summary()),
-                "kinds": metric_kinds(outcome.summary()),
-                "histories": histories,
-                **share,
-            }
-        )
+        done = {
+            "index": index,
+            "status": "done",
+            "error": "",
+            "metrics": numeric_metrics(outcome.summary()),
+            "kinds": metric_kinds(outcome.summary()),
+            "histories": histories,
+            **share,
+        }
+        if measure is not None:
+            done["measured"] = measure(outcome)
+        out.append(done)
     return out
 
 
@@ -380,38 +389,11 @@ def run_sweep(
             groups.setdefault(int(i) // store.chunk, []).append(int(i))
         variables = sweep.histories.variables if save_histories else ()
 
-        from distributed import as_completed
-
-        futures = {}
-        for members in groups.values():
-            payload = [(i, sweep.cases[i].scenario.to_dict()) for i in members]
-            future = client.submit(
-                run_batch,
-                payload,
-                history_time,
-                variables,
-                pure=False,
-                key=f"cranedyn-cases-{members[0]}-{members[-1]}-{os.urandom(4).hex()}",
-            )
-            futures[future] = members
+        payloads = [
+            [(i, sweep.cases[i].scenario.to_dict()) for i in members] for members in groups.values()
+        ]
         with SweepProgress(len(sweep), report.done, report.failed, progress) as bar:
-            for future in as_completed(futures):
-                members = futures.pop(future)
-                try:
-                    outcomes = future.result()
-                except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after retries
-                    message = f"the task running this case failed: {type(exc).__name__}: {exc}"
-                    outcomes = [
-                        {
-                            "index": i,
-                            "status": "failed",
-                            "error": message,
-                            "metrics": {},
-                            "histories": {},
-                        }
-                        for i in members
-                    ]
-                future.release()
+            for outcomes in compute_batches(client, payloads, history_time, variables):
                 store.write(outcomes)
                 n_done = sum(o["status"] == "done" for o in outcomes)
                 report.done += n_done
@@ -425,6 +407,47 @@ def run_sweep(
                     on_batch(report)
         report.elapsed = time.perf_counter() - start
     return report
+
+
+def compute_batches(
+    client: Any,
+    batches: Sequence[Sequence[tuple[int, dict[str, Any]]]],
+    history_time: np.ndarray | None = None,
+    variables: Sequence[str] = (),
+    measure: Callable[[Any], Any] | None = None,
+):
+    """Run batches of ``(index, scenario dict)`` cases on a distributed client.
+
+    Yields the outcomes of :func:`run_batch` one batch at a time, as batches finish. A task
+    that dies (e.g. ``KilledWorker`` after retries) yields its cases as failed.
+    """
+    from distributed import as_completed
+
+    futures = {}
+    for payload in batches:
+        first, last = payload[0][0], payload[-1][0]
+        future = client.submit(
+            run_batch,
+            list(payload),
+            history_time,
+            variables,
+            measure,
+            pure=False,
+            key=f"cranedyn-cases-{first}-{last}-{os.urandom(4).hex()}",
+        )
+        futures[future] = [i for i, _ in payload]
+    for future in as_completed(futures):
+        members = futures.pop(future)
+        try:
+            outcomes = future.result()
+        except Exception as exc:  # noqa: BLE001 - e.g. KilledWorker after retries
+            message = f"the task running this case failed: {type(exc).__name__}: {exc}"
+            outcomes = [
+                {"index": i, "status": "failed", "error": message, "metrics": {}, "histories": {}}
+                for i in members
+            ]
+        future.release()
+        yield outcomes
 
 
 def _report(sweep: Sweep, store: Any, todo: np.ndarray) -> SweepReport:

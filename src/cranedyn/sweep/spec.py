@@ -277,6 +277,38 @@ def _combine(axes: Sequence[Axis], combine: str) -> list[dict[str, Any]]:
     return [{a.key: a.values[j] for a, j in zip(axes, row, strict=True)} for row in grid]
 
 
+def load_base(base_spec: Any, folder: Path, where: str) -> Scenario:
+    """The base scenario of a sweep or duty file: a path (relative to ``folder``, the file's
+    folder) or an inline table; ``where`` names the key in error messages."""
+    if base_spec is None:
+        raise ScenarioError(
+            f"{where}: missing; give a scenario file path (relative to the file) or an "
+            "inline [base] table"
+        )
+    if isinstance(base_spec, str):
+        base_path = Path(base_spec)
+        if not base_path.is_absolute():
+            base_path = folder / base_path
+        try:
+            return load_scenario(base_path)
+        except ScenarioError as exc:
+            raise ScenarioError(f"{where} ('{base_spec}'): {exc}") from None
+    if isinstance(base_spec, Mapping):
+        base_data = dict(base_spec)
+        motion = base_data.get("motion")
+        if isinstance(motion, Mapping) and isinstance(motion.get("file"), str):
+            table = Path(motion["file"])
+            base_data["motion"] = {
+                **motion,
+                "file": str(folder / table) if not table.is_absolute() else str(table),
+            }
+        try:
+            return load_scenario(base_data)
+        except ScenarioError as exc:
+            raise ScenarioError(f"{where}: {exc}") from None
+    raise ScenarioError(f"{where} = {base_spec!r} is not allowed: a path string or a [base] table")
+
+
 def load_sweep(source: str | Path | Mapping[str, Any], base_dir: str | Path | None = None) -> Sweep:
     """Read a sweep file (TOML) or mapping, and validate every case.
 
@@ -314,37 +346,7 @@ def load_sweep(source: str | Path | Mapping[str, Any], base_dir: str | Path | No
             f"sweep: unknown key '{unknown[0]}'{hint} (allowed here: {', '.join(SWEEP_KEYS)})"
         )
 
-    base_spec = data.get("base")
-    if base_spec is None:
-        raise ScenarioError(
-            "sweep.base: missing; give a scenario file path (relative to the sweep file) or an "
-            "inline [base] table"
-        )
-    if isinstance(base_spec, str):
-        base_path = Path(base_spec)
-        if not base_path.is_absolute():
-            base_path = folder / base_path
-        try:
-            base = load_scenario(base_path)
-        except ScenarioError as exc:
-            raise ScenarioError(f"sweep.base ('{base_spec}'): {exc}") from None
-    elif isinstance(base_spec, Mapping):
-        base_data = dict(base_spec)
-        motion = base_data.get("motion")
-        if isinstance(motion, Mapping) and isinstance(motion.get("file"), str):
-            table = Path(motion["file"])
-            base_data["motion"] = {
-                **motion,
-                "file": str(folder / table) if not table.is_absolute() else str(table),
-            }
-        try:
-            base = load_scenario(base_data)
-        except ScenarioError as exc:
-            raise ScenarioError(f"sweep.base: {exc}") from None
-    else:
-        raise ScenarioError(
-            f"sweep.base = {base_spec!r} is not allowed: a path string or a [base] table"
-        )
+    base = load_base(data.get("base"), folder, "sweep.base")
 
     overrides_spec = data.get("overrides", {})
     if not isinstance(overrides_spec, Mapping):
