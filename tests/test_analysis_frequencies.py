@@ -143,7 +143,8 @@ def test_resonance_band_along_the_move(qd300):
 
 
 def test_shipped_examples_do_not_warn():
-    for path in sorted(EXAMPLES.glob("*.toml")):
+    # duty_*.toml are duty files (cranedyn fatigue), not scenarios; their base is checked here
+    for path in sorted(p for p in EXAMPLES.glob("*.toml") if not p.name.startswith("duty_")):
         scenario = cranedyn.load_scenario(path)
         assert resonance_warning(scenario) is None, path.name
 

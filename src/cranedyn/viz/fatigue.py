@@ -81,7 +81,9 @@ def plot_damage_by_class(report):
     ax.set_title(f"Damage by move class at x = {report.sections[report.worst]:.4g} m")
     for k, r in enumerate(rows):
         ax.annotate(f" {100 * r['share']:.1f} %", (dynamic[k], y[k]), va="center", fontsize=7)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.margins(x=0.12)
+    ax.ticklabel_format(axis="x", style="sci", scilimits=(-2, 3))
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     return fig
 
 
@@ -90,13 +92,14 @@ def plot_damage_by_section(report):
     fig = _figure()
     ax = fig.add_subplot()
     x = report.sections
-    ax.plot(x, report.damage_per_year_by_section, "o-", label="dynamic")
+    ax.plot(x, report.damage_per_year_by_section, "o-", ms=9, label="dynamic")
     if report.quasi_static_damage_per_move is not None:
         ax.plot(
             x,
             report.counts @ report.quasi_static_damage_per_move,
             "s--",
-            color="0.4",
+            ms=4,
+            color="0.3",
             label="quasi-static (force)",
         )
     ax.axvline(x[report.worst], color="C3", lw=0.8, ls=":", label="worst section")
@@ -104,5 +107,6 @@ def plot_damage_by_section(report):
     ax.set_ylabel("Miner damage per year (1/year)")
     ax.set_title("Damage by section")
     ax.set_ylim(bottom=0)
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 3))
     ax.legend(fontsize=8)
     return fig
