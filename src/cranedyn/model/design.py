@@ -127,6 +127,10 @@ def sine_table(girder: ModalGirder, a) -> np.ndarray:
     return table
 
 
+#: rows of a block in :func:`section_moments`: its N x rows work arrays stay in cache
+_BLOCK_ROWS = 4096
+
+
 def section_moments(
     girder: ModalGirder, q: np.ndarray, sections, wheel_load, trolley_position
 ) -> np.ndarray:
@@ -134,7 +138,7 @@ def section_moments(
 
     ``M(x) = Σ_i sin(k_i x) [EI k_i² q_i − P 2 sin(k_i a) / (L k_i²)] + P M_exact(x; a)``:
     the modal moment plus the static part the N modes miss, regrouped so that every section
-    costs one column of a matrix product.
+    costs one column of a matrix product. Rows go in blocks small enough to stay in cache.
 
     Parameters
     ----------
@@ -149,13 +153,20 @@ def section_moments(
     k, L = girder.wavenumbers, girder.length
     a = np.asarray(trolley_position, dtype=float)
     load = np.where((a >= 0) & (a <= L), np.asarray(wheel_load, dtype=float), 0.0)
-    # (N, n): mode by mode, each row contiguous
-    weights = (girder.flexural_rigidity * k**2)[:, None] * np.asarray(q, dtype=float).T
-    static = sine_table(girder, a)
-    static *= load
-    static *= (2.0 / (L * k**2))[:, None]
-    weights -= static
-    moment = weights.T @ np.sin(np.multiply.outer(k, x))
+    q = np.asarray(q, dtype=float)
+    shapes = np.sin(np.multiply.outer(k, x))  # (N, S)
+    stiffness = (girder.flexural_rigidity * k**2)[:, None]
+    flexibility = (2.0 / (L * k**2))[:, None]
+    moment = np.empty((a.size, x.size))
+    for start in range(0, a.size, _BLOCK_ROWS):
+        rows = slice(start, start + _BLOCK_ROWS)
+        # (N, rows): mode by mode, each row contiguous
+        weights = stiffness * q[rows].T
+        static = sine_table(girder, a[rows])
+        static *= load[rows]
+        static *= flexibility
+        weights -= static
+        moment[rows] = weights.T @ shapes
     # The exact static moment P a (L − x) / L left of the section, P x (L − a) / L right of it.
     load_a = load * a / L
     for j, xj in enumerate(x):
