@@ -41,14 +41,17 @@ MODULUS = 0.36  # m^3, as in examples/duty_qd300t31m.toml
 
 
 def best_of(repeats: int, runs: dict) -> dict[str, float]:
-    """Best wall time (s) of each callable, interleaved over ``repeats`` rounds."""
+    """Best wall time (s) and best CPU time (``_cpu_s``) of each callable, interleaved over
+    ``repeats`` rounds; CPU time is the steadier measure on a machine shared with other work."""
     best = dict.fromkeys(runs, float("inf"))
+    cpu = dict.fromkeys(runs, float("inf"))
     for _ in range(repeats):
         for name, run in runs.items():
-            start = time.perf_counter()
+            start, start_cpu = time.perf_counter(), time.process_time()
             run()
             best[name] = min(best[name], time.perf_counter() - start)
-    return best
+            cpu[name] = min(cpu[name], time.process_time() - start_cpu)
+    return best | {name.removesuffix("_s") + "_cpu_s": value for name, value in cpu.items()}
 
 
 def one_run(repeats: int) -> dict[str, float]:
@@ -75,11 +78,14 @@ def one_run(repeats: int) -> dict[str, float]:
             "counting_and_damage_three_s": parts_counting,
         },
     )
-    plain = times["run_without_modulus_s"]
-    times["added_one_section_fraction"] = times["run_one_section_s"] / plain - 1
-    times["added_three_sections_fraction"] = times["run_three_sections_s"] / plain - 1
-    times["counting_and_damage_fraction"] = times["counting_and_damage_three_s"] / plain
-    times["section_histories_fraction"] = times["section_histories_three_s"] / plain
+    for clock in ("", "_cpu"):
+        plain = times[f"run_without_modulus{clock}_s"]
+        for part in ("run_one_section", "run_three_sections"):
+            times[f"added_{part.removeprefix('run_')}{clock}_fraction"] = (
+                times[f"{part}{clock}_s"] / plain - 1
+            )
+        for part in ("counting_and_damage_three", "section_histories_three"):
+            times[f"{part}{clock}_fraction"] = times[f"{part}{clock}_s"] / plain
     return times
 
 
