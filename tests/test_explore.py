@@ -328,11 +328,15 @@ def test_sweep_explore_refuses_bad_paths(capsys, tmp_path):
     assert not (tmp_path / "x.html").exists()
 
 
-def test_a_long_run_shows_progress_and_a_change_supersedes_it(short_qd300):
+def test_a_long_run_shows_progress_and_a_change_supersedes_it(short_qd300, monkeypatch):
+    from cranedyn.explore import app
     from cranedyn.explore.app import Explorer
 
-    # about a million steps: long enough to report progress a few times on any machine
-    long = short_qd300.replace({"simulation.dt": 1e-5})
+    # Progress from the first chunk on, and about 4.6 million steps (a second or more on a quiet
+    # machine, where a million steps take less than the half second before the first report):
+    # the run is still going when the change arrives, however fast or loaded the machine is.
+    monkeypatch.setattr(app, "PROGRESS_EVERY", 0.0)
+    long = short_qd300.replace({"simulation.dt": 2e-6, "simulation.output_every": 5000})
     explorer = Explorer(_Doc(), long, "long.toml")
     reported: list[float] = []
     show = explorer._show_progress
