@@ -37,7 +37,7 @@ def test_compiled_block_matches_reference_block(name):
     for _ in range(5):
         u, v, acc = (rng.normal(scale=0.3, size=n + k) for _ in range(3))
         w_dd = rng.normal(scale=0.5)
-        row = drive_row(rng.uniform(0, 31), rng.normal(), rng.normal())
+        row = drive_row(rng.uniform(0, 31), rng.normal(), rng.normal(), ydd=rng.normal())
         p = model.point(row, True)
         gdt, bdt2 = rng.uniform(1e-3, 1e-2), rng.uniform(1e-6, 1e-4)
         y, yd, ydd = u[n:], v[n:], acc[n:]

@@ -32,6 +32,90 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "midspan_moment": ("N m", "bending moment at midspan (sagging positive)"),
 }
 
+#: name -> (unit, long name) of the time histories of a spatial run (a ``[bridge]`` section
+#: or ``simulation.swing = "spherical"``), beside :data:`VARIABLES`
+SPATIAL_VARIABLES: dict[str, tuple[str, str]] = {
+    "bridge_position": ("m", "bridge position Y along the runway"),
+    "bridge_velocity": ("m/s", "bridge speed along the runway"),
+    "bridge_acceleration": ("m/s^2", "bridge acceleration along the runway"),
+    "swing_angle_y": ("rad", "payload swing angle across the girder theta_y (+ toward +y)"),
+    "swing_rate_y": ("rad/s", "payload swing rate across the girder"),
+}
+
+
+def is_spatial(scenario) -> bool:
+    """Whether a scenario's run carries :data:`SPATIAL_VARIABLES` and the spatial summary keys:
+    it has a ``[bridge]`` section or a spherical swing."""
+    return getattr(scenario, "bridge", None) is not None or (
+        scenario.simulation.swing == "spherical"
+    )
+
+
+#: summary keys of a spatial run that the integrators take over every step (``Result.extremes``)
+SPATIAL_EXTREMES = (
+    "max_abs_swing_angle_y_rad",
+    "swing_angle_y_at_stop_rad",
+    "swing_rate_y_at_stop_rad_s",
+    "max_abs_bridge_acceleration_m_s2",
+    "max_bridge_drive_force_N",
+)
+
+
+def bridge_drive_force(scenario, h: dict[str, np.ndarray]) -> np.ndarray:
+    """The force (N) the bridge drive delivers along the runway, shape (n,): the girder (its
+    mass per length times L) and the trolley carried at Ÿ, and the rope's pull ``−T sinθy`` on
+    the trolley."""
+    carried = girder_mass(scenario) + scenario.trolley.mass
+    return carried * h["bridge_acceleration"] - h["rope_tension"] * np.sin(h["swing_angle_y"])
+
+
+def girder_mass(scenario) -> float:
+    """The girder's mass (kg): twice its modal mass."""
+    from .model.girder import ModalGirder
+
+    return 2.0 * ModalGirder.from_scenario(scenario).modal_mass
+
+
+def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
+    """The summary keys of a spatial run: the swing across the girder, the bridge drive's
+    factor φ5 and the lateral deflection (None: the girder is laterally rigid).
+
+    ``residual_swing_amplitude_y_rad`` is the planar definition
+    (:func:`~cranedyn.motion.swing.free_swing_amplitude`) applied to θy at the stop (both axes
+    at rest); ``phi5_bridge_simulated`` is max |bridge drive force| / ((m_girder + m_c + m_p)
+    max |Ÿ|), None while the bridge does not accelerate."""
+    found = {
+        "max_abs_swing_angle_y_rad": float(np.abs(h["swing_angle_y"]).max()),
+        "max_abs_bridge_acceleration_m_s2": float(np.abs(h["bridge_acceleration"]).max()),
+        "max_bridge_drive_force_N": float(np.abs(bridge_drive_force(scenario, h)).max()),
+    }
+    if stop_time is not None:
+        first = int(np.argmax(t >= stop_threshold(stop_time, float(t[-1]))))
+        found["swing_angle_y_at_stop_rad"] = float(h["swing_angle_y"][first])
+        found["swing_rate_y_at_stop_rad_s"] = float(h["swing_rate_y"][first])
+    found.update({k: v for k, v in extremes.items() if k in SPATIAL_EXTREMES and v is not None})
+    out: dict[str, Any] = {"max_abs_swing_angle_y_rad": found["max_abs_swing_angle_y_rad"]}
+    out["residual_swing_amplitude_y_rad"] = None
+    if stop_time is not None:
+        out["residual_swing_amplitude_y_rad"] = free_swing_amplitude(
+            found["swing_angle_y_at_stop_rad"],
+            found["swing_rate_y_at_stop_rad_s"],
+            swing_length(scenario),
+            scenario.simulation.gravity,
+        )
+        out["swing_angle_y_at_stop_rad"] = found["swing_angle_y_at_stop_rad"]
+        out["swing_rate_y_at_stop_rad_s"] = found["swing_rate_y_at_stop_rad_s"]
+    accel = found["max_abs_bridge_acceleration_m_s2"]
+    moving = girder_mass(scenario) + scenario.trolley.mass + scenario.payload.mass
+    out["max_abs_bridge_acceleration_m_s2"] = accel
+    out["max_bridge_drive_force_N"] = found["max_bridge_drive_force_N"]
+    out["phi5_bridge_simulated"] = (
+        found["max_bridge_drive_force_N"] / (moving * accel) if accel > 0 else None
+    )
+    out["max_lateral_midspan_deflection_m"] = None
+    return out
+
+
 #: summary keys of the state at the trolley's stop (the first grid point at or after it): swing
 #: angle, swing rate, and the girder's vertical speed under the trolley; the residual swing
 #: amplitude is computed from them. None when the trolley does not stop within the run.
@@ -340,6 +424,12 @@ class Result:
                 self.scenario.simulation.gravity,
                 out["trolley_deflection_rate_at_stop_m_s"],
             )
+        if is_spatial(self.scenario):
+            out.update(
+                spatial_summary(
+                    self.scenario, h, t, self.stop_time if stops else None, self.extremes
+                )
+            )
         from .model.design import (
             design_summary,  # DAF, stress, deflection limit (needs the scenario)
         )
@@ -379,7 +469,7 @@ class Result:
         n_modes = self.modal_coordinates.shape[1]
         data_vars = {
             name: ("time", self.histories[name], {"units": unit, "long_name": long})
-            for name, (unit, long) in VARIABLES.items()
+            for name, (unit, long) in self._variables().items()
         }
         unit, long = CORRECTED_MOMENT
         data_vars["midspan_moment_corrected"] = (
@@ -419,6 +509,12 @@ class Result:
         )
         return ds
 
+    def _variables(self) -> dict[str, tuple[str, str]]:
+        """The time histories this Result writes: :data:`VARIABLES`, and the
+        :data:`SPATIAL_VARIABLES` it carries."""
+        extra = {k: v for k, v in SPATIAL_VARIABLES.items() if k in self.histories}
+        return {**VARIABLES, **extra}
+
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the Dataset to a netCDF file, atomically. Returns the path."""
         ds = self.to_xarray()
@@ -426,9 +522,10 @@ class Result:
 
     def to_csv(self, path: str | Path) -> Path:
         """Write the time histories as CSV (one column per variable, units in the header)."""
-        names = list(VARIABLES)
+        variables = self._variables()
+        names = list(variables)
         header = ["time_s"] + [
-            f"{n}_{VARIABLES[n][0].replace('/', '_per_').replace(' ', '')}" for n in names
+            f"{n}_{variables[n][0].replace('/', '_per_').replace(' ', '')}" for n in names
         ]
         header.append("midspan_moment_corrected_Nm")
         table = np.column_stack(
@@ -452,7 +549,11 @@ class Result:
             scenario=scenario,
             time=ds["time"].values,
             modal_coordinates=ds["modal_coordinates"].values,
-            histories={name: ds[name].values for name in VARIABLES},
+            histories={
+                name: ds[name].values
+                for name in (*VARIABLES, *SPATIAL_VARIABLES)
+                if name in VARIABLES or name in ds
+            },
             stop_time=None if stop < 0 else stop,
             stats={
                 "steps": summary.get("steps"),
@@ -460,7 +561,10 @@ class Result:
                 "estimated_error": summary.get("estimated_error"),
             },
             # Extremes over every step survive a decimated file.
-            extremes={key: summary[key] for key in STEP_EXTREMES if key in summary},
+            extremes={
+                **{key: summary[key] for key in STEP_EXTREMES if key in summary},
+                **{k: summary[k] for k in SPATIAL_EXTREMES if summary.get(k) is not None},
+            },
         )
 
 

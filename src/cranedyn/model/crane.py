@@ -30,6 +30,7 @@ from .payloads import (
     MassBlock,
     PayloadBlock,
     PendulumBlock,
+    SphericalPendulumBlock,
 )
 
 __all__ = [
@@ -40,6 +41,7 @@ __all__ = [
     "MovingForce",
     "MovingMass",
     "Pendulum",
+    "SphericalPendulum",
     "build_model",
 ]
 
@@ -239,15 +241,25 @@ class ElasticPendulum(_Named):
         return self.block.release_stretch(angle, rate)
 
 
-#: model name (``simulation.model``) -> crane model; one per payload block
+class SphericalPendulum(_Named):
+    """The payload swinging in two planes on a rigid cable
+    (:class:`~.payloads.SphericalPendulumBlock`): unknowns ``u = [q; θx; θy]``."""
+
+    block_type = SphericalPendulumBlock
+
+
+#: payload block name -> crane model; one per payload block
 MODELS: dict[str, type[_Named]] = {
-    cls.block_type.name: cls for cls in (MovingForce, MovingMass, Pendulum, ElasticPendulum)
+    cls.block_type.name: cls
+    for cls in (MovingForce, MovingMass, Pendulum, ElasticPendulum, SphericalPendulum)
 }
 
 
 def build_model(scenario) -> CraneModel:
     """The model a scenario asks for (``simulation.model``): the girder and its block."""
     name = scenario.simulation.model
+    if scenario.simulation.swing == "spherical":  # the rigid rope's swing in two planes
+        name = SphericalPendulumBlock.name
     block = BLOCKS[name]
     # Blocks with parameters of their own (the elastic rope's) read them from the scenario.
     options = block.scenario_options(scenario)

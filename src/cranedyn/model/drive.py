@@ -15,18 +15,25 @@ from dataclasses import dataclass
 import numpy as np
 
 #: the drive row's columns, in order: trolley position x_c (m), speed v (m/s), acceleration a
-#: (m/s²). Append new inputs at the end (and fill them where the drive is sampled,
-#: :meth:`cranedyn.solve.reference.Drive.sample`).
-DRIVE_COLUMNS: tuple[str, ...] = ("x", "v", "a")
-D_X, D_V, D_A = (DRIVE_COLUMNS.index(name) for name in ("x", "v", "a"))
+#: (m/s²); the bridge's position Y (m), speed Ẏ (m/s) and acceleration Ÿ (m/s²) along the
+#: runway (zero while the bridge stands still). Append new inputs at the end (and fill them
+#: where the drive is sampled, :meth:`cranedyn.solve.reference.Drive.sample`).
+DRIVE_COLUMNS: tuple[str, ...] = ("x", "v", "a", "y", "yd", "ydd")
+D_X, D_V, D_A, D_Y, D_YD, D_YDD = (
+    DRIVE_COLUMNS.index(name) for name in ("x", "v", "a", "y", "yd", "ydd")
+)
 
 
-def drive_row(x, v, a) -> np.ndarray:
+def drive_row(x, v, a, y=0.0, yd=0.0, ydd=0.0) -> np.ndarray:
     """A drive row (shape (C,)) or rows (shape (n, C)) from the trolley's x (m), v (m/s), a
-    (m/s²), scalars or shape (n,); the other columns zero."""
-    x, v, a = np.broadcast_arrays(*(np.asarray(c, float) for c in (x, v, a)))
+    (m/s²) and the bridge's y (m), ẏ (m/s), ÿ (m/s²), scalars or shape (n,); the other
+    columns zero."""
+    x, v, a, y, yd, ydd = np.broadcast_arrays(
+        *(np.asarray(c, float) for c in (x, v, a, y, yd, ydd))
+    )
     row = np.zeros((*x.shape, len(DRIVE_COLUMNS)))
     row[..., D_X], row[..., D_V], row[..., D_A] = x, v, a
+    row[..., D_Y], row[..., D_YD], row[..., D_YDD] = y, yd, ydd
     return row
 
 
@@ -52,6 +59,11 @@ class LoadPoint:
     def a(self) -> np.ndarray | float:
         """Trolley acceleration (m/s²), scalar or shape (n,)."""
         return self.drive[..., D_A]
+
+    @property
+    def bridge_acceleration(self) -> np.ndarray | float:
+        """Bridge acceleration Ÿ along the runway (m/s²), scalar or shape (n,)."""
+        return self.drive[..., D_YDD]
 
     @property
     def on_span(self) -> np.ndarray | bool:

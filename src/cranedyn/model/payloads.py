@@ -331,7 +331,154 @@ class ElasticRopeBlock(PayloadBlock):
         }
 
 
+class SphericalPendulumBlock(PayloadBlock):
+    """The payload on a rigid cable of length l swinging in two planes: the unknowns θx (in
+    the girder's plane) and θy (across it).
+
+    The payload sits at ``r = (x_c + l sinθx cosθy, Y + l sinθy, −W − l cosθx cosθy)`` with x
+    along the girder, y along the runway (the bridge at Y(t), drive column ``ydd`` = Ÿ) and z
+    up. With ``G = g − Ẅ``, ``a = ẍ_c``, ``b = Ÿ`` and ``s_x = sinθx`` etc., Lagrange's
+    equations (derived symbolically in the test suite), each row scaled by m_p l::
+
+        P  = m G + m_p l (s_x c_y θ̈x + c_x s_y θ̈y + c_x c_y (θ̇x² + θ̇y²) − 2 s_x s_y θ̇x θ̇y)
+        r_x = m_p l (l c_y² θ̈x − 2 l c_y s_y θ̇x θ̇y + a c_x c_y + G s_x c_y)
+        r_y = m_p l (l θ̈y + l s_y c_y θ̇x² − a s_x s_y + b c_y + G c_x s_y)
+
+    and the rope tension ``T = m_p (G c_x c_y − a s_x c_y − b s_y + l (c_y² θ̇x² + θ̇y²))``.
+    With θy ≡ 0 and b = 0 the first row is the planar pendulum's and the second holds
+    identically. The angles are singular at θy = ±π/2 (the mass matrix's c_y² vanishes).
+
+    Parameters
+    ----------
+    trolley_mass, payload_mass, cable_length, gravity
+        As :class:`PayloadBlock`.
+    initial_angle_y, initial_rate_y : float
+        θy (rad) and θ̇y (rad/s) at t = 0 (``payload.initial_angle_y`` / ``initial_rate_y``).
+    """
+
+    name = "spherical_pendulum"
+    size = 2
+    linear = False
+
+    def __init__(
+        self,
+        trolley_mass,
+        payload_mass,
+        cable_length,
+        gravity,
+        initial_angle_y: float = 0.0,
+        initial_rate_y: float = 0.0,
+    ):
+        super().__init__(trolley_mass, payload_mass, cable_length, gravity)
+        self.angle_y, self.rate_y = float(initial_angle_y), float(initial_rate_y)
+
+    @staticmethod
+    def scenario_options(scenario) -> dict[str, float]:
+        p = scenario.payload
+        return {"initial_angle_y": p.initial_angle_y, "initial_rate_y": p.initial_rate_y}
+
+    def initial_state(self, angle, rate):
+        return np.array([angle, self.angle_y]), np.array([rate, self.rate_y])
+
+    def release_load(self, angle, rate):
+        """``m_c g + T₀ cosθx cosθy`` with the tension ``T₀ = m_p (g cosθx cosθy + l (cos²θy
+        θ̇x² + θ̇y²))`` of the payload released under a trolley and girder at rest."""
+        cc = np.cos(angle) * np.cos(self.angle_y)
+        spin = np.cos(self.angle_y) ** 2 * rate**2 + self.rate_y**2
+        tension = self.m_p * (self.g * cc + self.l * spin)
+        return self.m_c * self.g + tension * cc
+
+    @staticmethod
+    def _angles(y, yd, ydd):
+        tx, ty = y[..., 0], y[..., 1]
+        return (
+            np.sin(tx), np.cos(tx), np.sin(ty), np.cos(ty),
+            yd[..., 0], yd[..., 1], ydd[..., 0], ydd[..., 1],
+        )  # fmt: skip
+
+    def load(self, w_dd, y, yd, ydd, p):
+        sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
+        rel = sx * cy * ax + cx * sy * ay + cx * cy * (dx**2 + dy**2) - 2 * sx * sy * dx * dy
+        return self.m * (self.g - w_dd) + self.m_p * self.l * rel
+
+    def residual(self, w_dd, y, yd, ydd, p):
+        mp, l = self.m_p, self.l
+        sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
+        a, b, grav = p.a, p.bridge_acceleration, self.g - w_dd
+        return (
+            mp
+            * l
+            * np.array(
+                [
+                    l * cy**2 * ax - 2 * l * cy * sy * dx * dy + a * cx * cy + grav * sx * cy,
+                    l * ay + l * sy * cy * dx**2 - a * sx * sy + b * cy + grav * cx * sy,
+                ]
+            )
+        )
+
+    def partials(self, w_dd, y, yd, ydd, p):
+        mp, l = self.m_p, self.l
+        k = mp * l
+        sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
+        a, b, grav = p.a, p.bridge_acceleration, self.g - w_dd
+        spin = dx**2 + dy**2
+        c2y = cy**2 - sy**2
+        return BlockPartials(
+            load_w=-self.m,
+            load_y=(
+                k * np.array([sx * cy, cx * sy]),
+                k
+                * np.array([2 * (cx * cy * dx - sx * sy * dy), 2 * (cx * cy * dy - sx * sy * dx)]),
+                k
+                * np.array(
+                    [
+                        cx * cy * ax - sx * sy * ay - sx * cy * spin - 2 * cx * sy * dx * dy,
+                        -sx * sy * ax + cx * cy * ay - cx * sy * spin - 2 * sx * cy * dx * dy,
+                    ]
+                ),
+            ),
+            res_w=k * np.array([-sx * cy, -cx * sy]),
+            res_y=(
+                k * np.array([[l * cy**2, 0.0], [0.0, l]]),
+                k
+                * np.array(
+                    [[-2 * l * cy * sy * dy, -2 * l * cy * sy * dx], [2 * l * sy * cy * dx, 0.0]]
+                ),
+                k
+                * np.array(
+                    [
+                        [
+                            -a * sx * cy + grav * cx * cy,
+                            -2 * l * cy * sy * ax
+                            - 2 * l * c2y * dx * dy
+                            - a * cx * sy
+                            - grav * sx * sy,
+                        ],
+                        [
+                            -a * cx * sy - grav * sx * sy,
+                            l * c2y * dx**2 - a * sx * cy - b * sy + grav * cx * cy,
+                        ],
+                    ]
+                ),
+            ),
+        )
+
+    def outputs(self, w_dd, y, yd, ydd, p):
+        sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
+        a, b, grav = p.a, p.bridge_acceleration, self.g - w_dd
+        return {
+            "swing_angle": y[:, 0],
+            "swing_rate": yd[:, 0],
+            "swing_angle_y": y[:, 1],
+            "swing_rate_y": yd[:, 1],
+            "wheel_load": self.load(w_dd, y, yd, ydd, p),
+            "rope_tension": self.m_p
+            * (grav * cx * cy - a * sx * cy - b * sy + self.l * (cy**2 * dx**2 + dy**2)),
+        }
+
+
 #: model name (``simulation.model``) -> payload block
 BLOCKS: dict[str, type[PayloadBlock]] = {
-    cls.name: cls for cls in (ForceBlock, MassBlock, PendulumBlock, ElasticRopeBlock)
+    cls.name: cls
+    for cls in (ForceBlock, MassBlock, PendulumBlock, ElasticRopeBlock, SphericalPendulumBlock)
 }

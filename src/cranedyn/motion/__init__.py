@@ -1,5 +1,6 @@
 """The prescribed trolley motion: profiles, time tables, input shapers and the time grid."""
 
+from .bridge import CraneMotion, bridge_motion, crane_motion
 from .build import trolley_motion
 from .grid import MAX_STEPS, TimeGrid, check_step_count
 from .profiles import (
@@ -28,6 +29,7 @@ from .tables import check_table, read_table
 __all__ = [
     "MAX_STEPS",
     "SHAPER_KINDS",
+    "CraneMotion",
     "Kinematics",
     "MoveSequence",
     "SCurveMove",
@@ -40,8 +42,10 @@ __all__ = [
     "UniformMotion",
     "check_step_count",
     "band_centre_frequency",
+    "bridge_motion",
     "cable_length_at",
     "check_table",
+    "crane_motion",
     "design_frequency",
     "free_swing_amplitude",
     "read_table",

@@ -163,19 +163,20 @@ def band_centre_frequency(gravity: float, shortest: float, longest: float) -> fl
     return (pendulum_frequency(gravity, shortest) + pendulum_frequency(gravity, longest)) / 2
 
 
-def design_frequency(scenario, base: TrolleyMotion | None = None) -> float:
+def design_frequency(scenario, base: TrolleyMotion | None = None, section=None) -> float:
     """The swing frequency (rad/s) a scenario's shaper is designed for.
 
     ``motion.shaper_frequency`` if given; else the centre of the frequency band of
     ``motion.shaper_cable_range``; else ``√(g/l)`` at the current cable length, which is the
     length when the trolley stops (``base.stop_time``, the start of the residual swing; today
     the cable length is constant, and :func:`cranedyn.motion.swing.cable_length_at` is the
-    one place a hoist's length schedule enters).
+    one place a hoist's length schedule enters). ``section`` is the section whose shaper it
+    is (default ``motion``; the bridge's for ``[bridge]``).
     """
-    m, g = scenario.motion, scenario.simulation.gravity
+    m, g = section if section is not None else scenario.motion, scenario.simulation.gravity
     if m.shaper_frequency is not None:
         return m.shaper_frequency
-    if m.shaper_cable_range is not None:
+    if getattr(m, "shaper_cable_range", None) is not None:
         return band_centre_frequency(g, *m.shaper_cable_range)
     stop = base.stop_time if base is not None else None
     stretch = swing_length(scenario) - scenario.payload.cable_length

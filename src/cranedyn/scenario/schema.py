@@ -170,6 +170,14 @@ class Payload(_Section):
         None, "N/m", "axial stiffness k of the rope (elastic_pendulum), instead of rope_EA", gt=0
     )
     rope_damping: float = _field(0.0, "N s/m", "axial viscous damping of the rope", ge=0)
+    initial_angle_y: float = _field(
+        0.0,
+        "rad",
+        "swing angle across the girder at t = 0 (spherical swing: theta_y, + toward +y)",
+        gt=-1.5707963,
+        lt=1.5707963,
+    )
+    initial_rate_y: float = _field(0.0, "rad/s", "swing rate across the girder at t = 0")
 
 
 def _not_zero(value: float | None) -> float | None:
@@ -240,6 +248,55 @@ class Motion(_Section):
     @classmethod
     def _distance_is_not_zero(cls, value: float | None) -> float | None:
         return _not_zero(value)
+
+
+class Bridge(_Section):
+    """The bridge's travel along the runway (y), carrying the girder: the profiles and shapers
+    of ``[motion]``, or a time table."""
+
+    profile: Literal["constant", "ramp", "sine", "scurve", "table"] = _field(
+        "constant", "-", "acceleration profile of the bridge"
+    )
+    max_speed: float | None = _field(None, "m/s", "bridge cruise speed", gt=0)
+    accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
+    max_accel: float | None = _field(None, "m/s^2", "acceleration limit (scurve)", gt=0)
+    max_jerk: float | None = _field(None, "m/s^3", "jerk limit (scurve)", gt=0)
+    distance: float | None = _field(
+        None, "m", "bridge travel along the runway (negative: toward -y), not 0"
+    )
+    start_time: float = _field(0.0, "s", "time the bridge starts to move", ge=0)
+    times: tuple[_Number, ...] | None = _field(None, "s", "inline time table: times")
+    positions: tuple[_Number, ...] | None = _field(
+        None, "m", "inline time table: bridge positions along the runway (>= 0)"
+    )
+    spline: Literal["clamped", "natural", "not-a-knot"] = _field(
+        "clamped", "-", "end conditions of the table's cubic spline (clamped: at rest at both ends)"
+    )
+    shaper: Literal["none", "zv", "zvd", "zvdd", "ei"] = _field(
+        "none", "-", "anti-sway input shaper convolved with the bridge's profile"
+    )
+    shaper_damping: float = _field(0.0, "1", "damping ratio the shaper is designed for", ge=0, lt=1)
+    shaper_frequency: float | None = _field(
+        None, "rad/s", "swing frequency the shaper cancels (default sqrt(g / cable_length))", gt=0
+    )
+    shaper_tolerance: float = _field(
+        0.05, "1", "EI shaper: residual fraction tolerated at the design frequency", gt=0, lt=1
+    )
+    shaper_cable_range: tuple[_Number, _Number] | None = _field(
+        None, "m", "design the shaper for this range of cable lengths [shortest, longest]"
+    )
+
+    @field_validator("distance")
+    @classmethod
+    def _distance_is_not_zero(cls, value: float | None) -> float | None:
+        return _not_zero(value)
+
+    @property
+    def travels(self) -> bool:
+        """Whether the bridge moves at all."""
+        if self.profile == "table":
+            return self.positions is not None and len(set(self.positions)) > 1
+        return True
 
 
 class Outputs(_Section):
@@ -338,6 +395,12 @@ class Simulation(_Section):
         "before it starts (raise simulation.output_every)",
         gt=0,
     )
+    swing: Literal["planar", "spherical"] = _field(
+        "planar",
+        "-",
+        "payload swing: in the girder's plane (theta), or spherical (theta_x, theta_y; needs "
+        "model 'pendulum')",
+    )
     resonance_margin: float = _field(
         0.1,
         "1",
@@ -354,6 +417,7 @@ class Scenario(_Section):
     trolley: Trolley
     payload: Payload
     motion: Motion
+    bridge: Bridge | None = None
     simulation: Simulation = Simulation()
     outputs: Outputs | None = None
     fatigue: Fatigue | None = None
@@ -650,6 +714,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
             "so there is no swing to cancel); allowed: constant, ramp, sine, scurve, table",
         )
     problems.extend(_shaper_problems(m))
+    problems.extend(_bridge_problems(s))
     problems.extend(_section_problems(s))
     p = s.payload
     if p.rope_EA is not None and p.rope_stiffness is not None:
@@ -789,6 +854,86 @@ def _moves_problems(s: Scenario) -> list[tuple[str, str]]:
     return problems
 
 
+def _bridge_problems(s: Scenario) -> list[tuple[str, str]]:
+    """The bridge's keys fit its profile, a moving bridge has a spherical swing, and the
+    spherical swing is the rigid rope's."""
+    problems: list[tuple[str, str]] = []
+    sim, b, p = s.simulation, s.bridge, s.payload
+    if sim.swing == "spherical" and sim.model != "pendulum":
+        problems.append(
+            (
+                "simulation.swing",
+                f"simulation.swing = 'spherical' is not allowed with simulation.model = "
+                f"{sim.model!r}: the spherical swing is the rigid rope's; use model 'pendulum'",
+            )
+        )
+    if sim.swing == "planar":
+        for key in ("initial_angle_y", "initial_rate_y"):
+            if getattr(p, key) != 0:
+                unit = "rad" if key == "initial_angle_y" else "rad/s"
+                problems.append(
+                    (
+                        f"payload.{key}",
+                        f"payload.{key} = {getattr(p, key)!r} is not allowed with "
+                        f"simulation.swing = 'planar' (the swing stays in the girder's plane); "
+                        f"must be 0 (unit: {unit}), or set simulation.swing = 'spherical'",
+                    )
+                )
+    if b is None:
+        return problems
+    if b.profile == "table":
+        if b.times is None or b.positions is None:
+            absent = "times" if b.times is None else "positions"
+            problems.append(
+                (
+                    f"bridge.{absent}",
+                    f"bridge.{absent}: missing required value for profile 'table'; give "
+                    "bridge.times (s) and bridge.positions (m), lists of the same length",
+                )
+            )
+        for key in ("max_speed", "accel_time", "max_accel", "max_jerk", "distance"):
+            if getattr(b, key) is not None:
+                problems.append(
+                    (
+                        f"bridge.{key}",
+                        f"bridge.{key} = {getattr(b, key)!r} is not used by profile 'table' (the "
+                        "table gives the positions); remove it",
+                    )
+                )
+        for key, default in (("start_time", 0.0), ("shaper", "none")):
+            if getattr(b, key) != default:
+                problems.append(
+                    (
+                        f"bridge.{key}",
+                        f"bridge.{key} = {getattr(b, key)!r} is not allowed with profile 'table' "
+                        "(the table gives the times and the path); remove it",
+                    )
+                )
+    else:
+        if b.times is not None or b.positions is not None:
+            problems.append(
+                (
+                    "bridge.times",
+                    f"bridge.times/positions are only used by profile 'table', not '{b.profile}'",
+                )
+            )
+        problems.extend(_move_problems(b, "bridge"))
+    problems.extend(
+        (key.replace("motion.", "bridge.", 1), text.replace("motion.", "bridge."))
+        for key, text in _shaper_problems(b)
+    )
+    if sim.swing == "planar" and b.travels and not problems:
+        problems.append(
+            (
+                "bridge",
+                "bridge: a moving bridge is not allowed with simulation.swing = 'planar' (the "
+                "payload swings across the girder as the bridge travels); set "
+                "simulation.swing = 'spherical'",
+            )
+        )
+    return problems
+
+
 def _shaper_problems(m: Motion) -> list[tuple[str, str]]:
     """The EI shaper is the undamped one; a cable range is a positive, ordered pair and
     replaces the design frequency."""
@@ -914,9 +1059,9 @@ def _check_consistency(s: Scenario) -> None:
         raise ScenarioError.of(problems)
     # Building the motion reads and checks a table file and the number of steps, so every
     # input error surfaces here, when the scenario is loaded, not in the middle of a run.
-    from ..motion import check_step_count, trolley_motion
+    from ..motion import check_step_count, crane_motion
 
-    motion = trolley_motion(s)
+    motion = crane_motion(s)
     duration = s.simulation.duration if s.simulation.duration is not None else motion.end_time
     check_step_count(motion.breakpoints, duration, s.simulation.dt)
     check_memory(s, duration / s.simulation.dt + len(motion.breakpoints))
@@ -929,7 +1074,7 @@ _EXTRA_DOF = {"force": 0, "mass": 0, "pendulum": 1, "elastic_pendulum": 2}
 def _bytes_per_row(s: Scenario) -> float:
     """Memory (bytes) per stored row of a run's histories; see :func:`history_bytes`."""
     sim = s.simulation
-    dof = sim.modes + _EXTRA_DOF[sim.model]
+    dof = sim.modes + (2 if sim.swing == "spherical" else _EXTRA_DOF[sim.model])
     # moment, stress and deflection at each output section (midspan by default)
     sections = 3 * len(s.sections)
     if sim.integrator == "kernel":

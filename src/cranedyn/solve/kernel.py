@@ -61,12 +61,18 @@ from numba import njit
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import CranedynError, SimulationError, not_finite
-from ..model.drive import D_A, D_V, D_X
-from ..result import STEP_EXTREMES, STOP_STATE, stop_threshold
+from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD
+from ..result import SPATIAL_EXTREMES, STEP_EXTREMES, STOP_STATE, stop_threshold
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 
 #: model name -> integer id used by the compiled dispatchers
-MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2, "elastic_pendulum": 3}
+MODEL_IDS: dict[str, int] = {
+    "force": 0,
+    "mass": 1,
+    "pendulum": 2,
+    "elastic_pendulum": 3,
+    "spherical_pendulum": 4,
+}
 
 #: the largest number of unknowns a payload block may add (the border's size)
 MAX_BLOCK = 4
@@ -97,6 +103,12 @@ HISTORY_COLUMNS = (
     "wheel_load",
     "rope_tension",
     "midspan_moment",
+    # the spatial run's (cranedyn.result.SPATIAL_VARIABLES; dropped from a planar Result)
+    "bridge_position",
+    "bridge_velocity",
+    "bridge_acceleration",
+    "swing_angle_y",
+    "swing_rate_y",
 )
 
 # Layout of the running-extremes vector (every step, not only the kept rows).
@@ -105,9 +117,11 @@ E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 E_STOP_ANGLE, E_STOP_RATE, E_STOP_WDOT = range(10, 13)  # the state at the stop (not extremes)
 E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESIGN_EXTREMES
 E_MIN_ROPE = 16
+# cranedyn.result.SPATIAL_EXTREMES (dropped from the summary of a planar run)
+E_MAX_THETA_Y, E_STOP_ANGLE_Y, E_STOP_RATE_Y, E_MAX_BRIDGE_ACC, E_MAX_BRIDGE_FORCE = range(17, 22)
 
 #: summary key of each entry of the running-extremes vector
-EXTREME_KEYS = STEP_EXTREMES
+EXTREME_KEYS = (*STEP_EXTREMES, *SPATIAL_EXTREMES)
 
 #: compiler options: cached; division by zero gives inf as in numpy (caught by the finiteness
 #: test) instead of raising; and only the fast-math flags that let LLVM reorder and vectorise
@@ -257,6 +271,63 @@ def _elastic_outputs(w_dd, dv, y, yd, ydd, par):
     return th, thd, load, par[P_K] * st + par[P_CR] * std
 
 
+@njit(**_JIT)
+def _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    # payloads.SphericalPendulumBlock for the unknowns (θx, θy).
+    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
+    a, b = dv[D_A], dv[D_YDD]
+    sx, cx, sy, cy = np.sin(y[0]), np.cos(y[0]), np.sin(y[1]), np.cos(y[1])
+    dx, dy, ax, ay = yd[0], yd[1], ydd[0], ydd[1]
+    k = mp * l
+    grav = g - w_dd
+    spin = dx * dx + dy * dy
+    c2y = cy * cy - sy * sy
+    load = m * grav + k * (sx * cy * ax + cx * sy * ay + cx * cy * spin - 2 * sx * sy * dx * dy)
+    r1 = k * (l * cy * cy * ax - 2 * l * cy * sy * dx * dy + a * cx * cy + grav * sx * cy)
+    r2 = k * (l * ay + l * sy * cy * dx * dx - a * sx * sy + b * cy + grav * cx * sy)
+    e1 = -k * (
+        sx * cy
+        + gdt * (2 * (cx * cy * dx - sx * sy * dy))
+        + bdt2 * (cx * cy * ax - sx * sy * ay - sx * cy * spin - 2 * cx * sy * dx * dy)
+    )
+    e2 = -k * (
+        cx * sy
+        + gdt * (2 * (cx * cy * dy - sx * sy * dx))
+        + bdt2 * (-sx * sy * ax + cx * cy * ay - cx * sy * spin - 2 * sx * cy * dx * dy)
+    )
+    f1, f2 = -k * sx * cy, -k * cx * sy
+    d11 = k * (l * cy * cy + gdt * (-2 * l * cy * sy * dy) + bdt2 * (-a * sx * cy + grav * cx * cy))
+    d12 = k * (
+        gdt * (-2 * l * cy * sy * dx)
+        + bdt2 * (-2 * l * cy * sy * ax - 2 * l * c2y * dx * dy - a * cx * sy - grav * sx * sy)
+    )
+    d21 = k * (gdt * (2 * l * sy * cy * dx) + bdt2 * (-a * cx * sy - grav * sx * sy))
+    d22 = k * (l + bdt2 * (l * c2y * dx * dx - a * sx * cy - b * sy + grav * cx * cy))
+    return (
+        load,
+        m,
+        (r1, r2, 0.0, 0.0),
+        (e1, e2, 0.0, 0.0),
+        (f1, f2, 0.0, 0.0),
+        ((d11, d12, 0.0, 0.0), (d21, d22, 0.0, 0.0), Z4, Z4),
+    )
+
+
+@njit(**_JIT)
+def _spherical_outputs(w_dd, dv, y, yd, ydd, par):
+    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
+    a, b = dv[D_A], dv[D_YDD]
+    sx, cx, sy, cy = np.sin(y[0]), np.cos(y[0]), np.sin(y[1]), np.cos(y[1])
+    dx, dy, ax, ay = yd[0], yd[1], ydd[0], ydd[1]
+    grav = g - w_dd
+    spin = dx * dx + dy * dy
+    load = m * grav + mp * l * (
+        sx * cy * ax + cx * sy * ay + cx * cy * spin - 2 * sx * sy * dx * dy
+    )
+    rope = mp * (grav * cx * cy - a * sx * cy - b * sy + l * (cy * cy * dx * dx + dy * dy))
+    return y[0], dx, load, rope
+
+
 @njit(**_INLINE)
 def _terms(model, w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     """Dispatch :data:`MODEL_IDS` -> the block's ``(P, α, r, e, f, d)``."""
@@ -266,7 +337,9 @@ def _terms(model, w_dd, dv, y, yd, ydd, gdt, bdt2, par):
         return _mass_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
     if model == 2:
         return _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
-    return _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    if model == 3:
+        return _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    return _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
 
 
 @njit(**_INLINE)
@@ -278,7 +351,9 @@ def _outputs(model, w_dd, dv, y, yd, ydd, par):
         return _mass_outputs(w_dd, dv, y, yd, ydd, par)
     if model == 2:
         return _pendulum_outputs(w_dd, dv, y, yd, ydd, par)
-    return _elastic_outputs(w_dd, dv, y, yd, ydd, par)
+    if model == 3:
+        return _elastic_outputs(w_dd, dv, y, yd, ydd, par)
+    return _spherical_outputs(w_dd, dv, y, yd, ydd, par)
 
 
 # Inlined into the step loop (numba IR inlining, straight-line code), so the arrays they read
@@ -287,7 +362,7 @@ def _outputs(model, w_dd, dv, y, yd, ydd, par):
 def _drive(dr, j):
     """Row ``j`` of the drive rows as a tuple, in the order of DRIVE_COLUMNS (one entry per
     column: extend it with the columns)."""
-    return dr[j, D_X], dr[j, D_V], dr[j, D_A]
+    return dr[j, D_X], dr[j, D_V], dr[j, D_A], dr[j, D_Y], dr[j, D_YD], dr[j, D_YDD]
 
 
 @njit(**_INLINE)
@@ -557,6 +632,9 @@ def _run(
                 _unknowns(acc, n, nb),
                 par,
             )
+            # the swing across the girder: the spherical block's second unknown
+            angle_y = u[n + 1] if model == 4 else 0.0
+            rate_y = vel[n + 1] if model == 4 else 0.0
             if not loaded:
                 wheel = 0.0
             moment = ei * curvature
@@ -575,6 +653,15 @@ def _run(
                 for i in range(n):
                     w_d += phi[i] * vel[i] + vp * dphi[i] * u[i]
                 extremes[E_STOP_WDOT] = w_d
+                extremes[E_STOP_ANGLE_Y] = angle_y
+                extremes[E_STOP_RATE_Y] = rate_y
+            # the spatial run's: the swing across the girder and the bridge drive's force
+            # (cranedyn.result.bridge_drive_force: girder and trolley at Ÿ, the rope's pull)
+            yp, ydp, yddp = dv[D_Y], dv[D_YD], dv[D_YDD]
+            extremes[E_MAX_THETA_Y] = max(extremes[E_MAX_THETA_Y], abs(angle_y))
+            extremes[E_MAX_BRIDGE_ACC] = max(extremes[E_MAX_BRIDGE_ACC], abs(yddp))
+            bridge_force = (2 * mb + par[P_MC]) * yddp - rope * np.sin(angle_y)
+            extremes[E_MAX_BRIDGE_FORCE] = max(extremes[E_MAX_BRIDGE_FORCE], abs(bridge_force))
             extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(ap))
             extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
             extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
@@ -596,7 +683,9 @@ def _run(
             extremes[E_MAX_X] = max(extremes[E_MAX_X], xp)
             # The outputs are checked here, once: a finite acceleration can still give an
             # overflowing load or moment (the sum is not finite if any term is not).
-            if not np.isfinite(mid + under + angle + rate + wheel + rope + corrected):
+            if not np.isfinite(
+                mid + under + angle + rate + wheel + rope + corrected + angle_y + rate_y
+            ):
                 # the local index of the step that ends at grid point `rec` (-1: row 0)
                 counters[0], counters[1], counters[2] = j_out, NOT_FINITE, rec - first_row - 1
                 return
@@ -612,6 +701,11 @@ def _run(
                 rows_h[j_out, 8] = wheel
                 rows_h[j_out, 9] = rope
                 rows_h[j_out, 10] = moment
+                rows_h[j_out, 11] = yp
+                rows_h[j_out, 12] = ydp
+                rows_h[j_out, 13] = yddp
+                rows_h[j_out, 14] = angle_y
+                rows_h[j_out, 15] = rate_y
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
@@ -714,6 +808,7 @@ def _new_extremes() -> np.ndarray:
     e[E_STOP_ANGLE : E_STOP_WDOT + 1] = np.nan
     e[E_MIN_X] = np.inf
     e[E_MIN_ROPE] = np.inf
+    e[E_STOP_ANGLE_Y] = e[E_STOP_RATE_Y] = np.nan
     return e
 
 
@@ -908,7 +1003,7 @@ def run_many(
             continue
         summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes[c]), strict=True))
         if not stops[c]:
-            for key in ("max_abs_swing_after_stop_rad", *STOP_STATE):
+            for key in ("max_abs_swing_after_stop_rad", *STOP_STATE, *SPATIAL_EXTREMES[1:3]):
                 summary[key] = None
         mine_h = rows_h[row_at[c] : row_at[c + 1]]
         out.append(

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..model.crane import CraneModel
-from ..model.drive import D_A, D_V, D_X, drive_row
+from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD, drive_row
 
 
 @dataclass(frozen=True)
@@ -80,10 +80,18 @@ class Drive:
         # right limit is evaluated there alone: sampling is a third cheaper.
         a_start = left.a[:-1].copy()
         a_start[restart] = motion.evaluate(t[:-1][restart], side=+1).a
+        start = drive_row(left.x[:-1], left.v[:-1], a_start)
+        end = drive_row(left.x[1:], left.v[1:], left.a[1:])
+        if hasattr(motion, "evaluate_bridge"):  # a motion.CraneMotion: the bridge travels too
+            bridge = motion.evaluate_bridge(t, side=-1)
+            b_start = bridge.a[:-1].copy()
+            b_start[restart] = motion.evaluate_bridge(t[:-1][restart], side=+1).a
+            start[:, D_Y], start[:, D_YD], start[:, D_YDD] = bridge.x[:-1], bridge.v[:-1], b_start
+            end[:, D_Y], end[:, D_YD], end[:, D_YDD] = bridge.x[1:], bridge.v[1:], bridge.a[1:]
         return cls(
             t=t,
-            start=drive_row(left.x[:-1], left.v[:-1], a_start),
-            end=drive_row(left.x[1:], left.v[1:], left.a[1:]),
+            start=start,
+            end=end,
             on_span=_on_span(motion, t, left.x, span),
             restart=restart,
         )

@@ -14,10 +14,18 @@ import numpy as np
 
 from ..errors import numerical_failures_as_errors
 from ..model.crane import build_model
-from ..model.drive import D_A, D_V, D_X
+from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD
 from ..model.girder import ModalGirder
-from ..motion import MAX_STEPS, TimeGrid, trolley_motion
-from ..result import STEP_EXTREMES, STOP_STATE, Result, stop_threshold
+from ..motion import MAX_STEPS, TimeGrid, crane_motion
+from ..result import (
+    SPATIAL_EXTREMES,
+    SPATIAL_VARIABLES,
+    STEP_EXTREMES,
+    STOP_STATE,
+    Result,
+    is_spatial,
+    stop_threshold,
+)
 from ..scenario import Scenario, load_scenario
 from .reference import Drive, NewmarkSettings, Trajectory, integrate, output_rows
 
@@ -46,7 +54,7 @@ def _setup(scenario: Scenario, dt: float | None = None):
     """``(model, motion, grid, u0, v0, settings)``: everything but the sampled motion, on a
     grid of step ``dt`` (s; default ``simulation.dt``)."""
     sim = scenario.simulation
-    motion = trolley_motion(scenario)
+    motion = crane_motion(scenario)
     grid = TimeGrid.build(motion.breakpoints, _duration(scenario, motion), dt or sim.dt)
     model = build_model(scenario)
     u0, v0 = model.initial_state(
@@ -78,6 +86,13 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
     q = traj.u[:, : model.N]
     girder: ModalGirder = model.girder
     out = model.outputs(traj.acc, traj.u, traj.vel, points)
+    spatial = {
+        "bridge_position": rows[:, D_Y],
+        "bridge_velocity": rows[:, D_YD],
+        "bridge_acceleration": rows[:, D_YDD],
+        "swing_angle_y": out.get("swing_angle_y", np.zeros(len(rows))),
+        "swing_rate_y": out.get("swing_rate_y", np.zeros(len(rows))),
+    }
     return {
         "trolley_position": rows[:, D_X],
         "trolley_velocity": rows[:, D_V],
@@ -89,6 +104,7 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
         "wheel_load": out["wheel_load"],
         "rope_tension": out["rope_tension"],
         "midspan_moment": girder.moment(q, girder.length / 2),
+        **spatial,
     }
 
 
@@ -155,7 +171,7 @@ def _simulate_one(scenario: Scenario, progress=None, output_every: int | None = 
     if sim.tolerance is not None:
         from . import accuracy
 
-        motion = trolley_motion(scenario)
+        motion = crane_motion(scenario)
         duration = _duration(scenario, motion)
 
         def steps_at(dt: float) -> int:
@@ -184,6 +200,8 @@ def _simulate_at(
     if progress is not None:
         progress(drive.n_steps, drive.n_steps)
     hist = histories(model, drive, traj)
+    if not is_spatial(scenario):
+        hist = {name: values for name, values in hist.items() if name not in SPATIAL_VARIABLES}
     result = Result(
         scenario=scenario,
         time=drive.t,
@@ -202,7 +220,8 @@ def _simulate_at(
     if every > 1:
         # The summary's maxima over every step, then keep every k-th row (and the last).
         summary = result.summary()
-        result.extremes = {key: summary[key] for key in STEP_EXTREMES}
+        kept = (*STEP_EXTREMES, *SPATIAL_EXTREMES) if is_spatial(scenario) else STEP_EXTREMES
+        result.extremes = {key: summary[key] for key in kept if key in summary}
         rows = output_rows(drive.n_steps, every)
         result.time = result.time[rows]
         result.modal_coordinates = result.modal_coordinates[rows]
@@ -241,12 +260,16 @@ def _simulate_streamed(
 
 def _kernel_result(scenario: Scenario, model, motion, grid, run, dt: float) -> Result:
     """The Result of a kernel run (:class:`cranedyn.solve.kernel.KernelRun`) at step ``dt``
-    (s) on ``grid``."""
+    (s) on ``grid``; a planar run without the spatial histories and extremes."""
+    hist, extremes = run.histories, run.extremes
+    if not is_spatial(scenario):
+        hist = {name: values for name, values in hist.items() if name not in SPATIAL_VARIABLES}
+        extremes = {key: value for key, value in extremes.items() if key not in SPATIAL_EXTREMES}
     return Result(
         scenario=scenario,
         time=run.time,
         modal_coordinates=run.u[:, : model.N],
-        histories=run.histories,
+        histories=hist,
         stop_time=motion.stop_time,
         stats={
             "steps": grid.n_steps,
@@ -255,7 +278,7 @@ def _kernel_result(scenario: Scenario, model, motion, grid, run, dt: float) -> R
             "dt": dt,
             "finite_checked": True,  # the kernel checks every output of every step
         },
-        extremes=run.extremes,
+        extremes=extremes,
     )
 
 

@@ -1,0 +1,169 @@
+"""Spatial moves: the bridge travels while the trolley traverses, the payload swings in two
+planes (``simulation.swing = "spherical"``, ``[bridge]``).
+
+Independent answers: the planar model for planar input, the 3-D Lagrange equations of
+tests/spatial_reference.py integrated by ``solve_ivp`` with both axes accelerating on a
+flexible girder, and the compiled kernel against the reference integrator.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+import spatial_reference as ref
+
+import cranedyn
+from cranedyn.errors import ScenarioError
+
+CRANE = ref.Crane(
+    L=12.0, E=2.1e11, rho=7850.0, A=0.02, I=2e-4, I_z=1e-4, m_c=2000.0, m_p=8000.0, g=9.81
+)
+CABLE = 6.0
+
+BASE = {
+    "girder": {
+        "length": CRANE.L,
+        "youngs_modulus": CRANE.E,
+        "density": CRANE.rho,
+        "area": CRANE.A,
+        "second_moment": CRANE.I,
+    },
+    "trolley": {"mass": CRANE.m_c},
+    "payload": {"mass": CRANE.m_p, "cable_length": CABLE, "initial_angle": 0.05},
+    "motion": {
+        "profile": "constant",
+        "start": 2.0,
+        "max_speed": 0.8,
+        "accel_time": 2.0,
+        "distance": 8.0,
+    },
+    "simulation": {"modes": 2, "dt": 1e-3, "duration": 6.0, "initial_girder": "rest"},
+}
+
+
+def _with(changes: dict) -> dict:
+    out = copy.deepcopy(BASE)
+    for section, keys in changes.items():
+        if keys is None:
+            out.pop(section, None)
+        else:
+            out.setdefault(section, {}).update(keys)
+    return out
+
+
+SPATIAL = {
+    "simulation": {"swing": "spherical"},
+    "payload": {"initial_angle_y": -0.04, "initial_rate_y": 0.02},
+    "bridge": {"profile": "constant", "max_speed": 0.6, "accel_time": 1.5, "distance": 2.4,
+               "start_time": 0.5},
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("integrator", ["reference", "kernel"])
+def test_planar_input_reproduces_the_planar_model(integrator):
+    """No bridge motion and θy = 0: the spherical block's θx row is the planar row times
+    cos θy = 1 exactly, so the two runs agree to round-off (1e-12 of each output's scale)."""
+    sim = {"integrator": integrator}
+    planar = cranedyn.simulate(_with({"simulation": sim}))
+    spherical = cranedyn.simulate(_with({"simulation": {**sim, "swing": "spherical"}}))
+    for name in planar.histories:
+        scale = np.max(np.abs(planar[name])) + 1e-300
+        assert np.max(np.abs(spherical[name] - planar[name])) <= 1e-12 * scale, name
+    assert np.max(np.abs(spherical["swing_angle_y"])) == 0.0
+    s = spherical.summary()
+    assert s["max_abs_swing_angle_y_rad"] == 0.0
+    assert s["phi5_bridge_simulated"] is None  # the bridge never accelerates
+    assert s["max_lateral_midspan_deflection_m"] is None
+
+
+def test_a_bridge_that_stands_still_changes_nothing():
+    """A ``[bridge]`` table that never moves, with the planar swing: the same numbers, bit for
+    bit, as no ``[bridge]`` section (which is today's run)."""
+    still = {"bridge": {"profile": "table", "times": [0.0, 1.0], "positions": [3.0, 3.0]}}
+    plain = cranedyn.simulate(_with({"simulation": {"integrator": "kernel"}}))
+    with_bridge = cranedyn.simulate(_with({**still, "simulation": {"integrator": "kernel"}}))
+    for name in plain.histories:
+        np.testing.assert_array_equal(with_bridge[name], plain[name])
+    assert np.all(with_bridge["bridge_position"] == 3.0)
+    assert "bridge_position" not in plain.histories
+    assert "swing_angle_y" not in plain.summary() and "phi5_bridge_simulated" not in plain.summary()
+
+
+def test_kernel_equals_reference_with_both_axes_accelerating():
+    """The compiled spherical block and the reference one integrate the same equations; the
+    bound 1e-10 of each output's scale is round-off accumulated over 6000 steps."""
+    runs = {
+        name: cranedyn.simulate(_with({**SPATIAL, "simulation": {"swing": "spherical",
+                                                                 "integrator": name}}))
+        for name in ("reference", "kernel")
+    }  # fmt: skip
+    ref_run, kernel_run = runs["reference"], runs["kernel"]
+    assert set(ref_run.histories) == set(kernel_run.histories)
+    for name, values in ref_run.histories.items():
+        scale = np.max(np.abs(values)) + 1e-300
+        assert np.max(np.abs(kernel_run[name] - values)) <= 1e-10 * scale, name
+    a, b = ref_run.summary(), kernel_run.summary()
+    for key in ("max_abs_swing_angle_y_rad", "phi5_bridge_simulated", "max_wheel_load_N"):
+        assert b[key] == pytest.approx(a[key], rel=1e-10), key
+
+
+def test_against_solve_ivp_with_both_axes_accelerating():
+    """A flexible girder, a heavy payload, the trolley and the bridge accelerating at once
+    (the bridge starting 0.5 s later), from a swing in both planes, against the sympy-Lagrange
+    equations of tests/spatial_reference.py integrated by DOP853 (rtol 1e-10).
+
+    cranedyn's error is Newmark's, O(dt²): measured here at dt = 1, 0.5 and 0.25 ms, every
+    output's largest difference falls 4.0x per halving (midspan 2.6e-4, 6.7e-5, 1.7e-5 m of
+    0.118 m; θy 6.4e-7, 1.6e-7, 4.0e-8 rad); the bounds are twice the error measured at
+    0.5 ms for each output.
+    """
+    t = np.linspace(0.0, 6.0, 301)
+    trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
+    bridge_move = ref.trapezoid(0.0, 0.6, 1.5, 2.4)
+
+    def bridge(time):
+        return bridge_move(time - 0.5)
+
+    breaks = np.union1d(trolley.breakpoints, np.add(bridge_move.breakpoints, 0.5))
+    sol = ref.solve(
+        CRANE, 2, 0, trolley, bridge, ref.constant(CABLE), t, breakpoints=breaks,
+        theta0=(0.05, -0.04), rate0=(0.0, 0.02),
+    )  # fmt: skip
+    run = cranedyn.simulate(_with({**SPATIAL, "simulation": {"swing": "spherical", "dt": 5e-4}}))
+    assert np.max(np.abs(sol.midspan_deflection)) > 0.1  # a strongly coupled case
+    assert np.max(np.abs(sol.theta_y)) > 0.07  # the bridge swings the payload across
+    for name, expected, bound in [
+        ("midspan_deflection", sol.midspan_deflection, 1.4e-4),
+        ("trolley_deflection", sol.trolley_deflection, 3e-5),
+        ("swing_angle", sol.theta_x, 6.2e-7),
+        ("swing_rate", sol.theta_x_rate, 3.1e-5),
+        ("swing_angle_y", sol.theta_y, 3.2e-7),
+        ("swing_rate_y", sol.theta_y_rate, 1.1e-5),
+        ("wheel_load", sol.wheel_load, 1.6e3),
+        ("rope_tension", sol.rope_tension, 1.3e3),
+        ("bridge_position", np.array([bridge(x)[0] for x in t]), 1e-12),
+        ("bridge_acceleration", np.array([bridge(x)[2] for x in t]), 1e-12),
+    ]:
+        got = np.interp(t, run.time, getattr(run, name))
+        if name == "bridge_acceleration":  # a jump: compare away from the breakpoints
+            far = np.min(np.abs(np.subtract.outer(t, breaks)), axis=1) > 1e-3
+            got, expected = got[far], expected[far]
+        assert np.max(np.abs(got - expected)) < bound, name
+
+
+def test_bad_input_says_what_to_do():
+    moving = {"bridge": SPATIAL["bridge"]}
+    with pytest.raises(ScenarioError, match="simulation.swing = 'spherical'"):
+        cranedyn.load_scenario(_with(moving))
+    with pytest.raises(ScenarioError, match="use model 'pendulum'"):
+        cranedyn.load_scenario(_with({"simulation": {"swing": "spherical", "model": "mass"}}))
+    with pytest.raises(ScenarioError, match="payload.initial_angle_y"):
+        cranedyn.load_scenario(_with({"payload": {"initial_angle_y": 0.1}}))
+    with pytest.raises(ScenarioError, match="bridge.max_speed: missing"):
+        cranedyn.load_scenario(
+            _with({**SPATIAL, "bridge": {"profile": "sine", "distance": 3.0, "accel_time": 1}})
+        )
+    with pytest.raises(ScenarioError, match="did you mean"):
+        cranedyn.load_scenario(_with({**SPATIAL, "bridge": {**SPATIAL["bridge"], "distanse": 1}}))
