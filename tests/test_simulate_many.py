@@ -53,6 +53,17 @@ def test_mixed_models_modes_and_integrators_each_equal_simulate(short_qd300):
         short_qd300.replace({"simulation.modes": 6}),
         short_qd300.replace({"simulation.integrator": "reference", "simulation.duration": 0.5}),
         short_qd300.replace({"payload.cable_length": 12.0}),
+        # the spherical block beside the planar one, with and without a bridge
+        short_qd300.replace({"simulation.swing": "spherical", "payload.initial_angle_y": 0.01}),
+        short_qd300.replace(
+            {
+                "simulation.swing": "spherical",
+                "bridge.profile": "constant",
+                "bridge.max_speed": 0.3,
+                "bridge.accel_time": 1.0,
+                "bridge.distance": 1.0,
+            }
+        ),
     ]
     for scenario, result in zip(mixed, cranedyn.simulate_many(mixed), strict=True):
         assert result.summary() == cranedyn.simulate(scenario).summary()

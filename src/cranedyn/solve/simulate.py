@@ -321,16 +321,18 @@ def run_cases(scenarios: Sequence[Scenario], summary_only: bool = False) -> list
     """:func:`simulate_many` that never raises for a failing case: its exception takes the
     Result's place in the list (for the sweep workers, where a failing case is data).
 
-    Kernel cases of one payload model and one number of modes run together
-    (:func:`cranedyn.solve.kernel.run_many`); the others (the reference integrator, a
-    tolerance, an error estimate: several runs each) one by one.
+    Kernel cases of one payload block (model and swing), one number of modes and one set of
+    outputs (with or without a bridge) run together (:func:`cranedyn.solve.kernel.run_many`);
+    the others (the reference integrator, a tolerance, an error estimate: several runs each)
+    one by one.
     """
     out: list[Any] = [None] * len(scenarios)
-    groups: dict[tuple[str, int], list[int]] = {}
+    groups: dict[tuple[str, int, str, bool], list[int]] = {}
     for i, scenario in enumerate(scenarios):
         sim = scenario.simulation
         if sim.integrator == "kernel" and sim.tolerance is None and not sim.error_estimate:
-            groups.setdefault((sim.model, sim.modes), []).append(i)
+            key = (sim.model, sim.modes, sim.swing, scenario.bridge is not None)
+            groups.setdefault(key, []).append(i)
             continue
         try:
             out[i] = _guarded_case(scenario, summary_only)
