@@ -22,15 +22,32 @@ DRIVE_COLUMNS: tuple[str, ...] = ("x", "v", "a", "y", "yd", "ydd")
 D_X, D_V, D_A, D_Y, D_YD, D_YDD = (
     DRIVE_COLUMNS.index(name) for name in ("x", "v", "a", "y", "yd", "ydd")
 )
+#: the width of drive rows that carry the trolley's columns alone (a run without a bridge is
+#: sampled that narrow: the bridge's columns would be zeros that every step reads and copies)
+TROLLEY_WIDTH = D_A + 1
 
 
-def drive_row(x, v, a, y=0.0, yd=0.0, ydd=0.0) -> np.ndarray:
+def drive_column(rows: np.ndarray, column: int) -> np.ndarray | float:
+    """One column of drive rows (shape (C,) or (n, C)): scalar or shape (n,), zero where the
+    rows are narrower than ``column`` (rows of the trolley alone, :data:`TROLLEY_WIDTH`)."""
+    if rows.shape[-1] > column:
+        return rows[..., column]
+    return np.zeros(rows.shape[:-1]) if rows.ndim > 1 else 0.0
+
+
+def drive_row(x, v, a, y=None, yd=None, ydd=None) -> np.ndarray:
     """A drive row (shape (C,)) or rows (shape (n, C)) from the trolley's x (m), v (m/s), a
     (m/s²) and the bridge's y (m), ẏ (m/s), ÿ (m/s²), scalars or shape (n,); the other
-    columns zero."""
-    x, v, a, y, yd, ydd = np.broadcast_arrays(
-        *(np.asarray(c, float) for c in (x, v, a, y, yd, ydd))
-    )
+    columns zero. Without any of the bridge's, the rows are the trolley's alone
+    (:data:`TROLLEY_WIDTH` columns; read them with :func:`drive_column`)."""
+    trolley = x, v, a
+    if y is None and yd is None and ydd is None:
+        x, v, a = np.broadcast_arrays(*(np.asarray(c, float) for c in trolley))
+        row = np.empty((*x.shape, TROLLEY_WIDTH))
+        row[..., D_X], row[..., D_V], row[..., D_A] = x, v, a
+        return row
+    bridge = tuple(0.0 if c is None else c for c in (y, yd, ydd))
+    x, v, a, y, yd, ydd = np.broadcast_arrays(*(np.asarray(c, float) for c in trolley + bridge))
     row = np.zeros((*x.shape, len(DRIVE_COLUMNS)))
     row[..., D_X], row[..., D_V], row[..., D_A] = x, v, a
     row[..., D_Y], row[..., D_YD], row[..., D_YDD] = y, yd, ydd
@@ -63,7 +80,7 @@ class LoadPoint:
     @property
     def bridge_acceleration(self) -> np.ndarray | float:
         """Bridge acceleration Ÿ along the runway (m/s²), scalar or shape (n,)."""
-        return self.drive[..., D_YDD]
+        return drive_column(self.drive, D_YDD)
 
     @property
     def on_span(self) -> np.ndarray | bool:

@@ -61,7 +61,7 @@ from numba import njit
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import CranedynError, SimulationError, not_finite
-from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD
+from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD, TROLLEY_WIDTH
 from ..result import SPATIAL_EXTREMES, STEP_EXTREMES, STOP_STATE, stop_threshold
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 
@@ -103,13 +103,15 @@ HISTORY_COLUMNS = (
     "wheel_load",
     "rope_tension",
     "midspan_moment",
-    # the spatial run's (cranedyn.result.SPATIAL_VARIABLES; dropped from a planar Result)
+    # the spatial run's (cranedyn.result.SPATIAL_VARIABLES): a planar run's rows stop before
     "bridge_position",
     "bridge_velocity",
     "bridge_acceleration",
     "swing_angle_y",
     "swing_rate_y",
 )
+#: the history columns of a planar run (no bridge, no spherical swing)
+PLANAR_HISTORY_COLUMNS = HISTORY_COLUMNS[: HISTORY_COLUMNS.index("bridge_position")]
 
 # Layout of the running-extremes vector (every step, not only the kept rows).
 E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
@@ -361,7 +363,10 @@ def _outputs(model, w_dd, dv, y, yd, ydd, par):
 @njit(**_INLINE)
 def _drive(dr, j):
     """Row ``j`` of the drive rows as a tuple, in the order of DRIVE_COLUMNS (one entry per
-    column: extend it with the columns)."""
+    column: extend it with the columns); rows of the trolley alone (TROLLEY_WIDTH columns, a
+    run without a bridge) give zeros for the bridge's."""
+    if dr.shape[1] == TROLLEY_WIDTH:
+        return dr[j, D_X], dr[j, D_V], dr[j, D_A], 0.0, 0.0, 0.0
     return dr[j, D_X], dr[j, D_V], dr[j, D_A], dr[j, D_Y], dr[j, D_YD], dr[j, D_YDD]
 
 
@@ -467,6 +472,9 @@ def _run(
     dof = u.size
     mb, ei = par[P_MB], par[P_EI]
     keep = rows_state.shape[1]
+    # A spatial run (a bridge, or the spherical block) has room for the spatial histories;
+    # a planar run does none of their work.
+    spatial = rows_h.shape[1] == 1 + len(HISTORY_COLUMNS)
     # Work arrays: allocated once per chunk, never inside the step loop.
     phi = np.empty(n)
     dphi = np.empty(n)
@@ -632,9 +640,6 @@ def _run(
                 _unknowns(acc, n, nb),
                 par,
             )
-            # the swing across the girder: the spherical block's second unknown
-            angle_y = u[n + 1] if model == 4 else 0.0
-            rate_y = vel[n + 1] if model == 4 else 0.0
             if not loaded:
                 wheel = 0.0
             moment = ei * curvature
@@ -653,15 +658,21 @@ def _run(
                 for i in range(n):
                     w_d += phi[i] * vel[i] + vp * dphi[i] * u[i]
                 extremes[E_STOP_WDOT] = w_d
-                extremes[E_STOP_ANGLE_Y] = angle_y
-                extremes[E_STOP_RATE_Y] = rate_y
-            # the spatial run's: the swing across the girder and the bridge drive's force
-            # (cranedyn.result.bridge_drive_force: girder and trolley at Ÿ, the rope's pull)
-            yp, ydp, yddp = dv[D_Y], dv[D_YD], dv[D_YDD]
-            extremes[E_MAX_THETA_Y] = max(extremes[E_MAX_THETA_Y], abs(angle_y))
-            extremes[E_MAX_BRIDGE_ACC] = max(extremes[E_MAX_BRIDGE_ACC], abs(yddp))
-            bridge_force = (2 * mb + par[P_MC]) * yddp - rope * np.sin(angle_y)
-            extremes[E_MAX_BRIDGE_FORCE] = max(extremes[E_MAX_BRIDGE_FORCE], abs(bridge_force))
+            # the spatial run's: the swing across the girder (the spherical block's second
+            # unknown) and the bridge drive's force (cranedyn.result.bridge_drive_force: girder
+            # and trolley at Ÿ, the rope's pull)
+            angle_y, rate_y = 0.0, 0.0
+            if spatial:
+                if model == 4:
+                    angle_y, rate_y = u[n + 1], vel[n + 1]
+                if rec == stop_row:
+                    extremes[E_STOP_ANGLE_Y] = angle_y
+                    extremes[E_STOP_RATE_Y] = rate_y
+                yddp = dv[D_YDD]
+                extremes[E_MAX_THETA_Y] = max(extremes[E_MAX_THETA_Y], abs(angle_y))
+                extremes[E_MAX_BRIDGE_ACC] = max(extremes[E_MAX_BRIDGE_ACC], abs(yddp))
+                bridge_force = (2 * mb + par[P_MC]) * yddp - rope * np.sin(angle_y)
+                extremes[E_MAX_BRIDGE_FORCE] = max(extremes[E_MAX_BRIDGE_FORCE], abs(bridge_force))
             extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(ap))
             extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
             extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
@@ -701,11 +712,12 @@ def _run(
                 rows_h[j_out, 8] = wheel
                 rows_h[j_out, 9] = rope
                 rows_h[j_out, 10] = moment
-                rows_h[j_out, 11] = yp
-                rows_h[j_out, 12] = ydp
-                rows_h[j_out, 13] = yddp
-                rows_h[j_out, 14] = angle_y
-                rows_h[j_out, 15] = rate_y
+                if spatial:
+                    rows_h[j_out, 11] = dv[D_Y]
+                    rows_h[j_out, 12] = dv[D_YD]
+                    rows_h[j_out, 13] = dv[D_YDD]
+                    rows_h[j_out, 14] = angle_y
+                    rows_h[j_out, 15] = rate_y
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
@@ -799,6 +811,12 @@ def _fail(code: int, time: float, delta: float, settings: NewmarkSettings):
         "simulation.max_newton_iter",
         time,
     )
+
+
+def _spatial(model_id: int, bridge: bool) -> bool:
+    """Whether a run keeps the spatial histories and extremes (:data:`HISTORY_COLUMNS` after
+    :data:`PLANAR_HISTORY_COLUMNS`): it has a bridge, or the spherical block."""
+    return bridge or model_id == MODEL_IDS["spherical_pendulum"]
 
 
 def _new_extremes() -> np.ndarray:
@@ -922,8 +940,14 @@ def run_many(
         return []
     count = len(jobs)
     params = [_parameters(job.model) for job in jobs]
-    if len({(p[0], p[6].size) for p in params}) > 1:
-        raise ValueError("run_many needs cases of one payload model and one number of modes")
+    bridges = {hasattr(job.motion, "evaluate_bridge") for job in jobs}  # motion.CraneMotion
+    if len({(p[0], p[6].size) for p in params}) > 1 or len(bridges) > 1:
+        raise ValueError(
+            "run_many needs cases of one payload model and one number of modes, with a bridge "
+            "in all or in none"
+        )
+    spatial = _spatial(params[0][0], bridges.pop())
+    columns_h = HISTORY_COLUMNS if spatial else PLANAR_HISTORY_COLUMNS
     n_steps = np.array([job.grid.n_steps for job in jobs], dtype=np.int64)
     every = np.array([int(job.output_every) for job in jobs], dtype=np.int64)
     rows = [output_rows(int(n), int(e)) for n, e in zip(n_steps, every, strict=True)]
@@ -936,7 +960,7 @@ def run_many(
     ]
     stop_row = n_steps + 1
     dof = jobs[0].model.n_dof
-    rows_h = np.empty((int(row_at[-1]), 1 + len(HISTORY_COLUMNS)))
+    rows_h = np.empty((int(row_at[-1]), 1 + len(columns_h)))
     rows_state = np.empty((int(row_at[-1]), 1, dof))
     extremes = np.stack([_new_extremes() for _ in jobs])
     counters = np.zeros((count, 3), dtype=np.int64)
@@ -1005,12 +1029,15 @@ def run_many(
         if not stops[c]:
             for key in ("max_abs_swing_after_stop_rad", *STOP_STATE, *SPATIAL_EXTREMES[1:3]):
                 summary[key] = None
+        if not spatial:
+            for key in SPATIAL_EXTREMES:
+                del summary[key]
         mine_h = rows_h[row_at[c] : row_at[c + 1]]
         out.append(
             KernelRun(
                 rows=rows[c],
                 time=mine_h[:, 0],
-                histories={name: mine_h[:, j + 1] for j, name in enumerate(HISTORY_COLUMNS)},
+                histories={name: mine_h[:, j + 1] for j, name in enumerate(columns_h)},
                 u=rows_state[row_at[c] : row_at[c + 1], 0, :],
                 extremes=summary,
                 newton_iterations=int(iterations_total[c]),
@@ -1046,7 +1073,8 @@ def integrate(
     """
     model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = _parameters(model)
     n, dof = drive.n_steps, model.n_dof
-    rows_h = np.empty((n + 1, 1 + len(HISTORY_COLUMNS)))
+    spatial = _spatial(model_id, drive.start.shape[1] > TROLLEY_WIDTH)
+    rows_h = np.empty((n + 1, 1 + len(HISTORY_COLUMNS if spatial else PLANAR_HISTORY_COLUMNS)))
     rows_state = np.empty((n + 1, 3, dof))
     counters = np.zeros(3, dtype=np.int64)
     info = np.zeros(1)

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..errors import SimulationError
 from ..model.crane import CraneModel
-from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD, drive_row
+from ..model.drive import D_A, D_V, D_X, drive_row
 
 
 @dataclass(frozen=True)
@@ -80,14 +80,17 @@ class Drive:
         # right limit is evaluated there alone: sampling is a third cheaper.
         a_start = left.a[:-1].copy()
         a_start[restart] = motion.evaluate(t[:-1][restart], side=+1).a
-        start = drive_row(left.x[:-1], left.v[:-1], a_start)
-        end = drive_row(left.x[1:], left.v[1:], left.a[1:])
-        if hasattr(motion, "evaluate_bridge"):  # a motion.CraneMotion: the bridge travels too
+        start_bridge, end_bridge = (), ()
+        # A motion.CraneMotion: the bridge travels too. Without it the rows are the trolley's
+        # alone (model.drive.TROLLEY_WIDTH), so a planar run samples and reads no more.
+        if hasattr(motion, "evaluate_bridge"):
             bridge = motion.evaluate_bridge(t, side=-1)
             b_start = bridge.a[:-1].copy()
             b_start[restart] = motion.evaluate_bridge(t[:-1][restart], side=+1).a
-            start[:, D_Y], start[:, D_YD], start[:, D_YDD] = bridge.x[:-1], bridge.v[:-1], b_start
-            end[:, D_Y], end[:, D_YD], end[:, D_YDD] = bridge.x[1:], bridge.v[1:], bridge.a[1:]
+            start_bridge = bridge.x[:-1], bridge.v[:-1], b_start
+            end_bridge = bridge.x[1:], bridge.v[1:], bridge.a[1:]
+        start = drive_row(left.x[:-1], left.v[:-1], a_start, *start_bridge)
+        end = drive_row(left.x[1:], left.v[1:], left.a[1:], *end_bridge)
         return cls(
             t=t,
             start=start,

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import numerical_failures_as_errors
 from ..model.crane import build_model
-from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD
+from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD, drive_column
 from ..model.girder import ModalGirder
 from ..motion import MAX_STEPS, TimeGrid, crane_motion
 from ..result import (
@@ -87,9 +87,9 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
     girder: ModalGirder = model.girder
     out = model.outputs(traj.acc, traj.u, traj.vel, points)
     spatial = {
-        "bridge_position": rows[:, D_Y],
-        "bridge_velocity": rows[:, D_YD],
-        "bridge_acceleration": rows[:, D_YDD],
+        "bridge_position": drive_column(rows, D_Y),
+        "bridge_velocity": drive_column(rows, D_YD),
+        "bridge_acceleration": drive_column(rows, D_YDD),
         "swing_angle_y": out.get("swing_angle_y", np.zeros(len(rows))),
         "swing_rate_y": out.get("swing_rate_y", np.zeros(len(rows))),
     }
