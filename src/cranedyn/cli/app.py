@@ -384,6 +384,30 @@ def optimize_motion(
     )  # fmt: skip
 
 
+@app.command()
+def factors(
+    scenario: Annotated[Path, typer.Argument(help="Scenario file (TOML).")],
+    hoisting_class: Annotated[
+        str | None,
+        typer.Option("--hoisting-class", help="EN 13001-2 hoisting class HC1..HC4 [all four]."),
+    ] = None,
+    drive_class: Annotated[
+        str | None,
+        typer.Option("--drive-class", help="EN 13001-2 hoist drive class HD1..HD5 [HD1]."),
+    ] = None,
+    json_: Annotated[bool, typer.Option("--json", help="Print the report as JSON.")] = False,
+    plot: Annotated[
+        Path | None,
+        typer.Option("--plot", help="Folder for the lift-off, phi2-speed and drive figures."),
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="No progress bar.")] = False,
+) -> None:
+    """Dynamic factors phi2, phi3, phi5 by simulation, beside EN 13001-2 and CMAA 70."""
+    from .factors import factors_command
+
+    factors_command(scenario, hoisting_class, drive_class, json_, plot, quiet)
+
+
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning every cranedyn error into one line and exit code 2."""
     from ..errors import CranedynError

@@ -1,10 +1,13 @@
-"""The prescribed trolley motion: profiles, time tables, input shapers and the time grid."""
+"""The prescribed motions: the trolley's (profiles, time tables, input shapers), the hoist's
+rope length, and the time grid."""
 
-from .build import trolley_motion
+from .build import grid_breakpoints, run_duration, trolley_motion
 from .grid import MAX_STEPS, TimeGrid, check_step_count
+from .hoist import ProfileHoist, RopeLength, TableHoist, rope_length
 from .profiles import (
     Kinematics,
     MoveSequence,
+    RestMotion,
     SCurveMove,
     SCurveTimes,
     SymmetricMove,
@@ -30,8 +33,12 @@ __all__ = [
     "SHAPER_KINDS",
     "Kinematics",
     "MoveSequence",
+    "ProfileHoist",
+    "RestMotion",
+    "RopeLength",
     "SCurveMove",
     "SCurveTimes",
+    "TableHoist",
     "ShapedMotion",
     "SymmetricMove",
     "TableMotion",
@@ -44,7 +51,10 @@ __all__ = [
     "check_table",
     "design_frequency",
     "free_swing_amplitude",
+    "grid_breakpoints",
     "read_table",
+    "rope_length",
+    "run_duration",
     "scurve_times",
     "shaped_motion",
     "shaper_gain",

@@ -6,7 +6,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .profiles import MoveSequence, SCurveMove, SymmetricMove, TrolleyMotion, UniformMotion
+from .hoist import rope_length
+from .profiles import (
+    MoveSequence,
+    RestMotion,
+    SCurveMove,
+    SymmetricMove,
+    TrolleyMotion,
+    UniformMotion,
+)
 from .shapers import design_frequency, shaped_motion
 from .tables import _check_table_path, check_table, read_table, table_motion
 
@@ -45,6 +53,8 @@ def _base_motion(scenario: Scenario) -> TrolleyMotion:
         moves = [single_move(move, 0.0, abs(move.distance)) for move in m.moves]
         signs = [1.0 if move.distance > 0 else -1.0 for move in m.moves]
         return MoveSequence(start, moves, signs, [move.dwell for move in m.moves])
+    if m.profile == "none":
+        return RestMotion(start)
     if m.profile in ("constant", "ramp", "sine", "scurve"):
         return single_move(m, start, m.distance)
     if m.profile == "uniform":
@@ -62,4 +72,21 @@ def _base_motion(scenario: Scenario) -> TrolleyMotion:
     return motion
 
 
-#: the most steps one run may take: beyond this the time histories alone need gigabytes
+def run_duration(scenario, trolley: TrolleyMotion | None = None) -> float | None:
+    """The simulated time (s): ``simulation.duration``, or by default until both the trolley
+    and the hoist have stopped; None when nothing moves and no duration is given."""
+    if scenario.simulation.duration is not None:
+        return scenario.simulation.duration
+    trolley = trolley_motion(scenario) if trolley is None else trolley
+    end = max(trolley.end_time, rope_length(scenario).end_time)
+    return end if end > 0 else None
+
+
+def grid_breakpoints(scenario, trolley: TrolleyMotion | None = None) -> np.ndarray:
+    """Every time (s) a step must end on: the trolley's and the hoist's breakpoints and the
+    release of part of the load (``payload.release_time``)."""
+    trolley = trolley_motion(scenario) if trolley is None else trolley
+    times = [trolley.breakpoints, rope_length(scenario).breakpoints]
+    if scenario.payload.release_time is not None:
+        times.append(np.array([scenario.payload.release_time]))
+    return np.unique(np.concatenate(times))

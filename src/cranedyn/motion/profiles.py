@@ -185,6 +185,25 @@ class UniformMotion(TrolleyMotion):
         )
 
 
+class RestMotion(TrolleyMotion):
+    """The trolley stands still at ``start`` (m): for hoisting, lift-off and release alone.
+
+    It has no natural end (``end_time`` 0: the run's length comes from the hoist or from
+    ``simulation.duration``) and rests from t = 0.
+    """
+
+    def __init__(self, start: float):
+        self.start = start
+        self.end_time = 0.0
+        self.stop_time = 0.0
+        self.peak_acceleration = 0.0
+        self.breakpoints = np.array([0.0])
+
+    def evaluate(self, t, side=-1):
+        t = np.asarray(t, dtype=float)
+        return Kinematics(np.full(t.shape, float(self.start)), np.zeros(t.shape), np.zeros(t.shape))
+
+
 class TableMotion(TrolleyMotion):
     """A user time table of positions, interpolated by a cubic spline.
 

@@ -32,7 +32,7 @@ from pydantic_core import PydanticCustomError
 from ..errors import ScenarioError, did_you_mean
 from ..motion.grid import MAX_STEPS
 
-PROFILES = ("constant", "ramp", "sine", "scurve", "uniform", "table")
+PROFILES = ("constant", "ramp", "sine", "scurve", "uniform", "table", "none")
 MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
 SHAPERS = ("none", "zv", "zvd", "zvdd", "ei")
 #: the profiles a single move of ``[[motion.moves]]`` may use
@@ -170,6 +170,42 @@ class Payload(_Section):
         None, "N/m", "axial stiffness k of the rope (elastic_pendulum), instead of rope_EA", gt=0
     )
     rope_damping: float = _field(0.0, "N s/m", "axial viscous damping of the rope", ge=0)
+    rope_falls: int = _field(
+        1, "1", "rope falls n of the reeving (k = n EA / l with payload.rope_EA)", ge=1, le=64
+    )
+    initial: Literal["hanging", "grounded"] = _field(
+        "hanging", "-", "the load at t = 0: hanging on the rope, or resting on the floor"
+    )
+    slack: float = _field(0.0, "m", "slack rope at t = 0 (grounded: reeled in before lift)", ge=0)
+    release_mass: float | None = _field(
+        None, "kg", "mass dropped at payload.release_time (a grab opens, a magnet drops)", gt=0
+    )
+    release_time: float | None = _field(None, "s", "when payload.release_mass is dropped", ge=0)
+
+
+class Hoist(_Section):
+    """The prescribed hoist motion: the unstretched rope length l(t).
+
+    Speeds and distances are the hook's (the load's); ``payload.rope_falls`` changes only the
+    rope stiffness.
+    """
+
+    profile: Literal["none", "constant", "ramp", "sine", "table"] = _field(
+        "none", "-", "hoist profile: the trolley's acceleration shapes, or a table of lengths"
+    )
+    speed: float | None = _field(
+        None, "m/s", "hook speed at cruise, positive when raising (the rope shortens)"
+    )
+    accel_time: float | None = _field(None, "s", "duration of the hoist's acceleration", gt=0)
+    distance: float | None = _field(
+        None, "m", "rope reeled in, positive when raising, negative when lowering"
+    )
+    start_time: float | None = _field(None, "s", "when the hoist starts (default 0)", ge=0)
+    times: tuple[_Number, ...] | None = _field(None, "s", "table: times")
+    lengths: tuple[_Number, ...] | None = _field(None, "m", "table: rope lengths l at the times")
+    max_length: float | None = _field(
+        None, "m", "the longest rope (hook to trolley) the drum holds", gt=0
+    )
 
 
 def _not_zero(value: float | None) -> float | None:
@@ -200,8 +236,8 @@ class Move(_Section):
 class Motion(_Section):
     """The prescribed trolley motion."""
 
-    profile: Literal["constant", "ramp", "sine", "scurve", "uniform", "table"] = _field(
-        "constant", "-", "acceleration profile"
+    profile: Literal["constant", "ramp", "sine", "scurve", "uniform", "table", "none"] = _field(
+        "constant", "-", "acceleration profile (none: the trolley stands still at start)"
     )
     start: float | None = _field(None, "m", "trolley position at t = 0 (default 0)", ge=0)
     max_speed: float | None = _field(None, "m/s", "cruise speed (the speed, for uniform)", gt=0)
@@ -354,6 +390,7 @@ class Scenario(_Section):
     trolley: Trolley
     payload: Payload
     motion: Motion
+    hoist: Hoist = Hoist()
     simulation: Simulation = Simulation()
     outputs: Outputs | None = None
     fatigue: Fatigue | None = None
@@ -643,10 +680,19 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
             f"motion.{key}",
             f"motion.file/times/positions are only used by profile 'table', not '{m.profile}'",
         )
-    if m.shaper != "none" and m.profile == "uniform" and m.moves is None:
+    if m.profile == "none" and m.moves is None:
+        for key in ("max_speed", "distance"):  # accel_time: see _ONLY
+            if getattr(m, key) is not None:
+                problem(
+                    f"motion.{key}",
+                    f"motion.{key} = {getattr(m, key)!r} is not used by profile 'none' (the "
+                    "trolley stands still at motion.start); remove it",
+                )
+    if m.shaper != "none" and m.profile in ("uniform", "none") and m.moves is None:
+        why = "it never stops" if m.profile == "uniform" else "it does not move"
         problem(
             "motion.shaper",
-            f"motion.shaper = {m.shaper!r} is not allowed with profile 'uniform' (it never stops, "
+            f"motion.shaper = {m.shaper!r} is not allowed with profile '{m.profile}' ({why}, "
             "so there is no swing to cancel); allowed: constant, ramp, sine, scurve, table",
         )
     problems.extend(_shaper_problems(m))
@@ -680,6 +726,9 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
             f"simulation.dt = {sim.dt!r} conflicts with simulation.tolerance = "
             f"{sim.tolerance!r}: give one of them (the tolerance chooses the step), not both",
         )
+    from .lifting import lifting_problems
+
+    problems.extend(lifting_problems(s))
     return problems
 
 
@@ -690,6 +739,7 @@ PROFILE_KEYS = {
     "sine": ("max_speed", "distance", "accel_time"),
     "scurve": ("max_speed", "distance", "max_accel", "max_jerk"),
     "uniform": ("max_speed", "distance"),
+    "none": (),
 }
 _ONLY = {
     "max_accel": ("scurve",),
@@ -914,12 +964,25 @@ def _check_consistency(s: Scenario) -> None:
         raise ScenarioError.of(problems)
     # Building the motion reads and checks a table file and the number of steps, so every
     # input error surfaces here, when the scenario is loaded, not in the middle of a run.
-    from ..motion import check_step_count, trolley_motion
+    from ..motion import check_step_count, grid_breakpoints, run_duration, trolley_motion
 
     motion = trolley_motion(s)
-    duration = s.simulation.duration if s.simulation.duration is not None else motion.end_time
-    check_step_count(motion.breakpoints, duration, s.simulation.dt)
-    check_memory(s, duration / s.simulation.dt + len(motion.breakpoints))
+    duration = run_duration(s, motion)
+    if duration is None:
+        raise ScenarioError(
+            "simulation.duration: missing required value: nothing moves (motion.profile = "
+            "'none' and no hoist motion), so the run has no natural end; must be a finite "
+            "number > 0 (unit: s)"
+        )
+    release = s.payload.release_time
+    if release is not None and release >= duration:
+        raise ScenarioError(
+            f"payload.release_time = {release!r} is not allowed: the run ends at {duration:.6g} "
+            "s; must be earlier, or set simulation.duration longer (unit: s)"
+        )
+    breakpoints = grid_breakpoints(s, motion)
+    check_step_count(breakpoints, duration, s.simulation.dt)
+    check_memory(s, duration / s.simulation.dt + len(breakpoints))
 
 
 #: unknowns beyond the girder's N modal coordinates, per model
@@ -933,8 +996,8 @@ def _bytes_per_row(s: Scenario) -> float:
     # moment, stress and deflection at each output section (midspan by default)
     sections = 3 * len(s.sections)
     if sim.integrator == "kernel":
-        return 16 * (11 + dof + sections)
-    return 10 * (3 * dof + 4 * sim.modes + 18 + sections)
+        return 16 * (14 + dof + sections)
+    return 10 * (3 * dof + 4 * sim.modes + 21 + sections)
 
 
 def history_bytes(s: Scenario, steps: float) -> float:
@@ -943,7 +1006,7 @@ def history_bytes(s: Scenario, steps: float) -> float:
     Counted from the arrays each integrator holds, 8 bytes per float, times the measured
     ratio of peak memory to that count (docs/performance.md, "Memory of the histories"):
 
-    - kernel: per kept row the time, the 10 histories, the n_dof state (rows_h, rows_state)
+    - kernel: per kept row the time, the 13 histories, the n_dof state (rows_h, rows_state)
       and the 3 section histories per output section, and as much again for the summary's
       temporaries (measured 289 B per row for n_dof = 11 and one section, against
       16 (11 + n_dof + 3) = 400 here);

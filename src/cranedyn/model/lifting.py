@@ -1,0 +1,80 @@
+"""The simulated dynamic factors of a run: φ2 (lift-off), φ3 (release), φ5 (drive).
+
+Definitions (docs/factors.md), with m_p the payload mass before any release and F the rope
+force:
+
+- ``phi2_simulated``: max F from lift-off to the end of the run, / (m_p g). With the girder
+  and the rope beating it grows with the run's length, so ``phi2_first_peak`` gives the first
+  local maximum of F after lift-off, / (m_p g);
+- ``lift_off_time_s``: when the rope force reaches the weight and the load leaves the floor
+  (located inside the step by the integrator);
+- ``phi3_simulated``: min F from the release on, / (m_p g); 0 when the rope goes slack;
+- ``phi5_simulated``: max |drive force| / ((m_c + m_p) max |a|), the drive force being the
+  horizontal force the trolley drive delivers, ``m_c a + m_p ẍ_p``;
+- ``max_drive_force_N``: max |drive force|; ``min_rope_force_N``: min F.
+
+Keys that do not apply to a run (no grounded load, no release, a trolley that never
+accelerates) are None.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+#: the summary keys of this module, in order
+LIFTING_KEYS = (
+    "phi2_simulated",
+    "phi2_first_peak",
+    "lift_off_time_s",
+    "phi3_simulated",
+    "phi5_simulated",
+    "max_drive_force_N",
+    "min_rope_force_N",
+)
+
+
+def first_peak(values: np.ndarray) -> float | None:
+    """The first local maximum of a sampled signal (the first sample larger than the next
+    one after not falling), or None if the signal only rises."""
+    values = np.asarray(values, float)
+    if values.size < 2:
+        return None
+    falls = np.flatnonzero(values[1:] < values[:-1])
+    return float(values[falls[0]]) if falls.size else None
+
+
+def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
+    """The keys of :data:`LIFTING_KEYS` for a :class:`~cranedyn.result.Result`.
+
+    ``extremes`` holds what the integrator measured over every step (the located
+    ``lift_off_time_s``, and ``max_drive_force_N`` / ``min_rope_force_N`` where available).
+    """
+    s = result.scenario
+    t = np.asarray(result.time)
+    h = result.histories
+    weight = s.payload.mass * s.simulation.gravity
+    rope = np.asarray(h["rope_tension"], float)
+    drive = np.abs(np.asarray(h["drive_force"], float))
+    out: dict[str, Any] = dict.fromkeys(LIFTING_KEYS)
+    scale = 1e-9 * max(1.0, float(t[-1]))
+    lift = extremes.get("lift_off_time_s")
+    if s.payload.initial == "grounded" and lift is not None:
+        out["lift_off_time_s"] = float(lift)
+        after = rope[t >= lift - scale]
+        out["phi2_simulated"] = float(after.max()) / weight
+        peak = first_peak(after)
+        out["phi2_first_peak"] = None if peak is None else peak / weight
+    if s.payload.release_time is not None:
+        after = rope[t >= s.payload.release_time - scale]
+        out["phi3_simulated"] = max(float(after.min()), 0.0) / weight
+    out["max_drive_force_N"] = float(extremes.get("max_drive_force_N", drive.max()))
+    out["min_rope_force_N"] = float(extremes.get("min_rope_force_N", rope.min()))
+    accel = float(np.abs(h["trolley_acceleration"]).max())
+    accel = float(extremes.get("max_abs_trolley_acceleration_m_s2", accel))
+    if accel > 0:
+        out["phi5_simulated"] = out["max_drive_force_N"] / (
+            (s.trolley.mass + s.payload.mass) * accel
+        )
+    return out
