@@ -39,6 +39,7 @@ def _error(key: str, message: str) -> ScenarioError:
 
 
 def _unused(section: str, key: str, value, why: str) -> ScenarioError:
+    value = list(value) if isinstance(value, tuple) else value
     return _error(f"{section}.{key}", f"{section}.{key} = {value!r} is not used {why}; remove it")
 
 
