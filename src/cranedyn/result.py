@@ -30,6 +30,9 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "wheel_load": ("N", "wheel load of the trolley on the girder"),
     "rope_tension": ("N", "rope tension"),
     "midspan_moment": ("N m", "bending moment at midspan (sagging positive)"),
+    "rope_length": ("m", "unstretched rope length l (hook to trolley) set by the hoist"),
+    "load_height": ("m", "rise of the load above its position at t = 0"),
+    "drive_force": ("N", "horizontal force of the trolley drive, m_c a + m_p x_p''"),
 }
 
 #: summary keys of the state at the trolley's stop (the first grid point at or after it): swing
@@ -322,6 +325,9 @@ class Result:
             **{key: found.get(key) for key in _SUMMARY_ORDER},
             "trolley_stop_time_s": self.stop_time,
         }
+        from .model.lifting import lifting_summary  # phi2, phi3, phi5 (needs the scenario)
+
+        out.update(lifting_summary(self, self.extremes))
         out.update(self.extremes)
         if "min_rope_tension_N" not in out:
             # from the kept rows (the integrators take it step by step when they know it),
@@ -446,6 +452,7 @@ class Result:
     @classmethod
     def from_xarray(cls, ds) -> Result:
         """Rebuild a Result from :meth:`to_xarray` output (e.g. a saved netCDF file)."""
+        from .model.lifting import LIFTING_KEYS
         from .scenario import load_scenario
 
         scenario = load_scenario(json.loads(ds.attrs["scenario"]))
@@ -455,7 +462,11 @@ class Result:
             scenario=scenario,
             time=ds["time"].values,
             modal_coordinates=ds["modal_coordinates"].values,
-            histories={name: ds[name].values for name in VARIABLES},
+            # files written before a variable existed lack it: NaN, not a crash
+            histories={
+                name: ds[name].values if name in ds else np.full(ds.sizes["time"], np.nan)
+                for name in VARIABLES
+            },
             stop_time=None if stop < 0 else stop,
             stats={
                 "steps": summary.get("steps"),
@@ -463,7 +474,9 @@ class Result:
                 "estimated_error": summary.get("estimated_error"),
             },
             # Extremes over every step survive a decimated file.
-            extremes={key: summary[key] for key in STEP_EXTREMES if key in summary},
+            extremes={
+                key: summary[key] for key in (*STEP_EXTREMES, *LIFTING_KEYS) if key in summary
+            },
         )
 
 

@@ -14,19 +14,32 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: the drive row's columns, in order: trolley position x_c (m), speed v (m/s), acceleration a
-#: (m/s²). Append new inputs at the end (and fill them where the drive is sampled,
-#: :meth:`cranedyn.solve.reference.Drive.sample`).
-DRIVE_COLUMNS: tuple[str, ...] = ("x", "v", "a")
-D_X, D_V, D_A = (DRIVE_COLUMNS.index(name) for name in ("x", "v", "a"))
+#: the drive row's columns, in order. Append new inputs at the end (and fill them where the
+#: drive is sampled, :meth:`cranedyn.solve.reference.Drive.sample`); a zero in every column
+#: but the trolley's is "nothing else happens", so a row built from x, v, a alone is valid.
+#:
+#: - ``x``, ``v``, ``a``: trolley position x_c (m), speed (m/s), acceleration (m/s²);
+#: - ``dl``, ``ld``, ``ldd``: the hoist: the unstretched rope length's change l(t) − l(0) (m)
+#:   and its rates l̇ (m/s), l̈ (m/s²), for any block with a rope (l(0) is the block's ``l``);
+#: - ``released``: payload mass dropped so far (kg; a grab or magnet release);
+#: - ``grounded``, ``slack``: the rope's contact state during the step, 1.0 or 0.0 (the load
+#:   rests on the floor; the rope is slack). Not prescribed but decided by the integrators'
+#:   events (:mod:`cranedyn.solve.events`); the step is given them as it is given the motion.
+DRIVE_COLUMNS: tuple[str, ...] = ("x", "v", "a", "dl", "ld", "ldd", "released", "grounded", "slack")
+D_X, D_V, D_A, D_DL, D_LD, D_LDD, D_RELEASED, D_GROUNDED, D_SLACK = range(len(DRIVE_COLUMNS))
 
 
-def drive_row(x, v, a) -> np.ndarray:
+def drive_row(x, v, a, **columns) -> np.ndarray:
     """A drive row (shape (C,)) or rows (shape (n, C)) from the trolley's x (m), v (m/s), a
-    (m/s²), scalars or shape (n,); the other columns zero."""
-    x, v, a = np.broadcast_arrays(*(np.asarray(c, float) for c in (x, v, a)))
-    row = np.zeros((*x.shape, len(DRIVE_COLUMNS)))
-    row[..., D_X], row[..., D_V], row[..., D_A] = x, v, a
+    (m/s²) and any other columns by name (``dl=0.5``), scalars or shape (n,); the rest zero."""
+    unknown = set(columns) - set(DRIVE_COLUMNS)
+    if unknown:
+        raise ValueError(f"unknown drive columns {sorted(unknown)}; allowed {DRIVE_COLUMNS}")
+    values = {"x": x, "v": v, "a": a, **columns}
+    arrays = np.broadcast_arrays(*(np.asarray(c, float) for c in values.values()))
+    row = np.zeros((*arrays[0].shape, len(DRIVE_COLUMNS)))
+    for name, value in zip(values, arrays, strict=True):
+        row[..., DRIVE_COLUMNS.index(name)] = value
     return row
 
 

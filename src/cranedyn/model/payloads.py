@@ -24,6 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .drive import D_DL, D_GROUNDED, D_LD, D_LDD, D_RELEASED, D_SLACK
+
 
 @dataclass(frozen=True)
 class BlockPartials:
@@ -97,9 +99,36 @@ class PayloadBlock:
         raise NotImplementedError
 
     def outputs(self, w_dd, y, yd, ydd, p) -> dict[str, np.ndarray]:
-        """``swing_angle`` (rad), ``swing_rate`` (rad/s), ``wheel_load`` (N, before the on-span
-        mask) and ``rope_tension`` (N), for a batch: arrays of shape (n,)."""
+        """For a batch, arrays of shape (n,): ``swing_angle`` (rad), ``swing_rate`` (rad/s),
+        ``wheel_load`` (N, before the on-span mask), ``rope_tension`` (N), ``drive_force``
+        (N: the horizontal force the trolley drive delivers, ``m_c a + m_p ẍ_p``) and
+        ``payload_depth`` (m: how far below the trolley the load hangs)."""
         raise NotImplementedError
+
+    # -- events (a block whose equations switch: lift-off, a slack rope) -------------------
+    #: names of the block's event functions, in the order :meth:`events` returns them
+    EVENTS: tuple[str, ...] = ()
+
+    def events(self, w_dd, y, yd, ydd, p) -> np.ndarray:
+        """The event functions at one state, shape (len(EVENTS),): an event happens when one
+        becomes positive (inactive ones are ``-inf``). See :mod:`cranedyn.solve.events`."""
+        return np.zeros(0)
+
+    def initial_contact(self, y0: np.ndarray) -> tuple[float, float]:
+        """The contact state ``(grounded, slack)`` (1.0 or 0.0) at t = 0."""
+        return 0.0, 0.0
+
+    @staticmethod
+    def switch(contact: tuple[float, float], event: int) -> tuple[float, float]:
+        """The contact state ``(grounded, slack)`` after event number ``event``."""
+        return contact
+
+    # -- the prescribed inputs every block may read ------------------------------------------
+    def rope(self, p):
+        """``(l, l̇, l̈, m_p)`` of a load point: the rope length (m) and rates from the hoist's
+        drive columns, and the payload mass (kg) left after any release."""
+        d = p.drive
+        return self.l + d[..., D_DL], d[..., D_LD], d[..., D_LDD], self.m_p - d[..., D_RELEASED]
 
     def _no_unknowns(self, load_w: float) -> BlockPartials:
         zero, none = np.zeros(0), np.zeros((0, 0))
@@ -112,18 +141,22 @@ class ForceBlock(PayloadBlock):
     name = "force"
 
     def load(self, w_dd, y, yd, ydd, p):
-        return self.m * self.g
+        _, _, _, mp = self.rope(p)
+        return (self.m_c + mp) * self.g
 
     def partials(self, w_dd, y, yd, ydd, p):
         return self._no_unknowns(0.0)
 
     def outputs(self, w_dd, y, yd, ydd, p):
         n = np.shape(w_dd)[0]
+        l, _, _, mp = self.rope(p)
         return {
             "swing_angle": np.zeros(n),
             "swing_rate": np.zeros(n),
-            "wheel_load": np.full(n, self.m * self.g),
-            "rope_tension": np.full(n, self.m_p * self.g),
+            "wheel_load": np.broadcast_to((self.m_c + mp) * self.g, (n,)).astype(float),
+            "rope_tension": np.broadcast_to(mp * self.g, (n,)).astype(float),
+            "drive_force": (self.m_c + mp) * p.a,
+            "payload_depth": np.broadcast_to(l, (n,)).astype(float),
         }
 
 
@@ -133,26 +166,38 @@ class MassBlock(PayloadBlock):
     name = "mass"
 
     def load(self, w_dd, y, yd, ydd, p):
-        return self.m * (self.g - w_dd)
+        _, _, _, mp = self.rope(p)
+        return (self.m_c + mp) * (self.g - w_dd)
 
     def partials(self, w_dd, y, yd, ydd, p):
-        return self._no_unknowns(-self.m)
+        _, _, _, mp = self.rope(p)
+        return self._no_unknowns(-(self.m_c + mp))
 
     def outputs(self, w_dd, y, yd, ydd, p):
         n = np.shape(w_dd)[0]
+        l, _, _, mp = self.rope(p)
         return {
             "swing_angle": np.zeros(n),
             "swing_rate": np.zeros(n),
-            "wheel_load": self.m * (self.g - w_dd),
-            "rope_tension": self.m_p * (self.g - w_dd),
+            "wheel_load": (self.m_c + mp) * (self.g - w_dd),
+            "rope_tension": mp * (self.g - w_dd),
+            "drive_force": (self.m_c + mp) * p.a,
+            "payload_depth": np.broadcast_to(l, (n,)).astype(float),
         }
 
 
 class PendulumBlock(PayloadBlock):
-    """The payload on a rigid cable of length l: one unknown, the swing angle θ.
+    """The payload on a rigid cable of length l(t): one unknown, the swing angle θ.
 
-    ``P = m (g − Ẅ) + m_p l (θ̈ sinθ + θ̇² cosθ)`` and the swing row, scaled by m_p l so that
-    the mass matrix is symmetric, ``r = m_p l [l θ̈ + a cosθ + (g − Ẅ) sinθ]``.
+    The length and its rates come from the hoist (:meth:`PayloadBlock.rope`), and so does the
+    payload mass left after a release; with m = m_c + m_p::
+
+        P = m (g − Ẅ) + m_p (l θ̈ sinθ + l θ̇² cosθ + 2 l̇ θ̇ sinθ − l̈ cosθ)
+        r = m_p l [l θ̈ + 2 l̇ θ̇ + a cosθ + (g − Ẅ) sinθ]          (scaled by m_p l)
+        T = m_p (g cosθ − a sinθ − Ẅ cosθ + l θ̇² − l̈)            (the rope tension)
+
+    so that ``P = m_c (g − Ẅ) + T cosθ``. The hoist adds the Coriolis term ``2 l̇ θ̇`` to the
+    swing and ``−m_p l̈`` to the tension.
     """
 
     name = "pendulum"
@@ -170,72 +215,97 @@ class PendulumBlock(PayloadBlock):
 
     def load(self, w_dd, y, yd, ydd, p):
         th, thd, thdd = y[..., 0], yd[..., 0], ydd[..., 0]
+        l, ld, ldd, mp = self.rope(p)
         s, c = np.sin(th), np.cos(th)
-        return self.m * (self.g - w_dd) + self.m_p * self.l * (thdd * s + thd**2 * c)
+        return (self.m_c + mp) * (self.g - w_dd) + mp * (
+            l * (thdd * s + thd**2 * c) + 2 * ld * thd * s - ldd * c
+        )
 
     def residual(self, w_dd, y, yd, ydd, p):
-        mp, l = self.m_p, self.l
-        th, thdd = y[0], ydd[0]
-        return np.array([mp * l * (l * thdd + p.a * np.cos(th) + (self.g - w_dd) * np.sin(th))])
+        l, ld, _, mp = self.rope(p)
+        th, thd, thdd = y[0], yd[0], ydd[0]
+        swing = l * thdd + 2 * ld * thd + p.a * np.cos(th) + (self.g - w_dd) * np.sin(th)
+        return np.array([mp * l * swing])
 
     def partials(self, w_dd, y, yd, ydd, p):
-        mp, l = self.m_p, self.l
+        l, ld, ldd, mp = self.rope(p)
         th, thd, thdd = y[0], yd[0], ydd[0]
         s, c = np.sin(th), np.cos(th)
         return BlockPartials(
-            load_w=-self.m,
+            load_w=-(self.m_c + mp),
             load_y=(
                 np.array([mp * l * s]),
-                np.array([mp * l * 2 * thd * c]),
-                np.array([mp * l * (thdd * c - thd**2 * s)]),
+                np.array([mp * (2 * l * thd * c + 2 * ld * s)]),
+                np.array([mp * (l * (thdd * c - thd**2 * s) + 2 * ld * thd * c + ldd * s)]),
             ),
             res_w=np.array([-mp * l * s]),
             res_y=(
                 np.array([[mp * l**2]]),
-                np.zeros((1, 1)),
+                np.array([[2 * mp * l * ld]]),
                 np.array([[mp * l * (-p.a * s + (self.g - w_dd) * c)]]),
             ),
         )
 
     def outputs(self, w_dd, y, yd, ydd, p):
+        l, _, ldd, mp = self.rope(p)
         th, thd = y[:, 0], yd[:, 0]
-        c = np.cos(th)
+        s, c = np.sin(th), np.cos(th)
+        tension = mp * (self.g * c - p.a * s - w_dd * c + l * thd**2 - ldd)
         return {
             "swing_angle": th,
             "swing_rate": thd,
             "wheel_load": self.load(w_dd, y, yd, ydd, p),
-            "rope_tension": self.m_p * (self.g * c - p.a * np.sin(th) - w_dd * c + self.l * thd**2),
+            "rope_tension": tension,
+            "drive_force": self.m_c * p.a - tension * s,
+            "payload_depth": l * c,
         }
 
 
 class ElasticRopeBlock(PayloadBlock):
     """The payload on an elastic rope: two unknowns, the stretch s (m) and the swing angle θ.
 
-    With ``ρ = l + s`` the payload sits at ``(x_c + ρ sinθ, W + ρ cosθ)``; the rope stores
-    ``½ k s²`` and dissipates ``½ c ṡ²``. Lagrange's equations (derived symbolically in the test
-    suite) give::
+    With the unstretched length l(t) (the hoist) and ``ρ = l + s``, the payload sits at
+    ``(x_c + ρ sinθ, W + ρ cosθ)``; the rope stores ``½ k s²`` with ``k = n EA / l(t)`` (or a
+    fixed k) and dissipates ``½ c ṡ²``. Lagrange's equations (derived symbolically in the test
+    suite) give, with ``ρ̇ = l̇ + ṡ``, ``ρ̈ = l̈ + s̈`` and m = m_c + m_p::
 
-        P = m (g − Ẅ) − m_p (s̈ cosθ − 2ṡθ̇ sinθ − ρθ̈ sinθ − ρθ̇² cosθ)   (= m_c (g − Ẅ) + T cosθ)
-        stretch: m_p (s̈ − ρθ̇² + a sinθ + (Ẅ − g) cosθ) + k s + c ṡ = 0
-        swing:   m_p ρ (ρθ̈ + 2ṡθ̇ + a cosθ + (g − Ẅ) sinθ) = 0      (row scaled by m_p ρ)
+        P = m (g − Ẅ) − m_p (ρ̈ cosθ − 2ρ̇θ̇ sinθ − ρθ̈ sinθ − ρθ̇² cosθ)   (= m_c (g − Ẅ) + T cosθ)
+        stretch: m_p (ρ̈ − ρθ̇² + a sinθ + (Ẅ − g) cosθ) + T = 0
+        swing:   m_p ρ (ρθ̈ + 2ρ̇θ̇ + a cosθ + (g − Ẅ) sinθ) = 0      (row scaled by m_p ρ)
 
-    with the rope tension ``T = k s + c ṡ``; the scaling makes ``∂R/∂ü`` symmetric. Without
-    swing (θ ≡ 0) this is the classical moving oscillator: a sprung mass m_p on a spring k,
-    riding with the unsprung mass m_c.
+    with the rope force ``T = k s + c ṡ`` while the rope is taut and 0 while it is slack (it
+    carries no compression); the scaling makes ``∂R/∂ü`` symmetric. Without swing (θ ≡ 0) this
+    is the classical moving oscillator.
+
+    **A grounded load** rests on the floor under the trolley and does not swing: its height is
+    fixed, ``Ẅ + ρ̈ = 0`` and ``θ̈ = 0``, and the girder carries ``P = m_c (g − Ẅ) + T``. It
+    lifts off when ``T`` reaches ``m_p g``. The contact state (grounded, slack) comes with the
+    drive row; the events that change it are:
+
+    - ``lift_off``: ``T − m_p g`` (grounded and taut);
+    - ``slack``: ``−s`` (taut): the rope goes slack when its stretch vanishes;
+    - ``taut``: ``s`` (slack).
 
     Parameters
     ----------
     trolley_mass, payload_mass, cable_length, gravity
-        As :class:`PayloadBlock`; ``cable_length`` is the unstretched length l (m).
-    rope_stiffness : float
-        Axial stiffness k (N/m).
+        As :class:`PayloadBlock`; ``cable_length`` is the unstretched length l(0) (m).
+    rope_stiffness : float, optional
+        A fixed axial stiffness k (N/m) ...
     rope_damping : float
         Axial viscous damping c (N s/m).
+    rope_EA : float, optional
+        ... or the reeving's n EA (N): then k = n EA / l(t) follows the length.
+    grounded : bool
+        The load starts on the floor.
+    slack : float
+        Slack rope at t = 0 (m): the initial stretch is −slack.
     """
 
     name = "elastic_pendulum"
     size = 2
     linear = False
+    EVENTS = ("lift_off", "slack", "taut")
 
     def __init__(
         self,
@@ -243,92 +313,175 @@ class ElasticRopeBlock(PayloadBlock):
         payload_mass,
         cable_length,
         gravity,
-        rope_stiffness: float = 1e12,
+        rope_stiffness: float | None = None,
         rope_damping: float = 0.0,
+        rope_EA: float | None = None,
+        grounded: bool = False,
+        slack: float = 0.0,
     ):
         super().__init__(trolley_mass, payload_mass, cable_length, gravity)
-        self.k, self.c = rope_stiffness, rope_damping
+        if rope_stiffness is None and rope_EA is None:
+            rope_stiffness = 1e12
+        #: n EA (N) when the stiffness follows the length, else 0; k: the stiffness at l(0)
+        self.ea = 0.0 if rope_stiffness is not None else float(rope_EA)
+        self.k = float(rope_stiffness) if rope_stiffness is not None else self.ea / cable_length
+        self.c = rope_damping
+        self.grounded, self.slack = bool(grounded), float(slack)
 
     @staticmethod
     def scenario_options(scenario) -> dict[str, float]:
-        """The rope's ``rope_stiffness`` (k = EA / l unless given) and ``rope_damping``."""
+        """The rope (a fixed ``rope_stiffness``, or ``rope_EA`` = n EA), its damping and the
+        initial contact."""
         p = scenario.payload
-        k = p.rope_stiffness if p.rope_stiffness is not None else p.rope_EA / p.cable_length
-        return {"rope_stiffness": k, "rope_damping": p.rope_damping}
+        options = {
+            "rope_damping": p.rope_damping,
+            "grounded": p.initial == "grounded",
+            "slack": p.slack,
+        }
+        if p.rope_stiffness is not None:
+            options["rope_stiffness"] = p.rope_stiffness
+        else:
+            options["rope_EA"] = p.rope_falls * p.rope_EA
+        return options
+
+    def stiffness(self, length):
+        """k (N/m) at a rope length l (m): the fixed k, or n EA / l."""
+        return self.k if self.ea == 0 else self.ea / length
 
     def release_stretch(self, angle: float, rate: float) -> float:
-        """Rope stretch s (m) in radial balance at the release, ``k s = m_p (g cosθ₀ +
-        (l + s) θ̇₀²)`` (no stretching acceleration, trolley and girder at rest)."""
-        mp = self.m_p
-        return mp * (self.g * np.cos(angle) + self.l * rate**2) / (self.k - mp * rate**2)
+        """Rope stretch s (m) at the release: −slack for a grounded load; hanging, in radial
+        balance ``k s = m_p (g cosθ₀ + (l + s) θ̇₀²)`` (no stretching acceleration, trolley
+        and girder at rest)."""
+        if self.grounded:
+            return -self.slack
+        mp, k = self.m_p, self.stiffness(self.l)
+        return mp * (self.g * np.cos(angle) + self.l * rate**2) / (k - mp * rate**2)
 
     def initial_state(self, angle, rate):
         """The stretch of :meth:`release_stretch`, the angle and the rate."""
         return np.array([self.release_stretch(angle, rate), angle]), np.array([0.0, rate])
 
     def release_load(self, angle, rate):
-        """``m_c g + T₀ cos θ₀`` with the rope tension ``T₀ = k s`` of :meth:`release_stretch`."""
-        return self.m_c * self.g + self.k * self.release_stretch(angle, rate) * np.cos(angle)
+        """``m_c g + T₀ cos θ₀`` with the rope force ``T₀ = k s`` of :meth:`release_stretch`
+        (0 on a slack rope: a grounded load leaves the girder the trolley's weight alone)."""
+        stretch = max(self.release_stretch(angle, rate), 0.0)
+        return self.m_c * self.g + self.stiffness(self.l) * stretch * np.cos(angle)
+
+    def initial_contact(self, y0):
+        return (1.0 if self.grounded else 0.0), (1.0 if y0[0] < 0 else 0.0)
+
+    @staticmethod
+    def switch(contact, event):
+        grounded, slack = contact
+        if event == 0:  # lift-off
+            return 0.0, slack
+        return grounded, 1.0 if event == 1 else 0.0
+
+    def _state(self, y, yd, ydd, p):
+        l, ld, ldd, mp = self.rope(p)
+        taut = 1.0 - p.drive[..., D_SLACK]
+        grounded = p.drive[..., D_GROUNDED]
+        return l, ld, ldd, mp, taut * self.stiffness(l), taut * self.c, grounded
+
+    def tension(self, y, yd, p):
+        """The rope force T (N): ``k s + c ṡ`` while taut, 0 while slack."""
+        l, _, _, _, k, c, _ = self._state(y, yd, yd, p)
+        return k * y[..., 0] + c * yd[..., 0]
 
     def load(self, w_dd, y, yd, ydd, p):
-        st, th = y[..., 0], y[..., 1]
-        std, thd = yd[..., 0], yd[..., 1]
+        l, ld, ldd, mp, k, c, grounded = self._state(y, yd, ydd, p)
+        st, th, std, thd = y[..., 0], y[..., 1], yd[..., 0], yd[..., 1]
         stdd, thdd = ydd[..., 0], ydd[..., 1]
-        rho, s, c = self.l + st, np.sin(th), np.cos(th)
-        return self.m * (self.g - w_dd) - self.m_p * (
-            stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c
+        rho, rhod, rhodd = l + st, ld + std, ldd + stdd
+        s, c_ = np.sin(th), np.cos(th)
+        air = (self.m_c + mp) * (self.g - w_dd) - mp * (
+            rhodd * c_ - 2 * rhod * thd * s - rho * thdd * s - rho * thd**2 * c_
         )
+        ground = self.m_c * (self.g - w_dd) + k * st + c * std
+        return np.where(grounded > 0, ground, air)
 
     def residual(self, w_dd, y, yd, ydd, p):
-        mp, g = self.m_p, self.g
+        l, ld, ldd, mp, k, c, grounded = self._state(y, yd, ydd, p)
+        g, a = self.g, p.a
         (st, th), (std, thd), (stdd, thdd) = y, yd, ydd
-        s, c = np.sin(th), np.cos(th)
-        rho = self.l + st
+        rho, rhod, rhodd = l + st, ld + std, ldd + stdd
+        if grounded > 0:
+            return np.array([mp * (rhodd + w_dd), mp * rho**2 * thdd])
+        s, c_ = np.sin(th), np.cos(th)
         return np.array(
             [
-                mp * (stdd - rho * thd**2 + p.a * s + (w_dd - g) * c) + self.k * st + self.c * std,
-                mp * rho * (rho * thdd + 2 * std * thd + p.a * c + (g - w_dd) * s),
+                mp * (rhodd - rho * thd**2 + a * s + (w_dd - g) * c_) + k * st + c * std,
+                mp * rho * (rho * thdd + 2 * rhod * thd + a * c_ + (g - w_dd) * s),
             ]
         )
 
     def partials(self, w_dd, y, yd, ydd, p):
-        mp, g, a = self.m_p, self.g, p.a
+        l, ld, ldd, mp, k, c, grounded = self._state(y, yd, ydd, p)
+        g, a = self.g, p.a
         (st, th), (std, thd), (stdd, thdd) = y, yd, ydd
-        s, c = np.sin(th), np.cos(th)
-        rho = self.l + st
-        force = rho * thdd + 2 * std * thd + a * c + (g - w_dd) * s
+        rho, rhod, rhodd = l + st, ld + std, ldd + stdd
+        if grounded > 0:
+            return BlockPartials(
+                load_w=-self.m_c,
+                load_y=(np.zeros(2), np.array([c, 0.0]), np.array([k, 0.0])),
+                res_w=np.array([mp, 0.0]),
+                res_y=(
+                    np.array([[mp, 0.0], [0.0, mp * rho**2]]),
+                    np.zeros((2, 2)),
+                    np.array([[0.0, 0.0], [2 * mp * rho * thdd, 0.0]]),
+                ),
+            )
+        s, c_ = np.sin(th), np.cos(th)
+        force = rho * thdd + 2 * rhod * thd + a * c_ + (g - w_dd) * s
         return BlockPartials(
-            load_w=-self.m,
+            load_w=-(self.m_c + mp),
             load_y=(
-                np.array([-mp * c, mp * rho * s]),
-                np.array([2 * mp * thd * s, mp * (2 * std * s + 2 * rho * thd * c)]),
+                np.array([-mp * c_, mp * rho * s]),
+                np.array([2 * mp * thd * s, mp * (2 * rhod * s + 2 * rho * thd * c_)]),
                 np.array(
                     [
-                        mp * (thdd * s + thd**2 * c),
-                        mp * (stdd * s + 2 * std * thd * c + rho * thdd * c - rho * thd**2 * s),
+                        mp * (thdd * s + thd**2 * c_),
+                        mp * (rhodd * s + 2 * rhod * thd * c_ + rho * thdd * c_ - rho * thd**2 * s),
                     ]
                 ),
             ),
-            res_w=np.array([mp * c, -mp * rho * s]),
+            res_w=np.array([mp * c_, -mp * rho * s]),
             res_y=(
                 np.array([[mp, 0.0], [0.0, mp * rho**2]]),
-                np.array([[self.c, -2 * mp * rho * thd], [2 * mp * rho * thd, 2 * mp * rho * std]]),
+                np.array([[c, -2 * mp * rho * thd], [2 * mp * rho * thd, 2 * mp * rho * rhod]]),
                 np.array(
                     [
-                        [self.k - mp * thd**2, mp * (a * c - (w_dd - g) * s)],
-                        [mp * (force + rho * thdd), mp * rho * (-a * s + (g - w_dd) * c)],
+                        [k - mp * thd**2, mp * (a * c_ - (w_dd - g) * s)],
+                        [mp * (force + rho * thdd), mp * rho * (-a * s + (g - w_dd) * c_)],
                     ]
                 ),
             ),
         )
 
     def outputs(self, w_dd, y, yd, ydd, p):
+        l, _, _, _, k, c, _ = self._state(y, yd, ydd, p)
+        th = y[:, 1]
+        tension = k * y[:, 0] + c * yd[:, 0]
         return {
-            "swing_angle": y[:, 1],
+            "swing_angle": th,
             "swing_rate": yd[:, 1],
             "wheel_load": self.load(w_dd, y, yd, ydd, p),
-            "rope_tension": self.k * y[:, 0] + self.c * yd[:, 0],
+            "rope_tension": tension,
+            "drive_force": self.m_c * p.a - tension * np.sin(th),
+            "payload_depth": (l + y[:, 0]) * np.cos(th),
         }
+
+    def events(self, w_dd, y, yd, ydd, p):
+        _, _, _, mp, _, _, grounded = self._state(y, yd, ydd, p)
+        taut = p.drive[D_SLACK] == 0
+        off = -np.inf
+        return np.array(
+            [
+                self.tension(y, yd, p) - mp * self.g if grounded > 0 and taut else off,
+                -y[0] if taut else off,
+                y[0] if not taut else off,
+            ]
+        )
 
 
 #: model name (``simulation.model``) -> payload block

@@ -7,13 +7,14 @@ import math
 
 
 def rope_stiffness(scenario) -> float | None:
-    """Axial rope stiffness k (N/m) of an ``elastic_pendulum`` scenario, else None."""
+    """Axial rope stiffness k (N/m) at t = 0 of an ``elastic_pendulum`` scenario (n EA / l with
+    ``payload.rope_falls`` = n), else None."""
     p = scenario.payload
     if scenario.simulation.model != "elastic_pendulum":
         return None
     if p.rope_stiffness is not None:
         return p.rope_stiffness
-    return p.rope_EA / p.cable_length
+    return p.rope_falls * p.rope_EA / p.cable_length
 
 
 def pendulum_frequency(gravity: float, cable_length: float) -> float:

@@ -17,13 +17,14 @@ This module is the reference that faster kernels are tested against; it favours 
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import SimulationError
 from ..model.crane import CraneModel
-from ..model.drive import D_A, D_V, D_X, drive_row
+from ..model.drive import D_A, D_GROUNDED, D_SLACK, D_V, D_X, drive_row
+from .events import locate
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,53 @@ class NewmarkSettings:
 
 
 @dataclass(frozen=True)
+class Inputs:
+    """The prescribed inputs a drive row is sampled from, at any time.
+
+    Attributes
+    ----------
+    motion : TrolleyMotion
+        The trolley's motion.
+    span : float
+        Girder length L (m).
+    rope : RopeLength or None
+        The hoist's rope length (:mod:`cranedyn.motion.hoist`); None: it holds.
+    release : (float, float) or None
+        ``(time (s), mass (kg))`` of a sudden release of part of the payload.
+    """
+
+    motion: object
+    span: float
+    rope: object = None
+    release: tuple[float, float] | None = None
+
+    @property
+    def breakpoints(self) -> np.ndarray:
+        """Times (s) where any input jumps or kinks: the trolley's, the hoist's, the release."""
+        times = [np.asarray(self.motion.breakpoints, float)]
+        if self.rope is not None:
+            times.append(np.asarray(self.rope.breakpoints, float))
+        if self.release is not None:
+            times.append(np.array([self.release[0]]))
+        return np.unique(np.concatenate(times))
+
+    def rows(self, t: np.ndarray, side: int) -> np.ndarray:
+        """Drive rows at times ``t`` (s), shape (n, C), one-sided limits by ``side`` (-1 from
+        the left, +1 from the right); the contact columns are zero (hanging, taut)."""
+        t = np.asarray(t, float)
+        k = self.motion.evaluate(t, side=side)
+        columns = {}
+        if self.rope is not None:
+            r = self.rope.evaluate(t, side=side)
+            columns.update(dl=r.x - self.rope.initial, ld=r.v, ldd=r.a)
+        if self.release is not None:
+            when, mass = self.release
+            dropped = (t > when) | ((t == when) & (side > 0))
+            columns["released"] = np.where(dropped, mass, 0.0)
+        return drive_row(k.x, k.v, k.a, **columns)
+
+
+@dataclass(frozen=True)
 class Drive:
     """The prescribed inputs sampled on the time grid, as drive rows of named columns.
 
@@ -62,6 +110,9 @@ class Drive:
         Whether the trolley is on the girder during step k.
     restart : ndarray of bool, shape (n,)
         Whether step k starts at a breakpoint, so its initial acceleration must be recomputed.
+    inputs : Inputs or None
+        What the rows were sampled from: an integrator that stops inside a step (an event)
+        samples the drive there.
     """
 
     t: np.ndarray
@@ -69,23 +120,34 @@ class Drive:
     end: np.ndarray
     on_span: np.ndarray
     restart: np.ndarray
+    inputs: Inputs | None = None
 
     @classmethod
-    def sample(cls, motion, t: np.ndarray, span: float) -> Drive:
-        """Sample a :class:`~cranedyn.motion.TrolleyMotion` on the grid ``t`` for a span (m)."""
-        left = motion.evaluate(t, side=-1)
-        restart = np.isin(t[:-1], motion.breakpoints)
+    def sample(
+        cls,
+        motion,
+        t: np.ndarray,
+        span: float,
+        rope=None,
+        release: tuple[float, float] | None = None,
+    ) -> Drive:
+        """Sample a :class:`~cranedyn.motion.TrolleyMotion` (and the hoist's rope length and a
+        release, if given; see :class:`Inputs`) on the grid ``t`` for a span (m)."""
+        inputs = Inputs(motion, span, rope, release)
+        left = inputs.rows(t, side=-1)
+        restart = np.isin(t[:-1], inputs.breakpoints)
         restart[0] = True
         # The one-sided limits differ only at breakpoints (the TrolleyMotion contract), so the
         # right limit is evaluated there alone: sampling is a third cheaper.
-        a_start = left.a[:-1].copy()
-        a_start[restart] = motion.evaluate(t[:-1][restart], side=+1).a
+        start = left[:-1].copy()
+        start[restart] = inputs.rows(t[:-1][restart], side=+1)
         return cls(
             t=t,
-            start=drive_row(left.x[:-1], left.v[:-1], a_start),
-            end=drive_row(left.x[1:], left.v[1:], left.a[1:]),
-            on_span=_on_span(motion, t, left.x, span),
+            start=start,
+            end=left[1:],
+            on_span=_on_span(motion, t, left[:, D_X], span),
             restart=restart,
+            inputs=inputs,
         )
 
     @property
@@ -150,19 +212,73 @@ class Trajectory:
 
     ``u, vel, acc`` have shape (n + 1, n_dof); row k is the state at ``t[k]`` (for ``acc``, the
     left limit, i.e. the value that ends step k - 1; row 0 is the initial acceleration).
-    ``iterations`` (shape (n,)) counts Newton iterations per step.
+    ``iterations`` (shape (n,)) counts Newton iterations per step. ``contact`` (shape
+    (n + 1, 2)) is the block's contact state (grounded, slack) at each grid point (None: it
+    never changes from the drive's), and ``events`` lists ``(time (s), name)`` of the events
+    located inside steps.
     """
 
     u: np.ndarray
     vel: np.ndarray
     acc: np.ndarray
     iterations: np.ndarray
+    contact: np.ndarray | None = None
+    events: list = field(default_factory=list)
 
 
 def initial_acceleration(model: CraneModel, u, vel, point) -> np.ndarray:
     """ü from the equations of motion at a given state (``R`` is affine in ü)."""
     m_acc, _, _ = model.jacobians(np.zeros_like(u), u, vel, point)
     return np.linalg.solve(m_acc, -model.residual(np.zeros_like(u), u, vel, point))
+
+
+def with_contact(rows: np.ndarray, contact) -> np.ndarray:
+    """Drive rows (shape (..., C)) with the contact columns set to ``(grounded, slack)``."""
+    rows = np.array(rows, float)
+    rows[..., D_GROUNDED], rows[..., D_SLACK] = contact
+    return rows
+
+
+def _newmark_step(model, u, vel, acc, dt, end, settings, time):
+    """One Newmark step of length ``dt`` (s) from ``(u, u̇, ü)`` to the load point ``end``:
+    ``(u, u̇, ü, iterations)`` at its end. ``time`` (s) names the step's end in errors."""
+    gamma, beta = settings.gamma, settings.beta
+    u_pred = u + dt * vel + (0.5 - beta) * dt**2 * acc
+    v_pred = vel + (1 - gamma) * dt * acc
+    new = acc.copy()
+    count = 0
+    for _ in range(settings.max_iter):
+        count += 1
+        u_new = u_pred + beta * dt**2 * new
+        v_new = v_pred + gamma * dt * new
+        r = model.residual(new, u_new, v_new, end)
+        s = model.tangent(new, u_new, v_new, end, gamma * dt, beta * dt**2)
+        delta = np.linalg.solve(s, -r)
+        new = new + delta
+        if not np.all(np.isfinite(new)):
+            raise SimulationError(
+                f"the solution diverged at t = {time:.6g} s (non-finite acceleration); reduce "
+                "simulation.dt",
+                float(time),
+            )
+        if model.linear or np.max(np.abs(delta)) <= settings.tol * (1 + np.max(np.abs(new))):
+            break
+    else:
+        raise SimulationError(
+            f"Newton did not converge at t = {time:.6g} s: |Δü| = "
+            f"{np.max(np.abs(delta)):.3g} after {settings.max_iter} iterations; reduce "
+            "simulation.dt or raise simulation.max_newton_iter",
+            float(time),
+        )
+    return u_pred + beta * dt**2 * new, v_pred + gamma * dt * new, new, count
+
+
+def event_values(model, u, vel, acc, point) -> np.ndarray:
+    """The block's event functions at a state (:meth:`PayloadBlock.events`)."""
+    N = model.N
+    q, qd, qdd = u[:N], vel[:N], acc[:N]
+    w_dd = point.phi @ qdd + model._h(q, qd, point)
+    return model.block.events(w_dd, u[N:], vel[N:], acc[N:], point)
 
 
 def integrate(
@@ -176,7 +292,9 @@ def integrate(
     """Integrate the model over the drive's grid from the state ``(u0, v0)``.
 
     ``progress``, if given, is called as ``progress(done_steps, total_steps)`` about every
-    one percent of the run.
+    one percent of the run. Events of the payload block (lift-off, a rope going slack or
+    taut) are located inside the step (:func:`cranedyn.solve.events.locate`); the step is
+    taken to the event, the block switches, and the rest of the step restarts there.
 
     Raises
     ------
@@ -185,53 +303,66 @@ def integrate(
         finite, naming the time at which it happened.
     """
     n, dof = drive.n_steps, model.n_dof
-    gamma, beta = settings.gamma, settings.beta
     u_all = np.empty((n + 1, dof))
     v_all = np.empty((n + 1, dof))
     a_all = np.empty((n + 1, dof))
+    contact_all = np.empty((n + 1, 2))
     iterations = np.zeros(n, dtype=np.int64)
     u, vel = np.array(u0, float), np.array(v0, float)
     acc = np.zeros(dof)
-    u_all[0], v_all[0] = u, vel
+    contact = model.block.initial_contact(u[model.N :])
+    u_all[0], v_all[0], contact_all[0] = u, vel, contact
+    events: list[tuple[float, str]] = []
+    has_events = len(model.block.EVENTS) > 0
     stride = max(1, n // 100)
     for k in range(n):
         if progress is not None and k % stride == 0:
             progress(k, n)
+        on = drive.on_span[k]
         if drive.restart[k]:
-            start = model.point(drive.start[k], drive.on_span[k])
+            start = model.point(with_contact(drive.start[k], contact), on)
             acc = initial_acceleration(model, u, vel, start)
             if k == 0:
                 a_all[0] = acc
-        dt = drive.t[k + 1] - drive.t[k]
-        u_pred = u + dt * vel + (0.5 - beta) * dt**2 * acc
-        v_pred = vel + (1 - gamma) * dt * acc
-        end = model.point(drive.end[k], drive.on_span[k])
-        new = acc.copy()
-        for it in range(1, settings.max_iter + 1):
-            u_new = u_pred + beta * dt**2 * new
-            v_new = v_pred + gamma * dt * new
-            r = model.residual(new, u_new, v_new, end)
-            s = model.tangent(new, u_new, v_new, end, gamma * dt, beta * dt**2)
-            delta = np.linalg.solve(s, -r)
-            new = new + delta
-            iterations[k] = it
-            if not np.all(np.isfinite(new)):
-                raise SimulationError(
-                    f"the solution diverged at t = {drive.t[k + 1]:.6g} s (non-finite "
-                    "acceleration); reduce simulation.dt",
-                    float(drive.t[k + 1]),
-                )
-            if model.linear or np.max(np.abs(delta)) <= settings.tol * (1 + np.max(np.abs(new))):
+        t0, t1 = float(drive.t[k]), float(drive.t[k + 1])
+        while True:
+            end = model.point(with_contact(drive.end[k], contact), on)
+            step = _newmark_step(model, u, vel, acc, t1 - t0, end, settings, t1)
+            iterations[k] += step[3]
+            if not has_events:
                 break
-        else:
-            raise SimulationError(
-                f"Newton did not converge at t = {drive.t[k + 1]:.6g} s: |Δü| = "
-                f"{np.max(np.abs(delta)):.3g} after {settings.max_iter} iterations; reduce "
-                "simulation.dt or raise simulation.max_newton_iter",
-                float(drive.t[k + 1]),
+            c_end = float(np.max(event_values(model, *step[:3], end)))
+            if not c_end > 0:
+                break
+            t0, contact, u, vel, acc, name = _to_event(
+                model, drive, settings, (u, vel, acc), t0, t1, c_end, contact, on
             )
-        acc = new
-        u = u_pred + beta * dt**2 * acc
-        vel = v_pred + gamma * dt * acc
+            events.append((t0, name))
+        u, vel, acc = step[:3]
         u_all[k + 1], v_all[k + 1], a_all[k + 1] = u, vel, acc
-    return Trajectory(u_all, v_all, a_all, iterations)
+        contact_all[k + 1] = contact
+    return Trajectory(u_all, v_all, a_all, iterations, contact_all, events)
+
+
+def _to_event(model, drive, settings, state, t0, t1, c_end, contact, on):
+    """Take the step from ``t0`` to the event inside it, switch the block and restart:
+    ``(t_event, contact, u, u̇, ü, event name)`` with ü from the equations of motion."""
+    u, vel, acc = state
+
+    def point_at(time, side, which):
+        row = drive.inputs.rows(np.array([time]), side=side)[0]
+        return model.point(with_contact(row, which), on)
+
+    def condition(tau):
+        end = point_at(t0 + tau, -1, contact)
+        trial = _newmark_step(model, u, vel, acc, tau, end, settings, t0 + tau)
+        return float(np.max(event_values(model, *trial[:3], end)))
+
+    tau = locate(condition, t1 - t0, c_end)
+    end = point_at(t0 + tau, -1, contact)
+    u, vel, acc, _ = _newmark_step(model, u, vel, acc, tau, end, settings, t0 + tau)
+    which = int(np.argmax(event_values(model, u, vel, acc, end)))
+    contact = model.block.switch(contact, which)
+    start = point_at(t0 + tau, +1, contact)
+    acc = initial_acceleration(model, u, vel, start)
+    return t0 + tau, contact, u, vel, acc, model.block.EVENTS[which]

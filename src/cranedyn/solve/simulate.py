@@ -14,9 +14,17 @@ import numpy as np
 
 from ..errors import numerical_failures_as_errors
 from ..model.crane import build_model
-from ..model.drive import D_A, D_V, D_X
+from ..model.drive import D_A, D_DL, D_GROUNDED, D_SLACK, D_V, D_X
 from ..model.girder import ModalGirder
-from ..motion import MAX_STEPS, TimeGrid, trolley_motion
+from ..model.lifting import LIFTING_KEYS
+from ..motion import (
+    MAX_STEPS,
+    TimeGrid,
+    grid_breakpoints,
+    rope_length,
+    run_duration,
+    trolley_motion,
+)
 from ..result import STEP_EXTREMES, STOP_STATE, Result, stop_threshold
 from ..scenario import Scenario, load_scenario
 from .reference import Drive, NewmarkSettings, Trajectory, integrate, output_rows
@@ -38,8 +46,7 @@ INTEGRATORS: dict[str, Callable[..., Trajectory]] = {
 
 def _duration(scenario: Scenario, motion) -> float:
     """The simulated time (s): ``simulation.duration``, or until the move ends."""
-    sim = scenario.simulation
-    return sim.duration if sim.duration is not None else motion.end_time
+    return run_duration(scenario, motion)
 
 
 def _setup(scenario: Scenario, dt: float | None = None):
@@ -47,7 +54,9 @@ def _setup(scenario: Scenario, dt: float | None = None):
     grid of step ``dt`` (s; default ``simulation.dt``)."""
     sim = scenario.simulation
     motion = trolley_motion(scenario)
-    grid = TimeGrid.build(motion.breakpoints, _duration(scenario, motion), dt or sim.dt)
+    grid = TimeGrid.build(
+        grid_breakpoints(scenario, motion), _duration(scenario, motion), dt or sim.dt
+    )
     model = build_model(scenario)
     u0, v0 = model.initial_state(
         float(motion.evaluate(grid.points(0, 1), side=-1).x[0]),
@@ -61,23 +70,48 @@ def _setup(scenario: Scenario, dt: float | None = None):
     return model, motion, grid, u0, v0, settings
 
 
+def hoist_and_release(scenario: Scenario) -> dict:
+    """The prescribed inputs beyond the trolley's motion, as :meth:`Drive.sample` takes them:
+    ``rope`` (the hoist's rope length, None if it holds) and ``release`` ((time, mass) of a
+    sudden release, or None)."""
+    rope = rope_length(scenario)
+    p = scenario.payload
+    release = None if p.release_time is None else (p.release_time, p.release_mass)
+    return {"rope": rope if rope.moves else None, "release": release}
+
+
 def prepare(scenario: Scenario, dt: float | None = None):
     """Everything an integrator needs: ``(model, drive, u0, v0, settings, motion)``, at step
     ``dt`` (s; default ``simulation.dt``)."""
     model, motion, grid, u0, v0, settings = _setup(scenario, dt)
-    drive = Drive.sample(motion, grid.points(0, grid.n_steps + 1), scenario.girder.length)
+    drive = Drive.sample(
+        motion,
+        grid.points(0, grid.n_steps + 1),
+        scenario.girder.length,
+        **hoist_and_release(scenario),
+    )
     return model, drive, u0, v0, settings, motion
+
+
+def lift_off_time(events) -> float | None:
+    """The time (s) of the first ``lift_off`` event of a run, or None."""
+    return next((t for t, name in events if name == "lift_off"), None)
 
 
 def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
     """Physical time histories at the grid points from a raw trajectory."""
     # Row 0 uses the start-of-run limits; row k >= 1 the end of step k - 1.
     rows = np.concatenate([drive.start[:1], drive.end])
+    if traj.contact is not None:
+        rows[:, D_GROUNDED], rows[:, D_SLACK] = traj.contact.T
     on = np.concatenate([drive.on_span[:1], drive.on_span])
     points = model.points(rows, on)
     q = traj.u[:, : model.N]
     girder: ModalGirder = model.girder
     out = model.outputs(traj.acc, traj.u, traj.vel, points)
+    under = np.sum(points.phi * q, axis=-1)
+    # The load's depth below the girder's undeformed line, and its rise from t = 0.
+    depth = under + out["payload_depth"]
     return {
         "trolley_position": rows[:, D_X],
         "trolley_velocity": rows[:, D_V],
@@ -89,6 +123,9 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
         "wheel_load": out["wheel_load"],
         "rope_tension": out["rope_tension"],
         "midspan_moment": girder.moment(q, girder.length / 2),
+        "rope_length": model.block.l + rows[:, D_DL],
+        "load_height": depth[0] - depth,
+        "drive_force": out["drive_force"],
     }
 
 
@@ -159,7 +196,7 @@ def _simulate_one(scenario: Scenario, progress=None, output_every: int | None = 
         duration = _duration(scenario, motion)
 
         def steps_at(dt: float) -> int:
-            return TimeGrid.build(motion.breakpoints, duration, dt).n_steps
+            return TimeGrid.build(grid_breakpoints(scenario, motion), duration, dt).n_steps
 
         return accuracy.run_to_tolerance(scenario, duration, run, steps_at)
     if sim.error_estimate:
@@ -195,14 +232,18 @@ def _simulate_at(
             "newton_iterations": int(traj.iterations.sum()),
             "integrator": scenario.simulation.integrator,
             "dt": dt,
+            "events": list(traj.events),
         },
-        extremes=stop_state(model, drive, traj, hist, motion.stop_time),
+        extremes={
+            **stop_state(model, drive, traj, hist, motion.stop_time),
+            "lift_off_time_s": lift_off_time(traj.events),
+        },
     )
     every = output_every or scenario.simulation.output_every
     if every > 1:
         # The summary's maxima over every step, then keep every k-th row (and the last).
         summary = result.summary()
-        result.extremes = {key: summary[key] for key in STEP_EXTREMES}
+        result.extremes = {key: summary[key] for key in (*STEP_EXTREMES, *LIFTING_KEYS)}
         rows = output_rows(drive.n_steps, every)
         result.time = result.time[rows]
         result.modal_coordinates = result.modal_coordinates[rows]
@@ -235,6 +276,7 @@ def _simulate_streamed(
         output_every=output_every or scenario.simulation.output_every,
         stop_time=motion.stop_time,
         progress=progress,
+        **hoist_and_release(scenario),
     )
     return _kernel_result(scenario, model, motion, grid, run, dt)
 
@@ -254,8 +296,9 @@ def _kernel_result(scenario: Scenario, model, motion, grid, run, dt: float) -> R
             "integrator": "kernel",
             "dt": dt,
             "finite_checked": True,  # the kernel checks every output of every step
+            "events": list(run.events),
         },
-        extremes=run.extremes,
+        extremes={**run.extremes, "lift_off_time_s": lift_off_time(run.events)},
     )
 
 
