@@ -67,6 +67,8 @@ STEP_EXTREMES = (
     "max_midspan_moment_Nm",
     *STOP_STATE,
     *DESIGN_EXTREMES,
+    "max_drive_force_N",
+    "min_rope_force_N",
 )
 
 #: name -> (unit, long name) of the histories at the girder sections, shape (time, section)

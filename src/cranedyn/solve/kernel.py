@@ -51,15 +51,26 @@ cost no call and no reference counting there.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import CranedynError, SimulationError, not_finite
-from ..model.drive import D_A, D_V, D_X
+from ..model.drive import (
+    D_A,
+    D_DL,
+    D_GROUNDED,
+    D_LD,
+    D_LDD,
+    D_RELEASED,
+    D_SLACK,
+    D_V,
+    D_X,
+)
 from ..result import STEP_EXTREMES, STOP_STATE, stop_threshold
+from .events import locate
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 
 #: model name -> integer id used by the compiled dispatchers
@@ -76,12 +87,21 @@ P_X = 7
 N_PAR = P_X + 5
 #: model name -> names of the block's own constants (attributes of the payload block), which
 #: fill ``par[P_X], par[P_X + 1], ...`` in this order
-BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c")}
-P_K, P_CR = P_X, P_X + 1  # elastic rope: axial stiffness k (N/m) and damping c (N s/m)
+BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c", "ea")}
+# elastic rope: axial stiffness k (N/m) at l(0), damping c (N s/m), and n EA (N) when k
+# follows the rope length (k = n EA / l(t); 0 for a fixed k)
+P_K, P_CR, P_EA = P_X, P_X + 1, P_X + 2
 
 #: what a block's ``_outputs`` fills, in this order
-BLOCK_OUTPUTS = ("swing_angle", "swing_rate", "wheel_load", "rope_tension")
-O_ANGLE, O_RATE, O_WHEEL, O_ROPE = range(4)
+BLOCK_OUTPUTS = (
+    "swing_angle",
+    "swing_rate",
+    "wheel_load",
+    "rope_tension",
+    "drive_force",
+    "payload_depth",
+)
+O_ANGLE, O_RATE, O_WHEEL, O_ROPE, O_DRIVE, O_DEPTH = range(6)
 
 #: columns of the history rows, in the order of :data:`cranedyn.result.VARIABLES`
 HISTORY_COLUMNS = (
@@ -95,6 +115,9 @@ HISTORY_COLUMNS = (
     "wheel_load",
     "rope_tension",
     "midspan_moment",
+    "rope_length",
+    "load_height",
+    "drive_force",
 )
 
 # Layout of the running-extremes vector (every step, not only the kept rows).
@@ -102,6 +125,7 @@ E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
 E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 E_STOP_ANGLE, E_STOP_RATE, E_STOP_WDOT = range(10, 13)  # the state at the stop (not extremes)
 E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESIGN_EXTREMES
+E_MAX_DRIVE, E_MIN_ROPE = 16, 17
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = STEP_EXTREMES
@@ -120,7 +144,10 @@ _JIT = {
 _INLINE = {**_JIT, "inline": "always"}
 
 # Kernel status codes.
-OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE = 0, 1, 2, 3
+OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE, EVENT = 0, 1, 2, 3, 4
+#: event tests of ``_run``: none, stop before a step whose end fires one, or only report the
+#: end's largest event function in ``info[1]`` (and its index in ``info[2]``)
+NO_EVENTS, STOP_AT_EVENT, REPORT_EVENTS = 0, 1, 2
 
 #: steps per chunk: the motion is sampled one chunk at a time, so memory does not grow with
 #: the duration (a chunk's Drive and its temporaries are a few MB)
@@ -147,72 +174,115 @@ CHUNK_STEPS = 1 << 14
 
 
 @njit(**_INLINE)
+def _payload_mass(dr, j, par):
+    """The payload mass left after any release (kg): ``m_p − released``."""
+    return par[P_MP] - dr[j, D_RELEASED]
+
+
+@njit(**_INLINE)
 def _force_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    return par[P_M] * par[P_G], 0.0
+    return (par[P_MC] + _payload_mass(dr, j, par)) * par[P_G], 0.0
 
 
 @njit(**_INLINE)
 def _force_outputs(w_dd, dr, j, u, v, acc, o, par, out):
+    mp = _payload_mass(dr, j, par)
     out[O_ANGLE], out[O_RATE] = 0.0, 0.0
-    out[O_WHEEL], out[O_ROPE] = par[P_M] * par[P_G], par[P_MP] * par[P_G]
+    out[O_WHEEL], out[O_ROPE] = (par[P_MC] + mp) * par[P_G], mp * par[P_G]
+    out[O_DRIVE], out[O_DEPTH] = (par[P_MC] + mp) * dr[j, D_A], par[P_L] + dr[j, D_DL]
 
 
 @njit(**_INLINE)
 def _mass_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    m = par[P_M]
+    m = par[P_MC] + _payload_mass(dr, j, par)
     return m * (par[P_G] - w_dd), m
 
 
 @njit(**_INLINE)
 def _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    g = par[P_G]
+    g, mp = par[P_G], _payload_mass(dr, j, par)
     out[O_ANGLE], out[O_RATE] = 0.0, 0.0
-    out[O_WHEEL], out[O_ROPE] = par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
+    out[O_WHEEL], out[O_ROPE] = (par[P_MC] + mp) * (g - w_dd), mp * (g - w_dd)
+    out[O_DRIVE], out[O_DEPTH] = (par[P_MC] + mp) * dr[j, D_A], par[P_L] + dr[j, D_DL]
 
 
 @njit(**_INLINE)
 def _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    # payloads.PendulumBlock, written for the single unknown θ.
-    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
-    a = dr[j, D_A]
+    # payloads.PendulumBlock, written for the single unknown θ, with the hoist's l(t).
+    mc, g = par[P_MC], par[P_G]
+    mp = _payload_mass(dr, j, par)
+    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
     th, thd, thdd = u[o], v[o], acc[o]
     s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    r[0] = mp * l * (l * thdd + a * c + (g - w_dd) * s)
-    e[0] = -mp * l * (s + gdt * (2 * thd * c) + bdt2 * (thdd * c - thd**2 * s))
+    load = (mc + mp) * (g - w_dd) + mp * (l * (thdd * s + thd**2 * c) + 2 * ld * thd * s - ldd * c)
+    r[0] = mp * l * (l * thdd + 2 * ld * thd + a * c + (g - w_dd) * s)
+    e[0] = -mp * (
+        l * s
+        + gdt * (2 * l * thd * c + 2 * ld * s)
+        + bdt2 * (l * (thdd * c - thd**2 * s) + 2 * ld * thd * c + ldd * s)
+    )
     f[0] = -mp * l * s
-    d[0, 0] = mp * l**2 + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
-    return load, m
+    d[0, 0] = mp * l**2 + gdt * (2 * mp * l * ld) + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
+    return load, mc + mp
 
 
 @njit(**_INLINE)
 def _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
-    a = dr[j, D_A]
+    mc, g = par[P_MC], par[P_G]
+    mp = _payload_mass(dr, j, par)
+    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
     th, thd, thdd = u[o], v[o], acc[o]
     s, c = np.sin(th), np.cos(th)
+    tension = mp * (g * c - a * s - w_dd * c + l * thd**2 - ldd)
     out[O_ANGLE], out[O_RATE] = th, thd
-    out[O_WHEEL] = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    out[O_ROPE] = mp * (g * c - a * s - w_dd * c + l * thd**2)
+    out[O_WHEEL] = (mc + mp) * (g - w_dd) + mp * (
+        l * (thdd * s + thd**2 * c) + 2 * ld * thd * s - ldd * c
+    )
+    out[O_ROPE] = tension
+    out[O_DRIVE], out[O_DEPTH] = mc * a - tension * s, l * c
+
+
+@njit(**_INLINE)
+def _rope_spring(dr, j, par, l):
+    """The rope's effective stiffness k (N/m) and damping c (N s/m) in the step: n EA / l (or
+    the fixed k) and c while taut, both 0 while slack."""
+    taut = 1.0 - dr[j, D_SLACK]
+    k = par[P_K] if par[P_EA] == 0.0 else par[P_EA] / l
+    return taut * k, taut * par[P_CR]
 
 
 @njit(**_INLINE)
 def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    # payloads.ElasticRopeBlock for the unknowns (s, θ).
-    m, mp, g, kr, cr = par[P_M], par[P_MP], par[P_G], par[P_K], par[P_CR]
-    a = dr[j, D_A]
+    # payloads.ElasticRopeBlock for the unknowns (s, θ), with the hoist's l(t), the slack
+    # rope and the grounded load.
+    mc, g = par[P_MC], par[P_G]
+    mp = _payload_mass(dr, j, par)
+    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
+    kr, cr = _rope_spring(dr, j, par, l)
     st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
-    rho = par[P_L] + st
+    rho, rhod, rhodd = l + st, ld + std, ldd + stdd
+    if dr[j, D_GROUNDED] > 0.0:
+        # on the floor: Ẅ + ρ̈ = 0, θ̈ = 0, P = m_c (g − Ẅ) + T
+        r[0] = mp * (rhodd + w_dd)
+        r[1] = mp * rho**2 * thdd
+        e[0] = -(gdt * cr + bdt2 * kr)
+        e[1] = 0.0
+        f[0], f[1] = mp, 0.0
+        d[0, 0], d[0, 1] = mp, 0.0
+        d[1, 0], d[1, 1] = bdt2 * (2 * mp * rho * thdd), mp * rho**2
+        return mc * (g - w_dd) + kr * st + cr * std, mc
     s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
+    load = (mc + mp) * (g - w_dd) - mp * (
+        rhodd * c - 2 * rhod * thd * s - rho * thdd * s - rho * thd**2 * c
+    )
     e[0] = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
     e[1] = -(
         mp * rho * s
-        + gdt * (mp * (2 * std * s + 2 * rho * thd * c))
-        + bdt2 * (mp * (stdd * s + 2 * std * thd * c + rho * thdd * c - rho * thd**2 * s))
+        + gdt * (mp * (2 * rhod * s + 2 * rho * thd * c))
+        + bdt2 * (mp * (rhodd * s + 2 * rhod * thd * c + rho * thdd * c - rho * thd**2 * s))
     )
-    r[0] = mp * (stdd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
-    force = rho * thdd + 2 * std * thd + a * c + (g - w_dd) * s
+    r[0] = mp * (rhodd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
+    force = rho * thdd + 2 * rhod * thd + a * c + (g - w_dd) * s
     r[1] = mp * rho * force
     f[0] = mp * c
     f[1] = -mp * rho * s
@@ -220,22 +290,55 @@ def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
     d[0, 1] = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
     d[1, 0] = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
     d[1, 1] = (
-        mp * rho**2 + gdt * (2 * mp * rho * std) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+        mp * rho**2 + gdt * (2 * mp * rho * rhod) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
     )
-    return load, m
+    return load, mc + mp
 
 
 @njit(**_INLINE)
 def _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    m, mp, g = par[P_M], par[P_MP], par[P_G]
+    mc, g = par[P_MC], par[P_G]
+    mp = _payload_mass(dr, j, par)
+    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
+    kr, cr = _rope_spring(dr, j, par, l)
     st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
-    rho = par[P_L] + st
+    rho, rhod, rhodd = l + st, ld + std, ldd + stdd
     s, c = np.sin(th), np.cos(th)
+    tension = kr * st + cr * std
     out[O_ANGLE], out[O_RATE] = th, thd
-    out[O_WHEEL] = m * (g - w_dd) - mp * (
-        stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c
-    )
-    out[O_ROPE] = par[P_K] * st + par[P_CR] * std
+    if dr[j, D_GROUNDED] > 0.0:
+        out[O_WHEEL] = mc * (g - w_dd) + tension
+    else:
+        out[O_WHEEL] = (mc + mp) * (g - w_dd) - mp * (
+            rhodd * c - 2 * rhod * thd * s - rho * thdd * s - rho * thd**2 * c
+        )
+    out[O_ROPE] = tension
+    out[O_DRIVE], out[O_DEPTH] = mc * a - tension * s, rho * c
+
+
+@njit(**_INLINE)
+def _elastic_events(w_dd, dr, j, u, v, acc, o, par):
+    """payloads.ElasticRopeBlock.events: (largest event function, its index)."""
+    mp = _payload_mass(dr, j, par)
+    kr, cr = _rope_spring(dr, j, par, par[P_L] + dr[j, D_DL])
+    taut = dr[j, D_SLACK] == 0.0
+    best, which = -np.inf, -1
+    if taut and dr[j, D_GROUNDED] > 0.0:
+        best, which = kr * u[o] + cr * v[o] - mp * par[P_G], 0
+    if taut and -u[o] > best:
+        best, which = -u[o], 1
+    if not taut and u[o] > best:
+        best, which = u[o], 2
+    return best, which
+
+
+@njit(**_INLINE)
+def _events(model, w_dd, dr, j, u, v, acc, o, par):
+    """Dispatch :data:`MODEL_IDS` -> the block's largest event function and its index
+    (``-inf, -1`` for a block without events)."""
+    if model == 3:
+        return _elastic_events(w_dd, dr, j, u, v, acc, o, par)
+    return -np.inf, -1
 
 
 @njit(**_INLINE)
@@ -345,7 +448,7 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d, a, y):
 def _run(
     model, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
     t, ds, de, on_span, restart,
-    first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
+    first_row, last_row, every, stop_row, gamma, beta, tol, max_iter, events_mode, initial_row,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
 ):  # fmt: skip
     """Integrate the steps of one chunk of the grid, carrying ``(u, vel, acc)`` in place.
@@ -477,11 +580,29 @@ def _run(
             if not converged:
                 counters[0], counters[1], counters[2] = j_out, NO_CONVERGENCE, step
                 return
+            if phase == 1 and events_mode != NO_EVENTS:
+                # The block's event functions at the step's end (solve/events.py); the step
+                # is not committed when one fires, so the caller can locate it inside.
+                direct, first, second = 0.0, 0.0, 0.0
+                for i in range(dof):
+                    u_new[i] = u_pred[i] + bdt2 * new[i]
+                    v_new[i] = v_pred[i] + gdt * new[i]
+                for i in range(n):
+                    direct += phi[i] * new[i]
+                    first += hq[i] * v_new[i]
+                    second += hk[i] * u_new[i]
+                c_end, which = _events(
+                    model, direct + (first + second), dr, step, u_new, v_new, new, n, par
+                )
+                info[1], info[2] = c_end, which
+                if events_mode == STOP_AT_EVENT and c_end > 0.0:
+                    counters[0], counters[1], counters[2] = j_out, EVENT, step
+                    return
             for i in range(dof):
                 acc[i] = new[i]
             if phase == 0:
-                if row != 0:
-                    continue  # a restart records nothing, except the initial state (row 0)
+                if row != initial_row:
+                    continue  # a restart records nothing, except the initial state
                 rec, tp = 0, t[0]
             else:
                 for i in range(dof):
@@ -537,6 +658,8 @@ def _run(
             extremes[E_MAX_MOMENT_CORRECTED] = max(extremes[E_MAX_MOMENT_CORRECTED], corrected)
             extremes[E_MIN_X] = min(extremes[E_MIN_X], xp)
             extremes[E_MAX_X] = max(extremes[E_MAX_X], xp)
+            extremes[E_MAX_DRIVE] = max(extremes[E_MAX_DRIVE], abs(out[O_DRIVE]))
+            extremes[E_MIN_ROPE] = min(extremes[E_MIN_ROPE], rope)
             # The outputs are checked here, once: a finite acceleration can still give an
             # overflowing load or moment (the sum is not finite if any term is not).
             if not np.isfinite(mid + under + angle + rate + wheel + rope + corrected):
@@ -555,6 +678,10 @@ def _run(
                 rows_h[j_out, 8] = wheel
                 rows_h[j_out, 9] = rope
                 rows_h[j_out, 10] = moment
+                rows_h[j_out, 11] = par[P_L] + dr[step, D_DL]
+                # the load's depth below the girder's line; run() turns it into the height
+                rows_h[j_out, 12] = under + out[O_DEPTH]
+                rows_h[j_out, 13] = out[O_DRIVE]
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
@@ -621,6 +748,8 @@ class KernelRun:
         Summary values over every step, keyed by summary key (:data:`EXTREME_KEYS`).
     newton_iterations : int
         Newton iterations of the whole run.
+    events : list of (float, str)
+        The events located inside steps: time (s) and name (``lift_off``, ``slack``, ...).
     """
 
     rows: np.ndarray
@@ -629,6 +758,7 @@ class KernelRun:
     u: np.ndarray
     extremes: dict
     newton_iterations: int
+    events: list = field(default_factory=list)
 
 
 def _fail(code: int, time: float, delta: float, settings: NewmarkSettings):
@@ -656,6 +786,7 @@ def _new_extremes() -> np.ndarray:
     e[E_MIN_WHEEL] = np.inf
     e[E_STOP_ANGLE : E_STOP_WDOT + 1] = np.nan
     e[E_MIN_X] = np.inf
+    e[E_MIN_ROPE] = np.inf
     return e
 
 
@@ -685,7 +816,7 @@ def _run_cases(
             tz[c], w2[c], k[c], s_mid[c], c_mid[c], c_static[c], span[c],
             t[p0:p1], ds[s0:s1], de[s0:s1], on_span[s0:s1], restart[s0:s1],
             first_row[c], last_row[c], every[c], stop_row[c],
-            gamma[c], beta[c], tol[c], max_iter[c],
+            gamma[c], beta[c], tol[c], max_iter[c], NO_EVENTS, 0,
             u[c], vel[c], acc[c], extremes[c], iterations[s0:s1],
             rows_h[r0:r1], rows_state[r0:r1], counters[c], info[c],
         )  # fmt: skip
@@ -704,6 +835,137 @@ class Job:
     settings: NewmarkSettings
     output_every: int = 1
     stop_time: float | None = None
+    rope: object = None
+    release: tuple[float, float] | None = None
+
+    @property
+    def stepped(self) -> bool:
+        """Whether the case runs through :func:`run` alone, not in a batch: a block with
+        events (they are located between compiled calls) or a hoist or release (drive
+        columns the batch does not sample)."""
+        return bool(self.model.block.EVENTS) or self.rope is not None or self.release is not None
+
+
+class _Stepper:
+    """Calls ``_run`` over a chunk of the grid and handles the block's events in Python.
+
+    ``_run`` stops before committing a step whose end fires an event (``EVENT``); the event
+    is then located inside the step (:func:`cranedyn.solve.events.locate`, each trial one
+    compiled step from copies of the state), the step is taken to it, the contact state
+    switches, and the rest of the step is integrated from a restart, recording the grid
+    point at its end as usual. The contact state enters ``_run`` through the drive rows'
+    contact columns.
+    """
+
+    def __init__(self, model, settings, output, last_row, every, extremes, counters, info):
+        self.model = model
+        self.consts = _parameters(model)
+        self.settings = settings
+        self.rows_h, self.rows_state = output
+        self.last_row, self.every = last_row, every
+        self.extremes, self.counters, self.info = extremes, counters, info
+        self.events_mode = STOP_AT_EVENT if model.block.EVENTS else NO_EVENTS
+        self.events: list[tuple[float, str]] = []
+        self.extra_iterations = 0
+
+    def _call(self, t, ds, de, on, restart, first_row, stop_row, mode, initial_row, state,
+              iterations, record=True):  # fmt: skip
+        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = self.consts
+        st = self.settings
+        u, vel, acc = state
+        if record:
+            rows_h, rows_state, extremes = self.rows_h, self.rows_state, self.extremes
+            every, last_row = self.every, self.last_row
+        else:  # a trial or a part step: no grid point, nothing recorded
+            rows_h, rows_state = self.rows_h[:0], self.rows_state[:0]
+            extremes, every, last_row = _new_extremes(), 1 << 62, -1
+            saved = int(self.counters[0])
+        _run(
+            model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
+            t, ds, de, on, restart,
+            first_row, last_row, every, stop_row, st.gamma, st.beta, st.tol, st.max_iter,
+            mode, initial_row, u, vel, acc, extremes, iterations, rows_h, rows_state,
+            self.counters, self.info,
+        )  # fmt: skip
+        if not record:
+            self.counters[0] = saved
+
+    def chunk(self, drive, first_row, stop_row, state, contact, iterations, initial_row=0):
+        """Integrate every step of ``drive`` (its first grid point has the global index
+        ``first_row``); returns the contact state at its end and fills ``iterations``."""
+        n = drive.n_steps
+        ds, de = drive.start.copy(), drive.end.copy()
+        restart = np.asarray(drive.restart, dtype=bool)
+        j = 0
+        while j < n:
+            ds[j:, D_GROUNDED], ds[j:, D_SLACK] = contact
+            de[j:, D_GROUNDED], de[j:, D_SLACK] = contact
+            self._call(
+                drive.t[j:], ds[j:], de[j:], drive.on_span[j:], restart[j:], first_row + j,
+                stop_row, self.events_mode, initial_row if j == 0 else -1, state,
+                iterations[j:],
+            )  # fmt: skip
+            status = int(self.counters[1])
+            if status == OK:
+                break
+            step = j + int(self.counters[2])
+            if status != EVENT:
+                _fail(status, float(drive.t[step + 1]), float(self.info[0]), self.settings)
+            contact = self._events_in_step(drive, ds, de, step, first_row, stop_row, state,
+                                           contact, iterations)  # fmt: skip
+            j = step + 1
+        return contact
+
+    def _trial(self, drive, t0, tau, start_row, contact, on, state):
+        """One compiled step of length ``tau`` (s) from ``t0`` on ``state`` (changed in
+        place), recording nothing: its end's largest event function, and the index."""
+        end = drive.inputs.rows(np.array([t0 + tau]), side=-1)
+        end[:, D_GROUNDED], end[:, D_SLACK] = contact
+        scratch = np.zeros(1, dtype=np.int64)
+        self._call(
+            np.array([t0, t0 + tau]), start_row, end, on, np.zeros(1, bool), 0, 1 << 62,
+            REPORT_EVENTS, -1, state, scratch, record=False,
+        )  # fmt: skip
+        if int(self.counters[1]) != OK:
+            _fail(int(self.counters[1]), t0 + tau, float(self.info[0]), self.settings)
+        self.extra_iterations += int(scratch[0])
+        return float(self.info[1]), int(self.info[2])
+
+    def _events_in_step(self, drive, ds, de, step, first_row, stop_row, state, contact, its):
+        """The step ``step`` of ``drive`` holds an event: locate it, take the step to it,
+        switch, and integrate the rest (which may hold another event)."""
+        t0, t1 = float(drive.t[step]), float(drive.t[step + 1])
+        on = drive.on_span[step : step + 1]
+        start_row = ds[step : step + 1].copy()
+        c_end = float(self.info[1])
+        while True:
+            fixed = (drive, t0, start_row, contact, on)
+            tau = locate(
+                lambda x, f=fixed: self._trial(f[0], f[1], x, f[2], f[3], f[4],
+                                               tuple(a.copy() for a in state))[0],
+                t1 - t0, c_end,
+            )  # fmt: skip
+            _, which = self._trial(drive, t0, tau, start_row, contact, on, state)
+            contact = self.model.block.switch(contact, which)
+            t0 += tau
+            self.events.append((t0, self.model.block.EVENTS[which]))
+            # The rest of the step, from a restart with the switched block.
+            start_row = drive.inputs.rows(np.array([t0]), side=+1)
+            start_row[:, D_GROUNDED], start_row[:, D_SLACK] = contact
+            rest_end = de[step : step + 1].copy()
+            rest_end[:, D_GROUNDED], rest_end[:, D_SLACK] = contact
+            self._call(
+                np.array([t0, t1]), start_row, rest_end, on, np.ones(1, bool), first_row + step,
+                stop_row, self.events_mode, -1, state, its[step : step + 1],
+            )  # fmt: skip
+            status = int(self.counters[1])
+            if status == OK:
+                return contact
+            if status != EVENT:
+                _fail(status, t1, float(self.info[0]), self.settings)
+            c_end = float(self.info[1])
+            # The next event is in the rest: its start carries the restarted acceleration,
+            # so the trials go on without a restart from the same start row.
 
 
 def run(
@@ -718,6 +980,8 @@ def run(
     stop_time: float | None = None,
     progress=None,
     chunk_steps: int = CHUNK_STEPS,
+    rope=None,
+    release: tuple[float, float] | None = None,
 ) -> KernelRun:
     """Integrate over a time grid, building its points and sampling the motion one chunk at
     a time: memory is the kept rows plus one chunk, whatever the duration.
@@ -743,17 +1007,62 @@ def run(
         ``progress(done_steps, total_steps)``, called after each chunk.
     chunk_steps : int
         Steps per chunk of sampled motion.
+    rope, release
+        The hoist's rope length and a release of part of the load, as
+        :meth:`~cranedyn.solve.reference.Drive.sample` takes them.
 
     Raises
     ------
     SimulationError
         As :func:`cranedyn.solve.reference.integrate`, with the same message.
     """
-    job = Job(model, motion, grid, span, u0, v0, settings, output_every, stop_time)
-    (outcome,) = run_many([job], progress, chunk_steps)
-    if isinstance(outcome, BaseException):
-        raise outcome
-    return outcome
+    n = grid.n_steps
+    every = int(output_every)
+    rows = output_rows(n, every)
+    duration = grid.duration
+    stops = stop_time is not None and stop_time <= duration
+    # The same "after the stop" test as Result.summary; the row is found chunk by chunk.
+    threshold = stop_threshold(stop_time, duration) if stops else np.inf
+    stop_row = n + 1
+    rows_h = np.empty((len(rows), 1 + len(HISTORY_COLUMNS)))
+    rows_state = np.empty((len(rows), 1, model.n_dof))
+    extremes = _new_extremes()
+    counters = np.zeros(3, dtype=np.int64)
+    info = np.zeros(3)
+    stepper = _Stepper(model, settings, (rows_h, rows_state), n, every, extremes, counters, info)
+    u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(model.n_dof)
+    contact = model.block.initial_contact(u[model.N :])
+    iterations = np.zeros(min(chunk_steps, n), dtype=np.int64)
+    total_iterations = 0
+    for lo in range(0, n, chunk_steps):
+        hi = min(lo + chunk_steps, n)
+        t = grid.points(lo, hi + 1)
+        drive = Drive.sample(motion, t, span, rope=rope, release=release)
+        # Drive.sample marks its first step as a restart; only a real breakpoint is one.
+        drive.restart[0] = lo == 0 or bool(np.isin(t[0], drive.inputs.breakpoints))
+        if stop_row > n and t[-1] >= threshold:
+            stop_row = lo + int(np.searchsorted(t, threshold, side="left"))
+        iterations[:] = 0
+        contact = stepper.chunk(drive, lo, stop_row, (u, vel, acc), contact, iterations)
+        total_iterations += int(iterations[: hi - lo].sum())
+        if progress is not None:
+            progress(hi, n)
+    summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes), strict=True))
+    if not stops:
+        for key in ("max_abs_swing_after_stop_rad", *STOP_STATE):
+            summary[key] = None
+    histories = {name: rows_h[:, j + 1] for j, name in enumerate(HISTORY_COLUMNS)}
+    depth = histories["load_height"]
+    histories["load_height"] = depth[0] - depth  # the rise from t = 0
+    return KernelRun(
+        rows=rows,
+        time=rows_h[:, 0],
+        histories=histories,
+        u=rows_state[:, 0, :],
+        extremes=summary,
+        newton_iterations=total_iterations + stepper.extra_iterations,
+        events=stepper.events,
+    )
 
 
 def run_many(
@@ -767,6 +1076,27 @@ def run_many(
     """
     if not jobs:
         return []
+    if any(job.stepped for job in jobs):
+        # The cases with events, a hoist or a release run one by one; the rest together.
+        out: list = [None] * len(jobs)
+        rest = [c for c, job in enumerate(jobs) if not job.stepped]
+        for c, job in enumerate(jobs):
+            if job.stepped:
+                try:
+                    out[c] = run(
+                        job.model, job.motion, job.grid, job.span, job.u0, job.v0,
+                        job.settings, job.output_every, job.stop_time, None, chunk_steps,
+                        job.rope, job.release,
+                    )  # fmt: skip
+                except SimulationError as exc:
+                    out[c] = exc
+        for c, outcome in zip(rest, run_many([jobs[c] for c in rest], None, chunk_steps),
+                              strict=True):  # fmt: skip
+            out[c] = outcome
+        if progress is not None:
+            total = sum(job.grid.n_steps for job in jobs)
+            progress(total, total)
+        return out
     count = len(jobs)
     params = [_parameters(job.model) for job in jobs]
     if len({(p[0], p[6].size) for p in params}) > 1:
@@ -857,11 +1187,14 @@ def run_many(
             for key in ("max_abs_swing_after_stop_rad", *STOP_STATE):
                 summary[key] = None
         mine_h = rows_h[row_at[c] : row_at[c + 1]]
+        histories = {name: mine_h[:, j + 1] for j, name in enumerate(HISTORY_COLUMNS)}
+        depth = histories["load_height"]
+        histories["load_height"] = depth[0] - depth  # the rise from t = 0
         out.append(
             KernelRun(
                 rows=rows[c],
                 time=mine_h[:, 0],
-                histories={name: mine_h[:, j + 1] for j, name in enumerate(HISTORY_COLUMNS)},
+                histories=histories,
                 u=rows_state[row_at[c] : row_at[c + 1], 0, :],
                 extremes=summary,
                 newton_iterations=int(iterations_total[c]),
@@ -882,21 +1215,25 @@ def integrate(
 
     Returns every step, like the reference; :func:`run` is the memory-lean path.
     """
-    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = _parameters(model)
     n, dof = drive.n_steps, model.n_dof
     rows_h = np.empty((n + 1, 1 + len(HISTORY_COLUMNS)))
     rows_state = np.empty((n + 1, 3, dof))
     counters = np.zeros(3, dtype=np.int64)
-    info = np.zeros(1)
+    info = np.zeros(3)
     iterations = np.zeros(n, dtype=np.int64)
+    stepper = _Stepper(model, settings, (rows_h, rows_state), n, 1, _new_extremes(), counters,
+                       info)  # fmt: skip
     u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(dof)
-    _run(
-        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
-        drive.t, drive.start, drive.end, drive.on_span, np.asarray(drive.restart, dtype=bool),
-        0, n, 1, n + 1, settings.gamma, settings.beta, settings.tol, settings.max_iter,
-        u, vel, acc, _new_extremes(), iterations, rows_h, rows_state, counters, info,
+    contact = model.block.initial_contact(u[model.N :])
+    stepper.chunk(drive, 0, n + 1, (u, vel, acc), contact, iterations)
+    # The contact state of each grid point: the initial one, switched at every event.
+    contact_all = np.empty((n + 1, 2))
+    contact_all[:] = contact
+    for time, name in stepper.events:
+        after = int(np.searchsorted(drive.t, time, side="right"))
+        contact = model.block.switch(contact, model.block.EVENTS.index(name))
+        contact_all[after:] = contact
+    return Trajectory(
+        rows_state[:, 0], rows_state[:, 1], rows_state[:, 2], iterations, contact_all,
+        stepper.events,
     )  # fmt: skip
-    if counters[1] != OK:
-        step = int(counters[2])
-        _fail(int(counters[1]), float(drive.t[step + 1]), float(info[0]), settings)
-    return Trajectory(rows_state[:, 0], rows_state[:, 1], rows_state[:, 2], iterations)

@@ -379,7 +379,18 @@ def _kernel_cases(scenarios: Sequence[Scenario], summary_only: bool) -> list[Any
         every = _rows_every(scenario, summary_only) or scenario.simulation.output_every
         span = scenario.girder.length
         jobs.append(
-            kernels.Job(model, motion, grid, span, u0, v0, settings, every, motion.stop_time)
+            kernels.Job(
+                model,
+                motion,
+                grid,
+                span,
+                u0,
+                v0,
+                settings,
+                every,
+                motion.stop_time,
+                **hoist_and_release(scenario),
+            )  # fmt: skip
         )
         members.append(i)
         setups.append(setup)
