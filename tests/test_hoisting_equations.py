@@ -100,7 +100,7 @@ def test_hoisted_residual_matches_lagrange(elastic):
             u[N_SYM] = abs(u[N_SYM]) * 0.05  # a taut rope: stretch > 0 (m)
         x, v, a = rng.uniform(0.5, 11.5), rng.normal(), rng.normal()
         l, ld, ldd = rng.uniform(2.0, 8.0), rng.normal(), rng.normal()
-        row = drive_row(x, v, a, l=l, ld=ld, ldd=ldd, mp=PARAMS["m_p"])
+        row = drive_row(x, v, a, dl=l - PARAMS["l0"], ld=ld, ldd=ldd)
         point = model.point(row, True)
         expected = lagrange(acc, u, vel, x, v, a, l, ld, ldd)
         scale = np.abs(expected).max()
@@ -118,7 +118,7 @@ def test_hoisted_jacobians_match_finite_differences(elastic):
     acc, u, vel = (rng.normal(scale=0.2, size=n) for _ in range(3))
     if elastic:
         u[N_SYM] = 0.02
-    point = model.point(drive_row(5.0, 0.7, -0.4, l=6.0, ld=-0.3, ldd=0.2, mp=PARAMS["m_p"]), True)
+    point = model.point(drive_row(5.0, 0.7, -0.4, dl=2.0, ld=-0.3, ldd=0.2), True)
     analytic = model.jacobians(acc, u, vel, point)
     h = 1e-6  # central differences: error ~ h² |R'''|, far below the 1e-6 tolerance
     # jacobians() gives (∂R/∂ü, ∂R/∂u̇, ∂R/∂u); residual() takes (ü, u, u̇)
