@@ -1,0 +1,103 @@
+"""Hoisting a swinging load: the adiabatic law and the energy balance with the hoist's work.
+
+- A pendulum whose length changes slowly keeps its action J = E / ω: with E ∝ m g l θ0² and
+  ω = √(g/l), the amplitude θ0 grows as l^(−3/4) when the rope shortens (Landau & Lifshitz,
+  Mechanics, §49). Raising from 20 m to 10 m multiplies it by 2^(3/4) = 1.682.
+- The crane's energy (girder, trolley, payload) changes by the hoist's work ∫ −T l̇ dt only
+  (trolley at rest, no damping), and Newmark's error in the balance falls as dt².
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import cranedyn
+from cranedyn.model.drive import D_LD
+from cranedyn.solve.simulate import INTEGRATORS, prepare
+
+G = 9.81
+
+
+def hoisting_pendulum(**changes) -> cranedyn.Scenario:
+    """A 5 t trolley at midspan with a 10 t pendulum swinging at 0.05 rad on a 20 m rope; a
+    rigid girder (k_girder / (m g / l) > 1e8) with one mode."""
+    data = {
+        "girder": {"length": 20.0, "youngs_modulus": 2.1e11, "density": 7850.0, "area": 0.02,
+                   "second_moment": 8.0e3},
+        "trolley": {"mass": 5000.0},
+        "payload": {"mass": 10000.0, "cable_length": 20.0, "initial_angle": 0.05},
+        "motion": {"profile": "none", "start": 10.0},
+        "hoist": {"profile": "constant", "speed": 0.005, "accel_time": 1.0, "distance": 10.0,
+                  "start_time": 30.0},
+        "simulation": {"model": "pendulum", "modes": 1, "dt": 0.01, "gravity": G,
+                       "duration": 2080.0},
+    }  # fmt: skip
+    scenario = cranedyn.load_scenario(data)
+    return scenario.replace(changes) if changes else scenario
+
+
+def test_slow_hoisting_swing_amplitude_follows_l_to_the_minus_three_quarters():
+    run = cranedyn.simulate(hoisting_pendulum())
+    t, theta, length = run.time, run["swing_angle"], run["rope_length"]
+    before = np.abs(theta[t < 30.0]).max()
+    after = np.abs(theta[t > 2035.0]).max()  # the hoist stops at 2031 s; 7 periods of 6.3 s
+    assert length[-1] == pytest.approx(10.0)
+    # l̇ T / l <= 0.005 x 6.3 / 10 = 0.3 % per period: the adiabatic law holds to that order
+    assert after / before == pytest.approx((10.0 / 20.0) ** -0.75, rel=0.01)
+
+
+def _energy_balance_error(dt: float) -> tuple[float, float]:
+    """(ΔE − W_hoist, W_hoist) in J for a fast hoist (0.5 m/s over 4 m) of a pendulum swinging
+    at 0.2 rad on a flexible girder, integrated with step ``dt``."""
+    scenario = hoisting_pendulum(**{
+        "girder.second_moment": 0.005, "simulation.modes": 3, "payload.initial_angle": 0.2,
+        "hoist.speed": 0.5, "hoist.accel_time": 1.0, "hoist.distance": 4.0,
+        "hoist.start_time": 0.5, "simulation.duration": 10.0, "simulation.dt": dt,
+    })  # fmt: skip
+    model, drive, u0, v0, settings, _ = prepare(scenario)
+    traj = INTEGRATORS["kernel"](model, drive, u0, v0, settings)
+    N = model.N
+    phi, _, _ = model.girder.shapes(10.0)
+    q, qd = traj.u[:, :N], traj.vel[:, :N]
+    th, thd = traj.u[:, N], traj.vel[:, N]
+    rows = np.concatenate([drive.start[:1], drive.end])
+    lengths = model.block.l + rows[:, 3]  # D_DL
+    ldot = rows[:, D_LD]
+    W, Wd = q @ phi, qd @ phi
+    m_b, omega = model.m_b, model.omega
+    girder = 0.5 * m_b * np.sum(qd**2 + (omega * q) ** 2, axis=1)
+    trolley = 0.5 * model.m_c * Wd**2 - model.m_c * G * W
+    xd = ldot * np.sin(th) + lengths * thd * np.cos(th)
+    zd = Wd + ldot * np.cos(th) - lengths * thd * np.sin(th)
+    payload = 0.5 * model.m_p * (xd**2 + zd**2) - model.m_p * G * (W + lengths * np.cos(th))
+    energy = girder + trolley + payload
+    # The hoist pulls the rope in with the force T: power −T l̇. T jumps with l̈ at the hoist's
+    # breakpoints, so each step's trapezoid takes T at its start from the right limit there
+    # (the acceleration restarted from the equations of motion), at its end from the left.
+    from cranedyn.solve.reference import initial_acceleration
+
+    def power(rows_, acc, u, vel):
+        points = model.points(rows_, np.ones(len(rows_), bool))
+        return -model.outputs(acc, u, vel, points)["rope_tension"] * rows_[:, D_LD]
+
+    acc_start = traj.acc[:-1].copy()
+    for k in np.flatnonzero(drive.restart):
+        point = model.point(drive.start[k], True)
+        acc_start[k] = initial_acceleration(model, traj.u[k], traj.vel[k], point)
+    p_start = power(drive.start, acc_start, traj.u[:-1], traj.vel[:-1])
+    p_end = power(drive.end, traj.acc[1:], traj.u[1:], traj.vel[1:])
+    work = np.concatenate([[0.0], np.cumsum(np.diff(drive.t) * (p_start + p_end) / 2)])
+    return float(np.abs(energy - energy[0] - work).max()), float(work[-1])
+
+
+def test_energy_changes_by_the_hoisting_work_with_a_second_order_error():
+    coarse, work = _energy_balance_error(2e-3)
+    fine, _ = _energy_balance_error(1e-3)
+    # raising 10 t by 4 m against gravity: about m g Δl = 3.9e5 J of work
+    assert work == pytest.approx(10000 * G * 4.0, rel=0.05)
+    assert coarse < 1e-4 * work
+    # Newmark (average acceleration) and the trapezoidal work are second order
+    assert coarse / fine == pytest.approx(4.0, rel=0.25)
