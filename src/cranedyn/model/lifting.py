@@ -5,7 +5,8 @@ force:
 
 - ``phi2_simulated``: max F from lift-off to the end of the run, / (m_p g). With the girder
   and the rope beating it grows with the run's length, so ``phi2_first_peak`` gives the first
-  local maximum of F after lift-off, / (m_p g);
+  peak: max F within one bounce period of the load after lift-off (:func:`bounce_period`),
+  / (m_p g);
 - ``lift_off_time_s``: when the rope force reaches the weight and the load leaves the floor
   (located inside the step by the integrator);
 - ``phi3_simulated``: min F from the release on, / (m_p g); 0 when the rope goes slack;
@@ -35,14 +36,19 @@ LIFTING_KEYS = (
 )
 
 
-def first_peak(values: np.ndarray) -> float | None:
-    """The first local maximum of a sampled signal (the first sample larger than the next
-    one after not falling), or None if the signal only rises."""
-    values = np.asarray(values, float)
-    if values.size < 2:
-        return None
-    falls = np.flatnonzero(values[1:] < values[:-1])
-    return float(values[falls[0]]) if falls.size else None
+def bounce_period(scenario, length: float) -> float:
+    """The period (s) of the load bouncing on the rope after lift-off, ``2π √(m_p / k)``, with
+    k the rope's stiffness at the rope length l (m) in series with the girder's static
+    stiffness under the trolley's start (N modes)."""
+    from ..motion import trolley_motion
+    from .girder import ModalGirder
+
+    p = scenario.payload
+    rope = p.rope_stiffness if p.rope_stiffness is not None else p.rope_falls * p.rope_EA / length
+    girder = ModalGirder.from_scenario(scenario)
+    phi, _, _ = girder.shapes(float(trolley_motion(scenario).evaluate(0.0).x))
+    flexibility = 1.0 / rope + float(np.sum(phi**2 / (girder.modal_mass * girder.omega**2)))
+    return 2 * np.pi * np.sqrt(p.mass * flexibility)
 
 
 def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
@@ -62,10 +68,13 @@ def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
     lift = extremes.get("lift_off_time_s")
     if s.payload.initial == "grounded" and lift is not None:
         out["lift_off_time_s"] = float(lift)
-        after = rope[t >= lift - scale]
-        out["phi2_simulated"] = float(after.max()) / weight
-        peak = first_peak(after)
-        out["phi2_first_peak"] = None if peak is None else peak / weight
+        after = t >= lift - scale
+        out["phi2_simulated"] = float(rope[after].max()) / weight
+        # The girder's own vibration ripples the force: its first local maximum need not be
+        # the load's. The first peak is the largest force within one bounce of the load.
+        length = float(np.interp(lift, t, h["rope_length"]))
+        first = after & (t <= lift + bounce_period(s, length))
+        out["phi2_first_peak"] = float(rope[first].max()) / weight
     if s.payload.release_time is not None:
         after = rope[t >= s.payload.release_time - scale]
         out["phi3_simulated"] = max(float(after.min()), 0.0) / weight
