@@ -88,7 +88,9 @@ class VerticalCrane:
         q, qd = y[:n], y[n : 2 * n]
         _, force = self.rope(t, y, taut)
         load = self.phi * (self.m_c * self.g + force)
-        qdd = self.mass_inv @ (load - self.m_b * (2 * self.zeta * self.omega * qd + self.omega**2 * q))
+        qdd = self.mass_inv @ (
+            load - self.m_b * (2 * self.zeta * self.omega * qd + self.omega**2 * q)
+        )
         zdd = 0.0 if grounded else self.g - force / self.mass(t)
         return np.concatenate([qd, qdd, [y[2 * n + 1], zdd]])
 
@@ -141,5 +143,7 @@ class VerticalCrane:
         t = np.concatenate(ts)
         states = np.concatenate(ys)
         taut_flags = np.concatenate(flags)
-        force = np.array([self.rope(ti, yi, fi)[1] for ti, yi, fi in zip(t, states, taut_flags)])
+        force = np.array(
+            [self.rope(ti, yi, fi)[1] for ti, yi, fi in zip(t, states, taut_flags, strict=True)]
+        )
         return t, states, force, lift_off

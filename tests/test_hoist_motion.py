@@ -33,7 +33,9 @@ def test_constant_profile_is_the_phase_by_phase_formula(sign):
     expected = 12.0 - sign * (12.0 - constant_hoist_by_hand(t, 12.0, 0.5, 2.0, 3.0, 1.5))
     np.testing.assert_allclose(hoist.evaluate(t).x, expected, rtol=0, atol=1e-12)
     # breakpoints: the move's phase ends, shifted by the start time, and t = 0
-    np.testing.assert_allclose(hoist.breakpoints, [0.0, 1.5, 3.5, 7.5, 9.5])  # t_c = d/v - t_a = 4 s
+    np.testing.assert_allclose(
+        hoist.breakpoints, [0.0, 1.5, 3.5, 7.5, 9.5]
+    )  # t_c = d/v - t_a = 4 s
     assert hoist.end_time == pytest.approx(9.5)
     assert hoist.extremes() == pytest.approx(sorted([12.0, 12.0 - sign * 3.0]))
 

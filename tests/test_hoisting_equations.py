@@ -49,7 +49,9 @@ def _lagrange(elastic: bool):
         + m_p * (xp.diff(t) ** 2 + zp.diff(t) ** 2) / 2
     )
     potential = (
-        sum(m_b * o**2 * qi**2 for o, qi in zip(om, q, strict=True)) / 2 - m_c * g * w - m_p * g * zp
+        sum(m_b * o**2 * qi**2 for o, qi in zip(om, q, strict=True)) / 2
+        - m_c * g * w
+        - m_p * g * zp
     )
     dissipation = sum(m_b * zeta * o * qi.diff(t) ** 2 for o, qi in zip(om, q, strict=True))
     coords = [*q, s, th] if elastic else [*q, th]
@@ -71,8 +73,10 @@ def _lagrange(elastic: bool):
         e.subs({u: u_s for u, u_s in zip(coords, uu, strict=True)}).subs({xc: X, lt: Lv})
         for e in eqs
     ]
-    values = {m_b: GIRDER.modal_mass, m_c: PARAMS["m_c"], m_p: PARAMS["m_p"], g: PARAMS["g"],
-              EA: PARAMS["EA"], c: PARAMS["c"], zeta: GIRDER.damping_ratio, L: GIRDER.length}  # fmt: skip
+    values = {
+        m_b: GIRDER.modal_mass, m_c: PARAMS["m_c"], m_p: PARAMS["m_p"], g: PARAMS["g"],
+        EA: PARAMS["EA"], c: PARAMS["c"], zeta: GIRDER.damping_ratio, L: GIRDER.length,
+    }  # fmt: skip
     values.update({o: val for o, val in zip(om, GIRDER.omega, strict=True)})
     fn = sp.lambdify([aa, uu, vv, X, V, A, Lv, Ld, Ldd], [e.subs(values) for e in eqs], "numpy")
     return lambda *args: np.array(fn(*args), dtype=float)

@@ -8,7 +8,6 @@ import cranedyn
 from cranedyn.errors import ScenarioError
 
 
-
 @pytest.fixture(scope="module")
 def lift_off():
     from scenario_keys import EXAMPLES as folder
@@ -59,13 +58,24 @@ def lift_off():
         ({"hoist.profile": "uniform"}, ["hoist.profile = 'uniform'", "none, constant, ramp"]),
         ({"hoist.sped": 0.1}, ["unknown key 'hoist.sped'", "did you mean 'hoist.speed'"]),
         (
-            {"hoist.profile": "table", "hoist.speed": None, "hoist.accel_time": None,
-             "hoist.distance": None, "hoist.times": [0.0, 2.0], "hoist.lengths": [11.0, 10.0]},
+            {
+                "hoist.profile": "table",
+                "hoist.speed": None,
+                "hoist.accel_time": None,
+                "hoist.distance": None,
+                "hoist.times": [0.0, 2.0],
+                "hoist.lengths": [11.0, 10.0],
+            },
             ["hoist.lengths[0] = 11.0", "payload.cable_length = 12.0"],
         ),  # fmt: skip
         (
-            {"motion.profile": "none", "hoist.profile": "none", "hoist.speed": None,
-             "hoist.accel_time": None, "hoist.distance": None},
+            {
+                "motion.profile": "none",
+                "hoist.profile": "none",
+                "hoist.speed": None,
+                "hoist.accel_time": None,
+                "hoist.distance": None,
+            },
             ["simulation.duration: missing", "nothing moves"],
         ),  # fmt: skip
     ],

@@ -130,6 +130,25 @@ class PayloadBlock:
         d = p.drive
         return self.l + d[..., D_DL], d[..., D_LD], d[..., D_LDD], self.m_p - d[..., D_RELEASED]
 
+    def _rigid_outputs(self, w_dd, p, felt) -> dict[str, np.ndarray]:
+        """Outputs of a load moving rigidly with the trolley, feeling the girder's
+        acceleration ``felt`` (Ẅ for ``mass``, 0 for ``force``): no swing, the drive force
+        ``(m_c + m_p) a`` and the rope's full length below the trolley."""
+        n = np.shape(w_dd)[0]
+        l, _, _, mp = self.rope(p)
+
+        def column(value):
+            return np.broadcast_to(np.asarray(value, float), (n,)).astype(float)
+
+        return {
+            "swing_angle": np.zeros(n),
+            "swing_rate": np.zeros(n),
+            "wheel_load": column((self.m_c + mp) * (self.g - felt)),
+            "rope_tension": column(mp * (self.g - felt)),
+            "drive_force": column((self.m_c + mp) * p.a),
+            "payload_depth": column(l),
+        }
+
     def _no_unknowns(self, load_w: float) -> BlockPartials:
         zero, none = np.zeros(0), np.zeros((0, 0))
         return BlockPartials(load_w, (zero, zero, zero), zero, (none, none, none))
@@ -148,16 +167,7 @@ class ForceBlock(PayloadBlock):
         return self._no_unknowns(0.0)
 
     def outputs(self, w_dd, y, yd, ydd, p):
-        n = np.shape(w_dd)[0]
-        l, _, _, mp = self.rope(p)
-        return {
-            "swing_angle": np.zeros(n),
-            "swing_rate": np.zeros(n),
-            "wheel_load": np.broadcast_to((self.m_c + mp) * self.g, (n,)).astype(float),
-            "rope_tension": np.broadcast_to(mp * self.g, (n,)).astype(float),
-            "drive_force": (self.m_c + mp) * p.a,
-            "payload_depth": np.broadcast_to(l, (n,)).astype(float),
-        }
+        return self._rigid_outputs(w_dd, p, 0.0)
 
 
 class MassBlock(PayloadBlock):
@@ -174,16 +184,7 @@ class MassBlock(PayloadBlock):
         return self._no_unknowns(-(self.m_c + mp))
 
     def outputs(self, w_dd, y, yd, ydd, p):
-        n = np.shape(w_dd)[0]
-        l, _, _, mp = self.rope(p)
-        return {
-            "swing_angle": np.zeros(n),
-            "swing_rate": np.zeros(n),
-            "wheel_load": (self.m_c + mp) * (self.g - w_dd),
-            "rope_tension": mp * (self.g - w_dd),
-            "drive_force": (self.m_c + mp) * p.a,
-            "payload_depth": np.broadcast_to(l, (n,)).astype(float),
-        }
+        return self._rigid_outputs(w_dd, p, w_dd)
 
 
 class PendulumBlock(PayloadBlock):

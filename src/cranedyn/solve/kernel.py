@@ -207,14 +207,24 @@ def _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out):
 
 
 @njit(**_INLINE)
-def _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    # payloads.PendulumBlock, written for the single unknown θ, with the hoist's l(t).
+def _pendulum_state(w_dd, dr, j, u, v, acc, o, par):
+    """The pendulum's inputs and state at one step: ``(m_c, g, m_p, a, l, l̇, l̈, θ, θ̇, θ̈,
+    sinθ, cosθ, P)`` with P the wheel load (payloads.PendulumBlock.load)."""
     mc, g = par[P_MC], par[P_G]
     mp = _payload_mass(dr, j, par)
     a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
     th, thd, thdd = u[o], v[o], acc[o]
     s, c = np.sin(th), np.cos(th)
     load = (mc + mp) * (g - w_dd) + mp * (l * (thdd * s + thd**2 * c) + 2 * ld * thd * s - ldd * c)
+    return mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load
+
+
+@njit(**_INLINE)
+def _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+    # payloads.PendulumBlock, written for the single unknown θ, with the hoist's l(t).
+    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(
+        w_dd, dr, j, u, v, acc, o, par
+    )
     r[0] = mp * l * (l * thdd + 2 * ld * thd + a * c + (g - w_dd) * s)
     e[0] = -mp * (
         l * s
@@ -228,16 +238,12 @@ def _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
 
 @njit(**_INLINE)
 def _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    mc, g = par[P_MC], par[P_G]
-    mp = _payload_mass(dr, j, par)
-    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
-    th, thd, thdd = u[o], v[o], acc[o]
-    s, c = np.sin(th), np.cos(th)
+    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(
+        w_dd, dr, j, u, v, acc, o, par
+    )
     tension = mp * (g * c - a * s - w_dd * c + l * thd**2 - ldd)
     out[O_ANGLE], out[O_RATE] = th, thd
-    out[O_WHEEL] = (mc + mp) * (g - w_dd) + mp * (
-        l * (thdd * s + thd**2 * c) + 2 * ld * thd * s - ldd * c
-    )
+    out[O_WHEEL] = load
     out[O_ROPE] = tension
     out[O_DRIVE], out[O_DEPTH] = mc * a - tension * s, l * c
 
@@ -252,15 +258,33 @@ def _rope_spring(dr, j, par, l):
 
 
 @njit(**_INLINE)
-def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    # payloads.ElasticRopeBlock for the unknowns (s, θ), with the hoist's l(t), the slack
-    # rope and the grounded load.
+def _elastic_state(w_dd, dr, j, u, v, acc, o, par):
+    """The elastic rope's inputs and state at one step: ``(m_c, g, m_p, a, k, c, s, θ, ṡ, θ̇,
+    θ̈, ρ, ρ̇, ρ̈, sinθ, cosθ, P)`` with k, c the rope's in the step (0 while slack) and P the
+    wheel load (payloads.ElasticRopeBlock.load)."""
     mc, g = par[P_MC], par[P_G]
     mp = _payload_mass(dr, j, par)
     a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
     kr, cr = _rope_spring(dr, j, par, l)
     st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
     rho, rhod, rhodd = l + st, ld + std, ldd + stdd
+    s, c = np.sin(th), np.cos(th)
+    if dr[j, D_GROUNDED] > 0.0:
+        load = mc * (g - w_dd) + kr * st + cr * std
+    else:
+        load = (mc + mp) * (g - w_dd) - mp * (
+            rhodd * c - 2 * rhod * thd * s - rho * thdd * s - rho * thd**2 * c
+        )
+    return mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load
+
+
+@njit(**_INLINE)
+def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+    # payloads.ElasticRopeBlock for the unknowns (s, θ), with the hoist's l(t), the slack
+    # rope and the grounded load.
+    mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load = _elastic_state(
+        w_dd, dr, j, u, v, acc, o, par
+    )
     if dr[j, D_GROUNDED] > 0.0:
         # on the floor: Ẅ + ρ̈ = 0, θ̈ = 0, P = m_c (g − Ẅ) + T
         r[0] = mp * (rhodd + w_dd)
@@ -270,11 +294,7 @@ def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
         f[0], f[1] = mp, 0.0
         d[0, 0], d[0, 1] = mp, 0.0
         d[1, 0], d[1, 1] = bdt2 * (2 * mp * rho * thdd), mp * rho**2
-        return mc * (g - w_dd) + kr * st + cr * std, mc
-    s, c = np.sin(th), np.cos(th)
-    load = (mc + mp) * (g - w_dd) - mp * (
-        rhodd * c - 2 * rhod * thd * s - rho * thdd * s - rho * thd**2 * c
-    )
+        return load, mc
     e[0] = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
     e[1] = -(
         mp * rho * s
@@ -297,21 +317,12 @@ def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
 
 @njit(**_INLINE)
 def _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    mc, g = par[P_MC], par[P_G]
-    mp = _payload_mass(dr, j, par)
-    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
-    kr, cr = _rope_spring(dr, j, par, l)
-    st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
-    rho, rhod, rhodd = l + st, ld + std, ldd + stdd
-    s, c = np.sin(th), np.cos(th)
+    mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load = _elastic_state(
+        w_dd, dr, j, u, v, acc, o, par
+    )
     tension = kr * st + cr * std
     out[O_ANGLE], out[O_RATE] = th, thd
-    if dr[j, D_GROUNDED] > 0.0:
-        out[O_WHEEL] = mc * (g - w_dd) + tension
-    else:
-        out[O_WHEEL] = (mc + mp) * (g - w_dd) - mp * (
-            rhodd * c - 2 * rhod * thd * s - rho * thdd * s - rho * thd**2 * c
-        )
+    out[O_WHEEL] = load
     out[O_ROPE] = tension
     out[O_DRIVE], out[O_DEPTH] = mc * a - tension * s, rho * c
 
