@@ -84,3 +84,14 @@ def test_decimated_output_keeps_the_factor_keys_of_every_step():
         ).summary()
         for key in ("lift_off_time_s", "max_drive_force_N", "min_rope_force_N"):
             assert thin[key] == pytest.approx(full[key], rel=1e-9), (integrator, key)
+
+
+def test_summary_only_runs_keep_the_factor_keys():
+    from cranedyn.solve.simulate import run_cases
+
+    for name in ("lift-off with slack rope", "release: slack and taut again"):
+        scenario = CASES[name]
+        (thin,) = run_cases([scenario], summary_only=True)
+        full = cranedyn.simulate(scenario).summary()
+        for key in ("phi2_simulated", "phi2_first_peak", "lift_off_time_s", "phi3_simulated"):
+            assert thin.summary()[key] == full[key], (name, key)

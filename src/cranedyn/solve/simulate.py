@@ -438,10 +438,15 @@ def _rows_every(scenario: Scenario, summary_only: bool) -> int | None:
 
 def _summary_needs_rows(scenario: Scenario) -> bool:
     """Whether the summary of a run is taken from its time histories: the fatigue count (with
-    a section modulus) and any design quantity the integrators do not take step by step."""
+    a section modulus), any design quantity the integrators do not take step by step, and
+    the lift-off and release factors (``phi2_*``, ``phi3_simulated``: from the rows after the
+    event)."""
     from ..result import STEP_EXTREMES
 
+    p = scenario.payload
     return (
         scenario.section_moduli() is not None
         or "max_midspan_moment_corrected_Nm" not in STEP_EXTREMES
+        or p.initial == "grounded"
+        or p.release_time is not None
     )
