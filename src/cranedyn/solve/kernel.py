@@ -1027,6 +1027,23 @@ def run(
     SimulationError
         As :func:`cranedyn.solve.reference.integrate`, with the same message.
     """
+    job = Job(model, motion, grid, span, u0, v0, settings, output_every, stop_time, rope, release)
+    if job.stepped:
+        return _run_stepped(job, progress, chunk_steps)
+    (outcome,) = run_many([job], progress, chunk_steps)
+    if isinstance(outcome, BaseException):
+        raise outcome
+    return outcome
+
+
+def _run_stepped(job: Job, progress=None, chunk_steps: int = CHUNK_STEPS) -> KernelRun:
+    """:func:`run` for a case with events, a hoist or a release: chunk by chunk through
+    :class:`_Stepper`, which locates the events between compiled calls."""
+    model, motion, grid, span = job.model, job.motion, job.grid, job.span
+    u0, v0, settings, output_every, stop_time = (
+        job.u0, job.v0, job.settings, job.output_every, job.stop_time
+    )  # fmt: skip
+    rope, release = job.rope, job.release
     n = grid.n_steps
     every = int(output_every)
     rows = output_rows(n, every)
@@ -1094,11 +1111,7 @@ def run_many(
         for c, job in enumerate(jobs):
             if job.stepped:
                 try:
-                    out[c] = run(
-                        job.model, job.motion, job.grid, job.span, job.u0, job.v0,
-                        job.settings, job.output_every, job.stop_time, None, chunk_steps,
-                        job.rope, job.release,
-                    )  # fmt: skip
+                    out[c] = _run_stepped(job, None, chunk_steps)
                 except SimulationError as exc:
                     out[c] = exc
         for c, outcome in zip(rest, run_many([jobs[c] for c in rest], None, chunk_steps),
