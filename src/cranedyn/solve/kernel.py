@@ -150,8 +150,9 @@ OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE, EVENT = 0, 1, 2, 3, 4
 NO_EVENTS, STOP_AT_EVENT, REPORT_EVENTS = 0, 1, 2
 
 #: steps per chunk: the motion is sampled one chunk at a time, so memory does not grow with
-#: the duration (a chunk's Drive and its temporaries are a few MB)
-CHUNK_STEPS = 1 << 14
+#: the duration (a chunk's Drive, nine drive columns at start and end, and its temporaries
+#: are a few MB; 8192 steps keep a one-hour run under 200 MB with the hoist columns)
+CHUNK_STEPS = 1 << 13
 
 
 # -- the payload blocks ---------------------------------------------------------------------
