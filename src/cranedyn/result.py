@@ -334,7 +334,8 @@ class Result:
         if "min_rope_tension_N" not in out:
             # from the kept rows (the integrators take it step by step when they know it),
             # placed beside the maximum
-            low = float(h["rope_tension"].min())
+            # (the same number as min_rope_force_N, which the kernel takes at every step)
+            low = float(self.extremes.get("min_rope_force_N", h["rope_tension"].min()))
             out = {
                 **{k: v for k, v in out.items()},
                 "min_rope_tension_N": low,
