@@ -103,14 +103,22 @@ def test_wheel_lift_off(short_qd300):
     assert "wheel_lift_off" not in codes(short_qd300)
 
 
-@pytest.mark.parametrize("model", ["pendulum", "elastic_pendulum"])
-def test_slack_rope(short_qd300, model):
+def test_slack_rope(short_qd300):
     # released at rest at θ = 2 rad: T = m_p g cos θ < 0 on a rigid support
-    high = short_qd300.replace(
-        {"payload.initial_angle": 2.0, "simulation.model": model, "payload.rope_EA": 2e9}
-    )
+    high = short_qd300.replace({"payload.initial_angle": 2.0, "simulation.model": "pendulum"})
     assert "slack_rope" in codes(high)
     assert "slack_rope" not in codes(high.replace({"payload.initial_angle": 0.5}))
+
+
+def test_an_elastic_rope_goes_slack_instead_of_pushing(short_qd300):
+    # the same release on the unilateral elastic rope: it goes slack (an event), never pushes
+    high = short_qd300.replace(
+        {"payload.initial_angle": 2.0, "simulation.model": "elastic_pendulum",
+         "payload.rope_EA": 2e9}
+    )  # fmt: skip
+    result = cranedyn.simulate(high)
+    assert "slack" in [name for _, name in result.stats["events"]]
+    assert result.summary()["min_rope_tension_N"] >= 0.0
 
 
 def test_deflection_limit_exceeded(short_qd300):
@@ -165,11 +173,11 @@ def test_the_reviews_tiny_step_is_refused_naming_output_every(qd300):
 
 def test_the_budget_is_configurable(qd300):
     small = {"simulation.memory_budget": 1e6}
-    with pytest.raises(ScenarioError, match="output_every >= 28"):
-        # 69 795 steps + 5 breakpoints at 16 (11 + 11 + 3) B per kept row: k = 28 keeps 2495
-        # rows (998 000 B), k = 27 2587 rows (1 034 800 B)
+    with pytest.raises(ScenarioError, match="output_every >= 32"):
+        # 69 795 steps + 5 breakpoints at 16 (14 + 11 + 3) B per kept row: k = 32 keeps 2183
+        # rows (978 000 B), k = 31 2253 rows (1 009 500 B)
         qd300.replace(small)
-    assert qd300.replace({**small, "simulation.output_every": 28})
+    assert qd300.replace({**small, "simulation.output_every": 32})
     with pytest.raises(ScenarioError, match="^simulation.integrator = 'reference' is not"):
         qd300.replace({**small, "simulation.integrator": "reference"})
     with pytest.raises(ScenarioError, match="raise simulation.memory_budget$"):
