@@ -55,7 +55,8 @@ def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
     """The keys of :data:`LIFTING_KEYS` for a :class:`~cranedyn.result.Result`.
 
     ``extremes`` holds what the integrator measured over every step (the located
-    ``lift_off_time_s``, and ``max_drive_force_N`` / ``min_rope_force_N`` where available).
+    ``lift_off_time_s``, and ``max_drive_force_N`` where available) and the summary's
+    ``min_rope_tension_N``: ``min_rope_force_N`` is that same number under the issue's name.
     """
     s = result.scenario
     t = np.asarray(result.time)
@@ -79,7 +80,7 @@ def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
         after = rope[t >= s.payload.release_time - scale]
         out["phi3_simulated"] = max(float(after.min()), 0.0) / weight
     out["max_drive_force_N"] = float(extremes.get("max_drive_force_N", drive.max()))
-    out["min_rope_force_N"] = float(extremes.get("min_rope_force_N", rope.min()))
+    out["min_rope_force_N"] = float(extremes["min_rope_tension_N"])
     accel = float(np.abs(h["trolley_acceleration"]).max())
     accel = float(extremes.get("max_abs_trolley_acceleration_m_s2", accel))
     if accel > 0:

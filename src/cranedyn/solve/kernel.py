@@ -30,23 +30,26 @@ Adding a payload block
 ----------------------
 Write, next to the blocks below (the contract is docs/model.md, "Payload blocks"):
 
-1. ``_<name>_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)``: for the girder
-   acceleration under the trolley ``w_dd``, the drive row ``dr[j]`` (columns
-   :data:`cranedyn.model.drive.DRIVE_COLUMNS`: ``dr[j, D_A]`` is the trolley's acceleration) and
-   the block's unknowns ``u[o:o + k]`` (rates ``v[o:]``, accelerations ``acc[o:]``), return the
-   wheel load ``P`` and ``α = −∂P/∂Ẅ``, and fill the residual ``r[i]``, ``e[j] = −dP/dy_j``,
-   ``f[i] = ∂r_i/∂Ẅ`` and ``d[i, j] = dr_i/dy_j``, where ``d/dy = ∂/∂ÿ + gdt ∂/∂ẏ + bdt2 ∂/∂y``
-   (the Newmark weights). They must match ``load``, ``residual`` and ``partials`` of the
-   block in :mod:`cranedyn.model.payloads` (the tests compare the two integrators to 1e-10).
-2. ``_<name>_outputs(w_dd, dr, j, u, v, acc, o, par, out)``: fill ``out`` (columns
-   :data:`BLOCK_OUTPUTS`) as the block's ``outputs``.
+1. ``_<name>_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)``: for the girder acceleration under
+   the trolley ``w_dd``, the drive row ``dv`` (a tuple in the order of
+   :data:`cranedyn.model.drive.DRIVE_COLUMNS`: ``dv[D_A]`` is the trolley's acceleration) and
+   the block's unknowns, rates and accelerations ``y, yd, ydd`` (tuples of :data:`MAX_BLOCK`
+   floats, zero past its k), return ``(P, α, r, e, f, d)``: the wheel load, ``α = −∂P/∂Ẅ``, the
+   residual ``r[i]``, ``e[j] = −dP/dy_j``, ``f[i] = ∂r_i/∂Ẅ`` and ``d[i][j] = dr_i/dy_j``,
+   where ``d/dy = ∂/∂ÿ + gdt ∂/∂ẏ + bdt2 ∂/∂y`` (the Newmark weights); r, e, f are tuples of
+   MAX_BLOCK floats and d a tuple of MAX_BLOCK such tuples, zero past k (``Z4``, ``Z44``). They
+   must match ``load``, ``residual`` and ``partials`` of the block in
+   :mod:`cranedyn.model.payloads` (``tests/test_payload_blocks.py`` compares them).
+2. ``_<name>_outputs(w_dd, dv, y, yd, ydd, par)``: return the tuple of :data:`BLOCK_OUTPUTS`,
+   as the block's ``outputs``.
 3. Give it the next id in :data:`MODEL_IDS` and one branch in ``_terms`` and ``_outputs``; if it
    needs constants of its own, list them in :data:`BLOCK_CONSTANTS` (they arrive in
    ``par[P_X:]``).
 4. Add it to the model lists of ``tests/test_kernel.py``: the equivalence tests then cover it.
 
-The blocks are ``inline="always"``: numba copies them into ``_run``, so the arrays they take
-cost no call and no reference counting there.
+Floats and tuples only cross into a block: numba reference-counts every array passed to a
+compiled call, and at every Newton iteration that bookkeeping costs more than the block's
+arithmetic (measured: array arguments made the loop 30-50 % slower).
 """
 
 from __future__ import annotations
@@ -92,7 +95,7 @@ BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c", "e
 # follows the rope length (k = n EA / l(t); 0 for a fixed k)
 P_K, P_CR, P_EA = P_X, P_X + 1, P_X + 2
 
-#: what a block's ``_outputs`` fills, in this order
+#: what a block's ``_outputs`` returns, in this order
 BLOCK_OUTPUTS = (
     "swing_angle",
     "swing_rate",
@@ -101,7 +104,6 @@ BLOCK_OUTPUTS = (
     "drive_force",
     "payload_depth",
 )
-O_ANGLE, O_RATE, O_WHEEL, O_ROPE, O_DRIVE, O_DEPTH = range(6)
 
 #: columns of the history rows, in the order of :data:`cranedyn.result.VARIABLES`
 HISTORY_COLUMNS = (
@@ -125,7 +127,7 @@ E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
 E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 E_STOP_ANGLE, E_STOP_RATE, E_STOP_WDOT = range(10, 13)  # the state at the stop (not extremes)
 E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESIGN_EXTREMES
-E_MAX_DRIVE, E_MIN_ROPE = 16, 17
+E_MIN_ROPE, E_MAX_DRIVE = 16, 17
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = STEP_EXTREMES
@@ -158,119 +160,127 @@ CHUNK_STEPS = 1 << 13
 # -- the payload blocks ---------------------------------------------------------------------
 # Every block couples to the girder only through the girder acceleration under the trolley,
 # Ẅ = φᵀq̈ + h: the girder rows are m_b(q̈ + 2ζωq̇ + ω²q) − φ P with P the wheel load, and the
-# block adds its k unknowns y (θ for the pendulum) at u[o:o + k]. ``_<name>_terms`` returns
+# block adds its k unknowns y (θ for the pendulum) after the girder's. A block is two scalar
+# functions; everything crosses the call as floats and tuples of floats, so nothing is
+# reference-counted (arrays would be, at every Newton iteration). They take
+#
+#   w_dd            the girder acceleration under the trolley Ẅ (m/s²)
+#   dv              the drive row, a tuple of len(DRIVE_COLUMNS) floats (dv[D_A] = a)
+#   y, yd, ydd      the block's unknowns, rates and accelerations: tuples of MAX_BLOCK floats,
+#                   zero past the block's k
+#   gdt, bdt2       the Newmark weights γΔt, βΔt² (both 0 in the restart solve)
+#   par             the constants (P_*)
+#
+# and ``_<name>_terms`` returns ``(P, alpha, r, e, f, d)``:
 #
 #   P        the wheel load (N)
 #   alpha    −∂P/∂Ẅ (kg)
+#   r[i]     the block's residuals                                      (MAX_BLOCK floats)
+#   e[j]     −dP/dy_j, d/dy = ∂/∂ÿ + γΔt ∂/∂ẏ + βΔt² ∂/∂y                (MAX_BLOCK floats)
+#   f[i]     ∂r_i/∂Ẅ                                                     (MAX_BLOCK floats)
+#   d[i][j]  dr_i/dy_j, with the same Newmark weights          (MAX_BLOCK tuples of MAX_BLOCK)
 #
-# and fills
-#
-#   r[i]     the block's residuals
-#   e[j]     −∂P/∂y_j, combined with the Newmark weights (∂/∂ÿ + γΔt ∂/∂ẏ + βΔt² ∂/∂y)
-#   f[i]     ∂r_i/∂Ẅ
-#   d[i, j]  ∂r_i/∂y_j, combined with the Newmark weights
-#
-# ``_<name>_outputs`` fills ``out`` (:data:`BLOCK_OUTPUTS`; the wheel load before the on-span
-# mask).
+# padded with zeros past k (Z4, Z44). ``_<name>_outputs`` returns the tuple of
+# :data:`BLOCK_OUTPUTS` (the wheel load before the on-span mask).
+Z4 = (0.0,) * MAX_BLOCK
+Z44 = (Z4,) * MAX_BLOCK
 
 
-@njit(**_INLINE)
-def _payload_mass(dr, j, par):
+@njit(**_JIT)
+def _payload_mass(dv, par):
     """The payload mass left after any release (kg): ``m_p − released``."""
-    return par[P_MP] - dr[j, D_RELEASED]
+    return par[P_MP] - dv[D_RELEASED]
 
 
-@njit(**_INLINE)
-def _force_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    return (par[P_MC] + _payload_mass(dr, j, par)) * par[P_G], 0.0
+@njit(**_JIT)
+def _force_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    return (par[P_MC] + _payload_mass(dv, par)) * par[P_G], 0.0, Z4, Z4, Z4, Z44
 
 
-@njit(**_INLINE)
-def _force_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    mp = _payload_mass(dr, j, par)
-    out[O_ANGLE], out[O_RATE] = 0.0, 0.0
-    out[O_WHEEL], out[O_ROPE] = (par[P_MC] + mp) * par[P_G], mp * par[P_G]
-    out[O_DRIVE], out[O_DEPTH] = (par[P_MC] + mp) * dr[j, D_A], par[P_L] + dr[j, D_DL]
+@njit(**_JIT)
+def _force_outputs(w_dd, dv, y, yd, ydd, par):
+    mp = _payload_mass(dv, par)
+    m, g = par[P_MC] + mp, par[P_G]
+    return 0.0, 0.0, m * g, mp * g, m * dv[D_A], par[P_L] + dv[D_DL]
 
 
-@njit(**_INLINE)
-def _mass_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    m = par[P_MC] + _payload_mass(dr, j, par)
-    return m * (par[P_G] - w_dd), m
+@njit(**_JIT)
+def _mass_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    m = par[P_MC] + _payload_mass(dv, par)
+    return m * (par[P_G] - w_dd), m, Z4, Z4, Z4, Z44
 
 
-@njit(**_INLINE)
-def _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    g, mp = par[P_G], _payload_mass(dr, j, par)
-    out[O_ANGLE], out[O_RATE] = 0.0, 0.0
-    out[O_WHEEL], out[O_ROPE] = (par[P_MC] + mp) * (g - w_dd), mp * (g - w_dd)
-    out[O_DRIVE], out[O_DEPTH] = (par[P_MC] + mp) * dr[j, D_A], par[P_L] + dr[j, D_DL]
+@njit(**_JIT)
+def _mass_outputs(w_dd, dv, y, yd, ydd, par):
+    mp = _payload_mass(dv, par)
+    m, g = par[P_MC] + mp, par[P_G]
+    return 0.0, 0.0, m * (g - w_dd), mp * (g - w_dd), m * dv[D_A], par[P_L] + dv[D_DL]
 
 
-@njit(**_INLINE)
-def _pendulum_state(w_dd, dr, j, u, v, acc, o, par):
+@njit(**_JIT)
+def _pendulum_state(w_dd, dv, y, yd, ydd, par):
     """The pendulum's inputs and state at one step: ``(m_c, g, m_p, a, l, l̇, l̈, θ, θ̇, θ̈,
     sinθ, cosθ, P)`` with P the wheel load (payloads.PendulumBlock.load)."""
     mc, g = par[P_MC], par[P_G]
-    mp = _payload_mass(dr, j, par)
-    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
-    th, thd, thdd = u[o], v[o], acc[o]
+    mp = _payload_mass(dv, par)
+    a, l, ld, ldd = dv[D_A], par[P_L] + dv[D_DL], dv[D_LD], dv[D_LDD]
+    th, thd, thdd = y[0], yd[0], ydd[0]
     s, c = np.sin(th), np.cos(th)
     load = (mc + mp) * (g - w_dd) + mp * (l * (thdd * s + thd**2 * c) + 2 * ld * thd * s - ldd * c)
     return mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load
 
 
-@njit(**_INLINE)
-def _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+@njit(**_JIT)
+def _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.PendulumBlock, written for the single unknown θ, with the hoist's l(t).
-    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(
-        w_dd, dr, j, u, v, acc, o, par
-    )
-    r[0] = mp * l * (l * thdd + 2 * ld * thd + a * c + (g - w_dd) * s)
-    e[0] = -mp * (
+    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(w_dd, dv, y, yd, ydd, par)
+    r1 = mp * l * (l * thdd + 2 * ld * thd + a * c + (g - w_dd) * s)
+    e1 = -mp * (
         l * s
         + gdt * (2 * l * thd * c + 2 * ld * s)
         + bdt2 * (l * (thdd * c - thd**2 * s) + 2 * ld * thd * c + ldd * s)
     )
-    f[0] = -mp * l * s
-    d[0, 0] = mp * l**2 + gdt * (2 * mp * l * ld) + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
-    return load, mc + mp
-
-
-@njit(**_INLINE)
-def _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out):
-    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(
-        w_dd, dr, j, u, v, acc, o, par
+    f1 = -mp * l * s
+    d11 = mp * l**2 + gdt * (2 * mp * l * ld) + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
+    return (
+        load,
+        mc + mp,
+        (r1, 0.0, 0.0, 0.0),
+        (e1, 0.0, 0.0, 0.0),
+        (f1, 0.0, 0.0, 0.0),
+        ((d11, 0.0, 0.0, 0.0), Z4, Z4, Z4),
     )
+
+
+@njit(**_JIT)
+def _pendulum_outputs(w_dd, dv, y, yd, ydd, par):
+    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(w_dd, dv, y, yd, ydd, par)
     tension = mp * (g * c - a * s - w_dd * c + l * thd**2 - ldd)
-    out[O_ANGLE], out[O_RATE] = th, thd
-    out[O_WHEEL] = load
-    out[O_ROPE] = tension
-    out[O_DRIVE], out[O_DEPTH] = mc * a - tension * s, l * c
+    return th, thd, load, tension, mc * a - tension * s, l * c
 
 
-@njit(**_INLINE)
-def _rope_spring(dr, j, par, l):
+@njit(**_JIT)
+def _rope_spring(dv, par, l):
     """The rope's effective stiffness k (N/m) and damping c (N s/m) in the step: n EA / l (or
     the fixed k) and c while taut, both 0 while slack."""
-    taut = 1.0 - dr[j, D_SLACK]
+    taut = 1.0 - dv[D_SLACK]
     k = par[P_K] if par[P_EA] == 0.0 else par[P_EA] / l
     return taut * k, taut * par[P_CR]
 
 
-@njit(**_INLINE)
-def _elastic_state(w_dd, dr, j, u, v, acc, o, par):
+@njit(**_JIT)
+def _elastic_state(w_dd, dv, y, yd, ydd, par):
     """The elastic rope's inputs and state at one step: ``(m_c, g, m_p, a, k, c, s, θ, ṡ, θ̇,
     θ̈, ρ, ρ̇, ρ̈, sinθ, cosθ, P)`` with k, c the rope's in the step (0 while slack) and P the
     wheel load (payloads.ElasticRopeBlock.load)."""
     mc, g = par[P_MC], par[P_G]
-    mp = _payload_mass(dr, j, par)
-    a, l, ld, ldd = dr[j, D_A], par[P_L] + dr[j, D_DL], dr[j, D_LD], dr[j, D_LDD]
-    kr, cr = _rope_spring(dr, j, par, l)
-    st, th, std, thd, stdd, thdd = u[o], u[o + 1], v[o], v[o + 1], acc[o], acc[o + 1]
+    mp = _payload_mass(dv, par)
+    a, l, ld, ldd = dv[D_A], par[P_L] + dv[D_DL], dv[D_LD], dv[D_LDD]
+    kr, cr = _rope_spring(dv, par, l)
+    st, th, std, thd, stdd, thdd = y[0], y[1], yd[0], yd[1], ydd[0], ydd[1]
     rho, rhod, rhodd = l + st, ld + std, ldd + stdd
     s, c = np.sin(th), np.cos(th)
-    if dr[j, D_GROUNDED] > 0.0:
+    if dv[D_GROUNDED] > 0.0:
         load = mc * (g - w_dd) + kr * st + cr * std
     else:
         load = (mc + mp) * (g - w_dd) - mp * (
@@ -279,155 +289,153 @@ def _elastic_state(w_dd, dr, j, u, v, acc, o, par):
     return mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load
 
 
-@njit(**_INLINE)
-def _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
+@njit(**_JIT)
+def _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.ElasticRopeBlock for the unknowns (s, θ), with the hoist's l(t), the slack
     # rope and the grounded load.
     mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load = _elastic_state(
-        w_dd, dr, j, u, v, acc, o, par
+        w_dd, dv, y, yd, ydd, par
     )
-    if dr[j, D_GROUNDED] > 0.0:
+    if dv[D_GROUNDED] > 0.0:
         # on the floor: Ẅ + ρ̈ = 0, θ̈ = 0, P = m_c (g − Ẅ) + T
-        r[0] = mp * (rhodd + w_dd)
-        r[1] = mp * rho**2 * thdd
-        e[0] = -(gdt * cr + bdt2 * kr)
-        e[1] = 0.0
-        f[0], f[1] = mp, 0.0
-        d[0, 0], d[0, 1] = mp, 0.0
-        d[1, 0], d[1, 1] = bdt2 * (2 * mp * rho * thdd), mp * rho**2
-        return load, mc
-    e[0] = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
-    e[1] = -(
+        return (
+            load,
+            mc,
+            (mp * (rhodd + w_dd), mp * rho**2 * thdd, 0.0, 0.0),
+            (-(gdt * cr + bdt2 * kr), 0.0, 0.0, 0.0),
+            (mp, 0.0, 0.0, 0.0),
+            ((mp, 0.0, 0.0, 0.0), (bdt2 * (2 * mp * rho * thdd), mp * rho**2, 0.0, 0.0), Z4, Z4),
+        )
+    e1 = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
+    e2 = -(
         mp * rho * s
         + gdt * (mp * (2 * rhod * s + 2 * rho * thd * c))
         + bdt2 * (mp * (rhodd * s + 2 * rhod * thd * c + rho * thdd * c - rho * thd**2 * s))
     )
-    r[0] = mp * (rhodd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
+    r1 = mp * (rhodd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
     force = rho * thdd + 2 * rhod * thd + a * c + (g - w_dd) * s
-    r[1] = mp * rho * force
-    f[0] = mp * c
-    f[1] = -mp * rho * s
-    d[0, 0] = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
-    d[0, 1] = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
-    d[1, 0] = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
-    d[1, 1] = (
-        mp * rho**2 + gdt * (2 * mp * rho * rhod) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+    r2 = mp * rho * force
+    f1 = mp * c
+    f2 = -mp * rho * s
+    d11 = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
+    d12 = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
+    d21 = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
+    d22 = mp * rho**2 + gdt * (2 * mp * rho * rhod) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+    return (
+        load,
+        mc + mp,
+        (r1, r2, 0.0, 0.0),
+        (e1, e2, 0.0, 0.0),
+        (f1, f2, 0.0, 0.0),
+        ((d11, d12, 0.0, 0.0), (d21, d22, 0.0, 0.0), Z4, Z4),
     )
-    return load, mc + mp
 
 
-@njit(**_INLINE)
-def _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out):
+@njit(**_JIT)
+def _elastic_outputs(w_dd, dv, y, yd, ydd, par):
     mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load = _elastic_state(
-        w_dd, dr, j, u, v, acc, o, par
+        w_dd, dv, y, yd, ydd, par
     )
     tension = kr * st + cr * std
-    out[O_ANGLE], out[O_RATE] = th, thd
-    out[O_WHEEL] = load
-    out[O_ROPE] = tension
-    out[O_DRIVE], out[O_DEPTH] = mc * a - tension * s, rho * c
+    return th, thd, load, tension, mc * a - tension * s, rho * c
 
 
-@njit(**_INLINE)
-def _elastic_events(w_dd, dr, j, u, v, acc, o, par):
+@njit(**_JIT)
+def _elastic_events(w_dd, dv, y, yd, ydd, par):
     """payloads.ElasticRopeBlock.events: (largest event function, its index)."""
-    mp = _payload_mass(dr, j, par)
-    kr, cr = _rope_spring(dr, j, par, par[P_L] + dr[j, D_DL])
-    taut = dr[j, D_SLACK] == 0.0
+    mp = _payload_mass(dv, par)
+    kr, cr = _rope_spring(dv, par, par[P_L] + dv[D_DL])
+    taut = dv[D_SLACK] == 0.0
     best, which = -np.inf, -1
-    if taut and dr[j, D_GROUNDED] > 0.0:
-        best, which = kr * u[o] + cr * v[o] - mp * par[P_G], 0
-    if taut and -u[o] > best:
-        best, which = -u[o], 1
-    if not taut and u[o] > best:
-        best, which = u[o], 2
+    if taut and dv[D_GROUNDED] > 0.0:
+        best, which = kr * y[0] + cr * yd[0] - mp * par[P_G], 0
+    if taut and -y[0] > best:
+        best, which = -y[0], 1
+    if not taut and y[0] > best:
+        best, which = y[0], 2
     return best, which
 
 
 @njit(**_INLINE)
-def _events(model, w_dd, dr, j, u, v, acc, o, par):
+def _terms(model, w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    """Dispatch :data:`MODEL_IDS` -> the block's ``(P, α, r, e, f, d)``."""
+    if model == 0:
+        return _force_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    if model == 1:
+        return _mass_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    if model == 2:
+        return _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    return _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+
+
+@njit(**_INLINE)
+def _outputs(model, w_dd, dv, y, yd, ydd, par):
+    """Dispatch :data:`MODEL_IDS` -> the block's outputs (:data:`BLOCK_OUTPUTS`)."""
+    if model == 0:
+        return _force_outputs(w_dd, dv, y, yd, ydd, par)
+    if model == 1:
+        return _mass_outputs(w_dd, dv, y, yd, ydd, par)
+    if model == 2:
+        return _pendulum_outputs(w_dd, dv, y, yd, ydd, par)
+    return _elastic_outputs(w_dd, dv, y, yd, ydd, par)
+
+
+@njit(**_INLINE)
+def _events(model, w_dd, dv, y, yd, ydd, par):
     """Dispatch :data:`MODEL_IDS` -> the block's largest event function and its index
     (``-inf, -1`` for a block without events)."""
     if model == 3:
-        return _elastic_events(w_dd, dr, j, u, v, acc, o, par)
+        return _elastic_events(w_dd, dv, y, yd, ydd, par)
     return -np.inf, -1
 
 
+# Inlined into the step loop (numba IR inlining, straight-line code), so the arrays they read
+# add no call and no reference counting there.
 @njit(**_INLINE)
-def _terms(model, w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d):
-    """Dispatch :data:`MODEL_IDS` -> the block's ``(P, α)``, filling r, e, f, d."""
-    if model == 0:
-        return _force_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
-    if model == 1:
-        return _mass_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
-    if model == 2:
-        return _pendulum_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
-    return _elastic_terms(w_dd, dr, j, u, v, acc, o, gdt, bdt2, par, r, e, f, d)
+def _drive(dr, j):
+    """Row ``j`` of the drive rows as a tuple, in the order of DRIVE_COLUMNS (one entry per
+    column: extend it with the columns)."""
+    return (
+        dr[j, D_X],
+        dr[j, D_V],
+        dr[j, D_A],
+        dr[j, D_DL],
+        dr[j, D_LD],
+        dr[j, D_LDD],
+        dr[j, D_RELEASED],
+        dr[j, D_GROUNDED],
+        dr[j, D_SLACK],
+    )
 
 
 @njit(**_INLINE)
-def _outputs(model, w_dd, dr, j, u, v, acc, o, par, out):
-    """Dispatch :data:`MODEL_IDS` -> the block's outputs, into ``out``."""
-    if model == 0:
-        _force_outputs(w_dd, dr, j, u, v, acc, o, par, out)
-    elif model == 1:
-        _mass_outputs(w_dd, dr, j, u, v, acc, o, par, out)
-    elif model == 2:
-        _pendulum_outputs(w_dd, dr, j, u, v, acc, o, par, out)
-    else:
-        _elastic_outputs(w_dd, dr, j, u, v, acc, o, par, out)
+def _padded(w, n):
+    """``w[n:n + MAX_BLOCK]`` as a tuple, for a vector padded with zeros past the block."""
+    return w[n], w[n + 1], w[n + 2], w[n + 3]
+
+
+@njit(**_INLINE)
+def _unknowns(w, n, nb):
+    """The block's entries of a state vector ``w`` (after the n girder coordinates) as a tuple
+    of MAX_BLOCK floats, zero past its ``nb``."""
+    return (
+        w[n] if nb > 0 else 0.0,
+        w[n + 1] if nb > 1 else 0.0,
+        w[n + 2] if nb > 2 else 0.0,
+        w[n + 3] if nb > 3 else 0.0,
+    )
 
 
 # -- the girder loop ------------------------------------------------------------------------
-@njit(**_INLINE)
-def _shapes(k, x, on_span, phi, dphi, ddphi):
-    """φ, φ', φ'' at x by the angle-addition recurrence (zero off the span); True if the load
-    is on the girder. With φ_1 = sin(kx) exactly 0 every φ_i is 0: the load is then off the
-    girder (model.drive.LoadPoint.on_span tests φ != 0 in the same way)."""
-    n = k.size
-    loaded = False
-    if on_span:
-        s1, c1 = np.sin(k[0] * x), np.cos(k[0] * x)
-        loaded = s1 != 0.0
-        sn, cn = s1, c1
-        for i in range(n):
-            phi[i] = sn
-            dphi[i] = k[i] * cn
-            ddphi[i] = -(k[i] * k[i]) * sn
-            sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
-    else:
-        for i in range(n):
-            phi[i] = 0.0
-            dphi[i] = 0.0
-            ddphi[i] = 0.0
-    return loaded
-
-
-@njit(**_INLINE)
-def _border_solve(nb, s, sigma, rho, r, e, f, d, a, y):
-    """The block's Newton update y (first ``nb`` entries) from its Schur complement
-    ``(d − f eᵀ σ/s) y = −r − f ρ/s``; returns ``eᵀy``. One and two unknowns by closed form,
-    three and four by Gaussian elimination with partial pivoting (``a`` is work space,
-    shape (MAX_BLOCK, MAX_BLOCK + 1))."""
-    if nb == 0:
-        return 0.0
-    if nb == 1:
-        y[0] = (-r[0] - f[0] * rho / s) / (d[0, 0] - f[0] * e[0] * sigma / s)
-        return e[0] * y[0]
-    if nb == 2:
-        a11 = d[0, 0] - f[0] * e[0] * sigma / s
-        a12 = d[0, 1] - f[0] * e[1] * sigma / s
-        a21 = d[1, 0] - f[1] * e[0] * sigma / s
-        a22 = d[1, 1] - f[1] * e[1] * sigma / s
-        g1 = -r[0] - f[0] * rho / s
-        g2 = -r[1] - f[1] * rho / s
-        det = a11 * a22 - a12 * a21
-        y[0] = (g1 * a22 - a12 * g2) / det
-        y[1] = (a11 * g2 - a21 * g1) / det
-        return e[0] * y[0] + e[1] * y[1]
+@njit(**_JIT)
+def _border_elimination(nb, s, sigma, rho, r, e, f, d):
+    """:func:`_border_solve` for three and four unknowns: Gaussian elimination with partial
+    pivoting. A call of its own, with its own work array: only blocks that large pay for it."""
+    a = np.zeros((MAX_BLOCK, MAX_BLOCK + 1))
+    y = np.zeros(MAX_BLOCK)
     for i in range(nb):
         for jj in range(nb):
-            a[i, jj] = d[i, jj] - f[i] * e[jj] * sigma / s
+            a[i, jj] = d[i][jj] - f[i] * e[jj] * sigma / s
         a[i, nb] = -r[i] - f[i] * rho / s
     for col in range(nb):
         pivot = col
@@ -441,15 +449,40 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d, a, y):
             ratio = a[i, col] / a[col, col]
             for jj in range(col, nb + 1):
                 a[i, jj] -= ratio * a[col, jj]
-    ey = 0.0
     for i in range(nb - 1, -1, -1):
         acc = a[i, nb]
         for jj in range(i + 1, nb):
             acc -= a[i, jj] * y[jj]
         y[i] = acc / a[i, i]
+    return y[0], y[1], y[2], y[3]
+
+
+@njit(**_INLINE)
+def _border_solve(nb, s, sigma, rho, r, e, f, d):
+    """The block's Newton update from its Schur complement ``(d − f eᵀ σ/s) y = −r − f ρ/s``:
+    ``(eᵀy, y)``, y a tuple of MAX_BLOCK floats (zero past ``nb``). One and two unknowns by
+    closed form, three and four by :func:`_border_elimination`."""
+    if nb == 0:
+        return 0.0, Z4
+    if nb == 1:
+        y1 = (-r[0] - f[0] * rho / s) / (d[0][0] - f[0] * e[0] * sigma / s)
+        return e[0] * y1, (y1, 0.0, 0.0, 0.0)
+    if nb == 2:
+        a11 = d[0][0] - f[0] * e[0] * sigma / s
+        a12 = d[0][1] - f[0] * e[1] * sigma / s
+        a21 = d[1][0] - f[1] * e[0] * sigma / s
+        a22 = d[1][1] - f[1] * e[1] * sigma / s
+        g1 = -r[0] - f[0] * rho / s
+        g2 = -r[1] - f[1] * rho / s
+        det = a11 * a22 - a12 * a21
+        ya = (g1 * a22 - a12 * g2) / det
+        yb = (a11 * g2 - a21 * g1) / det
+        return e[0] * ya + e[1] * yb, (ya, yb, 0.0, 0.0)
+    y = _border_elimination(nb, s, sigma, rho, r, e, f, d)
+    ey = 0.0
     for i in range(nb):
         ey += e[i] * y[i]
-    return ey
+    return ey, y
 
 
 # One function on purpose: numba reference-counts every array passed to a compiled call, and at
@@ -471,7 +504,9 @@ def _run(
     last are written to ``rows_h`` (time and :data:`HISTORY_COLUMNS`) and ``rows_state`` (u, and
     vel and acc if it has room), and the running ``extremes`` are updated at every row. On
     failure ``counters[1]`` holds the status code, ``counters[2]`` the local step and
-    ``info[0]`` the last ``|Δü|``.
+    ``info[0]`` the last ``|Δü|``. ``events_mode`` (:data:`NO_EVENTS`, ...) says what to do
+    with the block's event functions at the end of each step (``EVENT``: the step is not
+    committed); a restart at grid point ``initial_row`` records the initial state.
     """
     n = k.size
     dof = u.size
@@ -487,19 +522,13 @@ def _run(
     hq = np.empty(n)
     hk = np.empty(n)
     delta = np.empty(dof)
-    new = np.empty(dof)
+    # The Newton iterate, padded with MAX_BLOCK zeros so that the block's unknowns are read
+    # without a test of its size (_padded).
+    new = np.zeros(dof + MAX_BLOCK)
     u_pred = np.empty(dof)
     v_pred = np.empty(dof)
-    u_new = np.empty(dof)
-    v_new = np.empty(dof)
-    # the block's terms (see "the payload blocks" above), its update and its outputs
-    r_y = np.zeros(MAX_BLOCK)
-    e_y = np.zeros(MAX_BLOCK)
-    f_y = np.zeros(MAX_BLOCK)
-    d_y = np.zeros((MAX_BLOCK, MAX_BLOCK))
-    schur = np.zeros((MAX_BLOCK, MAX_BLOCK + 1))
-    y = np.zeros(MAX_BLOCK)
-    out = np.zeros(len(BLOCK_OUTPUTS))
+    u_new = np.zeros(dof + MAX_BLOCK)
+    v_new = np.zeros(dof + MAX_BLOCK)
     d_gdt, d_bdt2 = -1.0, -1.0  # the Newmark weights that dinv holds D⁻¹ for
     j_out = counters[0]
     for step in range(t.size - 1):
@@ -509,8 +538,8 @@ def _run(
         # (the tangent with zero Newmark weights) from ü = 0. Phase 1: the Newmark step itself,
         # with the step's left limits at its end (``de``).
         for phase in range(0 if restart[step] else 1, 2):
-            dr = ds if phase == 0 else de
-            xp, vp, ap = dr[step, D_X], dr[step, D_V], dr[step, D_A]
+            dv = _drive(ds, step) if phase == 0 else _drive(de, step)
+            xp, vp, ap = dv[D_X], dv[D_V], dv[D_A]
             if phase == 0:
                 gdt, bdt2, iters, lin = 0.0, 0.0, 1, True
                 for i in range(dof):
@@ -525,7 +554,24 @@ def _run(
                     u_pred[i] = u[i] + dt * vel[i] + half * acc[i]
                     v_pred[i] = vel[i] + gdt1 * acc[i]
                     new[i] = acc[i]
-            loaded = _shapes(k, xp, on_span[step], phi, dphi, ddphi)
+            # φ, φ', φ'' at xp by the angle-addition recurrence (zero off the span).
+            # With φ_1 = sin(kx) exactly 0 every φ_i is 0: the load is then off the girder
+            # (model.drive.LoadPoint.on_span tests φ != 0 in the same way).
+            loaded = False
+            if on_span[step]:
+                s1, c1 = np.sin(k[0] * xp), np.cos(k[0] * xp)
+                loaded = s1 != 0.0
+                sn, cn = s1, c1
+                for i in range(n):
+                    phi[i] = sn
+                    dphi[i] = k[i] * cn
+                    ddphi[i] = -(k[i] * k[i]) * sn
+                    sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
+            else:
+                for i in range(n):
+                    phi[i] = 0.0
+                    dphi[i] = 0.0
+                    ddphi[i] = 0.0
             # The step-constant parts of the tangent. D = m_b(1 + γΔt 2ζω + βΔt²ω²) is the
             # diagonal of the girder block (it changes only with Δt); z = D⁻¹φ;
             # b = φ + γΔt 2vφ' + βΔt²(aφ' + v²φ'') = dẄ/dq̈ along the Newmark update; σ = bᵀz.
@@ -553,8 +599,16 @@ def _run(
                     first += hq[i] * v_new[i]
                     second += hk[i] * u_new[i]
                 w_dd = direct + (first + second)
-                load, alpha = _terms(
-                    model, w_dd, dr, step, u_new, v_new, new, n, gdt, bdt2, par, r_y, e_y, f_y, d_y
+                load, alpha, r_y, e_y, f_y, d_y = _terms(
+                    model,
+                    w_dd,
+                    dv,
+                    _padded(u_new, n),
+                    _padded(v_new, n),
+                    _padded(new, n),
+                    gdt,
+                    bdt2,
+                    par,
                 )
                 # S δ = −R with S = [[D + α φ bᵀ, φ eᵀ], [f bᵀ, d]]: w = D⁻¹(−R_q), ρ = bᵀw,
                 # s = 1 + ασ. Sherman–Morrison: (D + αφbᵀ)⁻¹φ = z/s, bᵀ(D + αφbᵀ)⁻¹(−R_q) = ρ/s;
@@ -566,7 +620,7 @@ def _run(
                     delta[i] = -r * dinv[i]
                     rho += b[i] * delta[i]
                 s = 1.0 + alpha * sigma
-                ey = _border_solve(nb, s, sigma, rho, r_y, e_y, f_y, d_y, schur, y)
+                ey, y = _border_solve(nb, s, sigma, rho, r_y, e_y, f_y, d_y)
                 for i in range(nb):
                     delta[n + i] = y[i]
                 factor = (alpha * rho + ey) / s
@@ -604,7 +658,13 @@ def _run(
                     first += hq[i] * v_new[i]
                     second += hk[i] * u_new[i]
                 c_end, which = _events(
-                    model, direct + (first + second), dr, step, u_new, v_new, new, n, par
+                    model,
+                    direct + (first + second),
+                    dv,
+                    _padded(u_new, n),
+                    _padded(v_new, n),
+                    _padded(new, n),
+                    par,
                 )
                 info[1], info[2] = c_end, which
                 if events_mode == STOP_AT_EVENT and c_end > 0.0:
@@ -632,8 +692,15 @@ def _run(
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
             w_dd = direct + (first + second)
-            _outputs(model, w_dd, dr, step, u, vel, acc, n, par, out)
-            angle, rate, wheel, rope = out[O_ANGLE], out[O_RATE], out[O_WHEEL], out[O_ROPE]
+            angle, rate, wheel, rope, drive, depth = _outputs(
+                model,
+                w_dd,
+                dv,
+                _unknowns(u, n, nb),
+                _unknowns(vel, n, nb),
+                _unknowns(acc, n, nb),
+                par,
+            )
             if not loaded:
                 wheel = 0.0
             moment = ei * curvature
@@ -656,6 +723,7 @@ def _run(
             extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
             extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
             extremes[E_MAX_ROPE] = max(extremes[E_MAX_ROPE], rope)
+            extremes[E_MIN_ROPE] = min(extremes[E_MIN_ROPE], rope)
             extremes[E_MAX_TROLLEY] = max(extremes[E_MAX_TROLLEY], under)
             extremes[E_MAX_MOMENT] = max(extremes[E_MAX_MOMENT], moment)
             # The midspan moment with the static correction of the truncated modes
@@ -670,8 +738,7 @@ def _run(
             extremes[E_MAX_MOMENT_CORRECTED] = max(extremes[E_MAX_MOMENT_CORRECTED], corrected)
             extremes[E_MIN_X] = min(extremes[E_MIN_X], xp)
             extremes[E_MAX_X] = max(extremes[E_MAX_X], xp)
-            extremes[E_MAX_DRIVE] = max(extremes[E_MAX_DRIVE], abs(out[O_DRIVE]))
-            extremes[E_MIN_ROPE] = min(extremes[E_MIN_ROPE], rope)
+            extremes[E_MAX_DRIVE] = max(extremes[E_MAX_DRIVE], abs(drive))
             # The outputs are checked here, once: a finite acceleration can still give an
             # overflowing load or moment (the sum is not finite if any term is not).
             if not np.isfinite(mid + under + angle + rate + wheel + rope + corrected):
@@ -690,10 +757,10 @@ def _run(
                 rows_h[j_out, 8] = wheel
                 rows_h[j_out, 9] = rope
                 rows_h[j_out, 10] = moment
-                rows_h[j_out, 11] = par[P_L] + dr[step, D_DL]
+                rows_h[j_out, 11] = par[P_L] + dv[D_DL]
                 # the load's depth below the girder's line; run() turns it into the height
-                rows_h[j_out, 12] = under + out[O_DEPTH]
-                rows_h[j_out, 13] = out[O_DRIVE]
+                rows_h[j_out, 12] = under + depth
+                rows_h[j_out, 13] = drive
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
@@ -1178,11 +1245,7 @@ def run_many(
         iterations = np.zeros(int(step_at[-1]), dtype=np.int64)
         _run_cases(
             model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
-            np.concatenate([d.t for d in live]),
-            np.concatenate([d.start for d in live]),
-            np.concatenate([d.end for d in live]),
-            np.concatenate([d.on_span for d in live]),
-            np.concatenate([np.asarray(d.restart, dtype=bool) for d in live]),
+            *_joined(live),
             point_at, step_at, row_at,
             np.full(count, lo, dtype=np.int64), n_steps, every, stop_row,
             gamma, beta, tol, max_iter,
@@ -1226,6 +1289,19 @@ def run_many(
             )
         )
     return out
+
+
+def _joined(drives: list[Drive]) -> tuple[np.ndarray, ...]:
+    """The drives' ``t, start, end, on_span, restart`` one after the other (one drive: its
+    own arrays, not a copy)."""
+    fields = [
+        [d.t for d in drives],
+        [d.start for d in drives],
+        [d.end for d in drives],
+        [d.on_span for d in drives],
+        [np.asarray(d.restart, dtype=bool) for d in drives],
+    ]
+    return tuple(f[0] if len(f) == 1 else np.concatenate(f) for f in fields)
 
 
 def _offsets(sizes: list[int]) -> np.ndarray:
