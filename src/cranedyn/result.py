@@ -30,6 +30,9 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "wheel_load": ("N", "wheel load of the trolley on the girder"),
     "rope_tension": ("N", "rope tension"),
     "midspan_moment": ("N m", "bending moment at midspan (sagging positive)"),
+    "rope_length": ("m", "unstretched rope length l (hook to trolley) set by the hoist"),
+    "load_height": ("m", "rise of the load above its position at t = 0"),
+    "drive_force": ("N", "horizontal force of the trolley drive, m_c a + m_p x_p''"),
 }
 
 #: name -> (unit, long name) of the time histories of a spatial run (a ``[bridge]`` section
@@ -150,6 +153,7 @@ STEP_EXTREMES = (
     *DESIGN_EXTREMES,
     # appended after the design extremes, so that the kernel's indices of the others stay
     "min_rope_tension_N",
+    "max_drive_force_N",
 )
 
 #: name -> (unit, long name) of the histories at the girder sections, shape (time, section)
@@ -197,6 +201,8 @@ _FROM_HISTORIES = tuple(
     key
     for key in STEP_EXTREMES
     if key not in (*STOP_STATE, *DESIGN_EXTREMES, "max_abs_swing_after_stop_rad")
+    # with the dynamic factors (cranedyn.model.lifting), which take it from the histories
+    and key != "max_drive_force_N"
 )
 
 
@@ -415,6 +421,9 @@ class Result:
             **{key: found.get(key) for key in _SUMMARY_ORDER},
             "trolley_stop_time_s": self.stop_time,
         }
+        from .model.lifting import lifting_summary  # phi2, phi3, phi5 (needs the scenario)
+
+        out.update(lifting_summary(self, {**found, **self.extremes}))
         out.update(self.extremes)
         if stops:
             out["residual_swing_amplitude_rad"] = free_swing_amplitude(
@@ -540,6 +549,7 @@ class Result:
     @classmethod
     def from_xarray(cls, ds) -> Result:
         """Rebuild a Result from :meth:`to_xarray` output (e.g. a saved netCDF file)."""
+        from .model.lifting import LIFTING_KEYS
         from .scenario import load_scenario
 
         scenario = load_scenario(json.loads(ds.attrs["scenario"]))
@@ -549,10 +559,14 @@ class Result:
             scenario=scenario,
             time=ds["time"].values,
             modal_coordinates=ds["modal_coordinates"].values,
+            # files written before a variable existed lack it: NaN, not a crash; a planar
+            # run's file has no spatial variables
             histories={
-                name: ds[name].values
-                for name in (*VARIABLES, *SPATIAL_VARIABLES)
-                if name in VARIABLES or name in ds
+                **{
+                    name: ds[name].values if name in ds else np.full(ds.sizes["time"], np.nan)
+                    for name in VARIABLES
+                },
+                **{name: ds[name].values for name in SPATIAL_VARIABLES if name in ds},
             },
             stop_time=None if stop < 0 else stop,
             stats={
@@ -562,7 +576,7 @@ class Result:
             },
             # Extremes over every step survive a decimated file.
             extremes={
-                **{key: summary[key] for key in STEP_EXTREMES if key in summary},
+                **{key: summary[key] for key in (*STEP_EXTREMES, *LIFTING_KEYS) if key in summary},
                 **{k: summary[k] for k in SPATIAL_EXTREMES if summary.get(k) is not None},
             },
         )

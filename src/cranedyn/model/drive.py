@@ -14,43 +14,55 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: the drive row's columns, in order: trolley position x_c (m), speed v (m/s), acceleration a
-#: (m/s²); the bridge's position Y (m), speed Ẏ (m/s) and acceleration Ÿ (m/s²) along the
-#: runway (zero while the bridge stands still). Append new inputs at the end (and fill them
-#: where the drive is sampled, :meth:`cranedyn.solve.reference.Drive.sample`).
-DRIVE_COLUMNS: tuple[str, ...] = ("x", "v", "a", "y", "yd", "ydd")
-D_X, D_V, D_A, D_Y, D_YD, D_YDD = (
-    DRIVE_COLUMNS.index(name) for name in ("x", "v", "a", "y", "yd", "ydd")
+#: the drive row's columns, in order. Append new inputs at the end (and fill them where the
+#: drive is sampled, :meth:`cranedyn.solve.reference.Drive.sample`); a zero in every column
+#: but the trolley's is "nothing else happens", so a row built from x, v, a alone is valid.
+#:
+#: - ``x``, ``v``, ``a``: trolley position x_c (m), speed (m/s), acceleration (m/s²);
+#: - ``dl``, ``ld``, ``ldd``: the hoist: the unstretched rope length's change l(t) − l(0) (m)
+#:   and its rates l̇ (m/s), l̈ (m/s²), for any block with a rope (l(0) is the block's ``l``);
+#: - ``released``: payload mass dropped so far (kg; a grab or magnet release);
+#: - ``grounded``, ``slack``: the rope's contact state during the step, 1.0 or 0.0 (the load
+#:   rests on the floor; the rope is slack). Not prescribed but decided by the integrators'
+#:   events (:mod:`cranedyn.solve.events`); the step is given them as it is given the motion.
+#: - ``y``, ``yd``, ``ydd``: the bridge's position Y (m), speed Ẏ (m/s) and acceleration Ÿ
+#:   (m/s²) along the runway. Rows without them (:data:`PLANAR_WIDTH` columns) are a bridge
+#:   that stands still: a run without a ``[bridge]`` is sampled that narrow, so it samples,
+#:   copies and reads no more than before the bridge existed (:func:`drive_column` reads a
+#:   column of either).
+DRIVE_COLUMNS: tuple[str, ...] = (
+    *("x", "v", "a", "dl", "ld", "ldd", "released", "grounded", "slack"),
+    *("y", "yd", "ydd"),
 )
-#: the width of drive rows that carry the trolley's columns alone (a run without a bridge is
-#: sampled that narrow: the bridge's columns would be zeros that every step reads and copies)
-TROLLEY_WIDTH = D_A + 1
+D_X, D_V, D_A, D_DL, D_LD, D_LDD, D_RELEASED, D_GROUNDED, D_SLACK = range(9)
+D_Y, D_YD, D_YDD = range(9, 12)
+#: the width of drive rows without the bridge's columns
+PLANAR_WIDTH = D_Y
+BRIDGE_COLUMNS = DRIVE_COLUMNS[PLANAR_WIDTH:]
 
 
 def drive_column(rows: np.ndarray, column: int) -> np.ndarray | float:
     """One column of drive rows (shape (C,) or (n, C)): scalar or shape (n,), zero where the
-    rows are narrower than ``column`` (rows of the trolley alone, :data:`TROLLEY_WIDTH`)."""
+    rows are narrower than ``column`` (:data:`PLANAR_WIDTH`: the bridge stands still)."""
     if rows.shape[-1] > column:
         return rows[..., column]
     return np.zeros(rows.shape[:-1]) if rows.ndim > 1 else 0.0
 
 
-def drive_row(x, v, a, y=None, yd=None, ydd=None) -> np.ndarray:
+def drive_row(x, v, a, **columns) -> np.ndarray:
     """A drive row (shape (C,)) or rows (shape (n, C)) from the trolley's x (m), v (m/s), a
-    (m/s²) and the bridge's y (m), ẏ (m/s), ÿ (m/s²), scalars or shape (n,); the other
-    columns zero. Without any of the bridge's, the rows are the trolley's alone
-    (:data:`TROLLEY_WIDTH` columns; read them with :func:`drive_column`)."""
-    trolley = x, v, a
-    if y is None and yd is None and ydd is None:
-        x, v, a = np.broadcast_arrays(*(np.asarray(c, float) for c in trolley))
-        row = np.empty((*x.shape, TROLLEY_WIDTH))
-        row[..., D_X], row[..., D_V], row[..., D_A] = x, v, a
-        return row
-    bridge = tuple(0.0 if c is None else c for c in (y, yd, ydd))
-    x, v, a, y, yd, ydd = np.broadcast_arrays(*(np.asarray(c, float) for c in trolley + bridge))
-    row = np.zeros((*x.shape, len(DRIVE_COLUMNS)))
-    row[..., D_X], row[..., D_V], row[..., D_A] = x, v, a
-    row[..., D_Y], row[..., D_YD], row[..., D_YDD] = y, yd, ydd
+    (m/s²) and any other columns by name (``dl=0.5``), scalars or shape (n,); the rest zero.
+    Without any of the bridge's columns the rows are :data:`PLANAR_WIDTH` wide."""
+    unknown = set(columns) - set(DRIVE_COLUMNS)
+    if unknown:
+        raise ValueError(f"unknown drive columns {sorted(unknown)}; allowed {DRIVE_COLUMNS}")
+    values = {"x": x, "v": v, "a": a, **columns}
+    arrays = np.broadcast_arrays(*(np.asarray(c, float) for c in values.values()))
+    width = len(DRIVE_COLUMNS) if set(columns) & set(BRIDGE_COLUMNS) else PLANAR_WIDTH
+    row = np.zeros((*arrays[0].shape, width))
+    for name, value in zip(values, arrays, strict=True):
+        row[..., DRIVE_COLUMNS.index(name)] = value
+    return row
     return row
 
 

@@ -1,11 +1,14 @@
-"""The prescribed trolley motion: profiles, time tables, input shapers and the time grid."""
+"""The prescribed motions: the trolley's (profiles, time tables, input shapers), the hoist's
+rope length, and the time grid."""
 
 from .bridge import CraneMotion, bridge_motion, crane_motion
-from .build import trolley_motion
+from .build import grid_breakpoints, run_duration, trolley_motion
 from .grid import MAX_STEPS, TimeGrid, check_step_count
+from .hoist import ProfileHoist, RopeLength, TableHoist, rope_length
 from .profiles import (
     Kinematics,
     MoveSequence,
+    RestMotion,
     SCurveMove,
     SCurveTimes,
     SymmetricMove,
@@ -32,8 +35,12 @@ __all__ = [
     "CraneMotion",
     "Kinematics",
     "MoveSequence",
+    "ProfileHoist",
+    "RestMotion",
+    "RopeLength",
     "SCurveMove",
     "SCurveTimes",
+    "TableHoist",
     "ShapedMotion",
     "SymmetricMove",
     "TableMotion",
@@ -48,7 +55,10 @@ __all__ = [
     "crane_motion",
     "design_frequency",
     "free_swing_amplitude",
+    "grid_breakpoints",
     "read_table",
+    "rope_length",
+    "run_duration",
     "scurve_times",
     "shaped_motion",
     "shaper_gain",

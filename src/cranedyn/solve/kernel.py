@@ -54,15 +54,30 @@ arithmetic (measured: array arguments made the loop 30-50 % slower).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import CranedynError, SimulationError, not_finite
-from ..model.drive import D_A, D_V, D_X, D_Y, D_YD, D_YDD, TROLLEY_WIDTH
+from ..model.drive import (
+    D_A,
+    D_DL,
+    D_GROUNDED,
+    D_LD,
+    D_LDD,
+    D_RELEASED,
+    D_SLACK,
+    D_V,
+    D_X,
+    D_Y,
+    D_YD,
+    D_YDD,
+    PLANAR_WIDTH,
+)
 from ..result import SPATIAL_EXTREMES, STEP_EXTREMES, STOP_STATE, stop_threshold
+from .events import locate
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 
 #: model name -> integer id used by the compiled dispatchers
@@ -85,11 +100,20 @@ P_X = 7
 N_PAR = P_X + 5
 #: model name -> names of the block's own constants (attributes of the payload block), which
 #: fill ``par[P_X], par[P_X + 1], ...`` in this order
-BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c")}
-P_K, P_CR = P_X, P_X + 1  # elastic rope: axial stiffness k (N/m) and damping c (N s/m)
+BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c", "ea")}
+# elastic rope: axial stiffness k (N/m) at l(0), damping c (N s/m), and n EA (N) when k
+# follows the rope length (k = n EA / l(t); 0 for a fixed k)
+P_K, P_CR, P_EA = P_X, P_X + 1, P_X + 2
 
 #: what a block's ``_outputs`` returns, in this order
-BLOCK_OUTPUTS = ("swing_angle", "swing_rate", "wheel_load", "rope_tension")
+BLOCK_OUTPUTS = (
+    "swing_angle",
+    "swing_rate",
+    "wheel_load",
+    "rope_tension",
+    "drive_force",
+    "payload_depth",
+)
 
 #: columns of the history rows, in the order of :data:`cranedyn.result.VARIABLES`
 HISTORY_COLUMNS = (
@@ -103,6 +127,9 @@ HISTORY_COLUMNS = (
     "wheel_load",
     "rope_tension",
     "midspan_moment",
+    "rope_length",
+    "load_height",
+    "drive_force",
     # the spatial run's (cranedyn.result.SPATIAL_VARIABLES): a planar run's rows stop before
     "bridge_position",
     "bridge_velocity",
@@ -118,9 +145,9 @@ E_MAX_MID, E_T_MAX_MID, E_MAX_THETA, E_RESIDUAL, E_MAX_ACC = range(5)
 E_MAX_WHEEL, E_MIN_WHEEL, E_MAX_ROPE, E_MAX_TROLLEY, E_MAX_MOMENT = range(5, 10)
 E_STOP_ANGLE, E_STOP_RATE, E_STOP_WDOT = range(10, 13)  # the state at the stop (not extremes)
 E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESIGN_EXTREMES
-E_MIN_ROPE = 16
+E_MIN_ROPE, E_MAX_DRIVE = 16, 17
 # cranedyn.result.SPATIAL_EXTREMES (dropped from the summary of a planar run)
-E_MAX_THETA_Y, E_STOP_ANGLE_Y, E_STOP_RATE_Y, E_MAX_BRIDGE_ACC, E_MAX_BRIDGE_FORCE = range(17, 22)
+E_MAX_THETA_Y, E_STOP_ANGLE_Y, E_STOP_RATE_Y, E_MAX_BRIDGE_ACC, E_MAX_BRIDGE_FORCE = range(18, 23)
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = (*STEP_EXTREMES, *SPATIAL_EXTREMES)
@@ -139,11 +166,15 @@ _JIT = {
 _INLINE = {**_JIT, "inline": "always"}
 
 # Kernel status codes.
-OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE = 0, 1, 2, 3
+OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE, EVENT = 0, 1, 2, 3, 4
+#: event tests of ``_run``: none, stop before a step whose end fires one, or only report the
+#: end's largest event function in ``info[1]`` (and its index in ``info[2]``)
+NO_EVENTS, STOP_AT_EVENT, REPORT_EVENTS = 0, 1, 2
 
 #: steps per chunk: the motion is sampled one chunk at a time, so memory does not grow with
-#: the duration (a chunk's Drive and its temporaries are a few MB)
-CHUNK_STEPS = 1 << 14
+#: the duration (a chunk's Drive, nine drive columns at start and end, and its temporaries
+#: are a few MB; 8192 steps keep a one-hour run under 200 MB with the hoist columns)
+CHUNK_STEPS = 1 << 13
 
 
 # -- the payload blocks ---------------------------------------------------------------------
@@ -176,42 +207,64 @@ Z44 = (Z4,) * MAX_BLOCK
 
 
 @njit(**_JIT)
+def _payload_mass(dv, par):
+    """The payload mass left after any release (kg): ``m_p − released``."""
+    return par[P_MP] - dv[D_RELEASED]
+
+
+@njit(**_JIT)
 def _force_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
-    return par[P_M] * par[P_G], 0.0, Z4, Z4, Z4, Z44
+    return (par[P_MC] + _payload_mass(dv, par)) * par[P_G], 0.0, Z4, Z4, Z4, Z44
 
 
 @njit(**_JIT)
 def _force_outputs(w_dd, dv, y, yd, ydd, par):
-    return 0.0, 0.0, par[P_M] * par[P_G], par[P_MP] * par[P_G]
+    mp = _payload_mass(dv, par)
+    m, g = par[P_MC] + mp, par[P_G]
+    return 0.0, 0.0, m * g, mp * g, m * dv[D_A], par[P_L] + dv[D_DL]
 
 
 @njit(**_JIT)
 def _mass_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
-    m = par[P_M]
+    m = par[P_MC] + _payload_mass(dv, par)
     return m * (par[P_G] - w_dd), m, Z4, Z4, Z4, Z44
 
 
 @njit(**_JIT)
 def _mass_outputs(w_dd, dv, y, yd, ydd, par):
-    g = par[P_G]
-    return 0.0, 0.0, par[P_M] * (g - w_dd), par[P_MP] * (g - w_dd)
+    mp = _payload_mass(dv, par)
+    m, g = par[P_MC] + mp, par[P_G]
+    return 0.0, 0.0, m * (g - w_dd), mp * (g - w_dd), m * dv[D_A], par[P_L] + dv[D_DL]
+
+
+@njit(**_JIT)
+def _pendulum_state(w_dd, dv, y, yd, ydd, par):
+    """The pendulum's inputs and state at one step: ``(m_c, g, m_p, a, l, l̇, l̈, θ, θ̇, θ̈,
+    sinθ, cosθ, P)`` with P the wheel load (payloads.PendulumBlock.load)."""
+    mc, g = par[P_MC], par[P_G]
+    mp = _payload_mass(dv, par)
+    a, l, ld, ldd = dv[D_A], par[P_L] + dv[D_DL], dv[D_LD], dv[D_LDD]
+    th, thd, thdd = y[0], yd[0], ydd[0]
+    s, c = np.sin(th), np.cos(th)
+    load = (mc + mp) * (g - w_dd) + mp * (l * (thdd * s + thd**2 * c) + 2 * ld * thd * s - ldd * c)
+    return mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load
 
 
 @njit(**_JIT)
 def _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
-    # payloads.PendulumBlock, written for the single unknown θ.
-    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
-    a = dv[D_A]
-    th, thd, thdd = y[0], yd[0], ydd[0]
-    s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    r1 = mp * l * (l * thdd + a * c + (g - w_dd) * s)
-    e1 = -mp * l * (s + gdt * (2 * thd * c) + bdt2 * (thdd * c - thd**2 * s))
+    # payloads.PendulumBlock, written for the single unknown θ, with the hoist's l(t).
+    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(w_dd, dv, y, yd, ydd, par)
+    r1 = mp * l * (l * thdd + 2 * ld * thd + a * c + (g - w_dd) * s)
+    e1 = -mp * (
+        l * s
+        + gdt * (2 * l * thd * c + 2 * ld * s)
+        + bdt2 * (l * (thdd * c - thd**2 * s) + 2 * ld * thd * c + ldd * s)
+    )
     f1 = -mp * l * s
-    d11 = mp * l**2 + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
+    d11 = mp * l**2 + gdt * (2 * mp * l * ld) + bdt2 * (mp * l * (-a * s + (g - w_dd) * c))
     return (
         load,
-        m,
+        mc + mp,
         (r1, 0.0, 0.0, 0.0),
         (e1, 0.0, 0.0, 0.0),
         (f1, 0.0, 0.0, 0.0),
@@ -221,41 +274,76 @@ def _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
 
 @njit(**_JIT)
 def _pendulum_outputs(w_dd, dv, y, yd, ydd, par):
-    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
-    a = dv[D_A]
-    th, thd, thdd = y[0], yd[0], ydd[0]
+    mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(w_dd, dv, y, yd, ydd, par)
+    tension = mp * (g * c - a * s - w_dd * c + l * thd**2 - ldd)
+    return th, thd, load, tension, mc * a - tension * s, l * c
+
+
+@njit(**_JIT)
+def _rope_spring(dv, par, l):
+    """The rope's effective stiffness k (N/m) and damping c (N s/m) in the step: n EA / l (or
+    the fixed k) and c while taut, both 0 while slack."""
+    taut = 1.0 - dv[D_SLACK]
+    k = par[P_K] if par[P_EA] == 0.0 else par[P_EA] / l
+    return taut * k, taut * par[P_CR]
+
+
+@njit(**_JIT)
+def _elastic_state(w_dd, dv, y, yd, ydd, par):
+    """The elastic rope's inputs and state at one step: ``(m_c, g, m_p, a, k, c, s, θ, ṡ, θ̇,
+    θ̈, ρ, ρ̇, ρ̈, sinθ, cosθ, P)`` with k, c the rope's in the step (0 while slack) and P the
+    wheel load (payloads.ElasticRopeBlock.load)."""
+    mc, g = par[P_MC], par[P_G]
+    mp = _payload_mass(dv, par)
+    a, l, ld, ldd = dv[D_A], par[P_L] + dv[D_DL], dv[D_LD], dv[D_LDD]
+    kr, cr = _rope_spring(dv, par, l)
+    st, th, std, thd, stdd, thdd = y[0], y[1], yd[0], yd[1], ydd[0], ydd[1]
+    rho, rhod, rhodd = l + st, ld + std, ldd + stdd
     s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) + mp * l * (thdd * s + thd**2 * c)
-    return th, thd, load, mp * (g * c - a * s - w_dd * c + l * thd**2)
+    if dv[D_GROUNDED] > 0.0:
+        load = mc * (g - w_dd) + kr * st + cr * std
+    else:
+        load = (mc + mp) * (g - w_dd) - mp * (
+            rhodd * c - 2 * rhod * thd * s - rho * thdd * s - rho * thd**2 * c
+        )
+    return mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load
 
 
 @njit(**_JIT)
 def _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
-    # payloads.ElasticRopeBlock for the unknowns (s, θ).
-    m, mp, g, kr, cr = par[P_M], par[P_MP], par[P_G], par[P_K], par[P_CR]
-    a = dv[D_A]
-    st, th, std, thd, stdd, thdd = y[0], y[1], yd[0], yd[1], ydd[0], ydd[1]
-    rho = par[P_L] + st
-    s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
+    # payloads.ElasticRopeBlock for the unknowns (s, θ), with the hoist's l(t), the slack
+    # rope and the grounded load.
+    mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load = _elastic_state(
+        w_dd, dv, y, yd, ydd, par
+    )
+    if dv[D_GROUNDED] > 0.0:
+        # on the floor: Ẅ + ρ̈ = 0, θ̈ = 0, P = m_c (g − Ẅ) + T
+        return (
+            load,
+            mc,
+            (mp * (rhodd + w_dd), mp * rho**2 * thdd, 0.0, 0.0),
+            (-(gdt * cr + bdt2 * kr), 0.0, 0.0, 0.0),
+            (mp, 0.0, 0.0, 0.0),
+            ((mp, 0.0, 0.0, 0.0), (bdt2 * (2 * mp * rho * thdd), mp * rho**2, 0.0, 0.0), Z4, Z4),
+        )
     e1 = -(-mp * c + gdt * (2 * mp * thd * s) + bdt2 * (mp * (thdd * s + thd**2 * c)))
     e2 = -(
         mp * rho * s
-        + gdt * (mp * (2 * std * s + 2 * rho * thd * c))
-        + bdt2 * (mp * (stdd * s + 2 * std * thd * c + rho * thdd * c - rho * thd**2 * s))
+        + gdt * (mp * (2 * rhod * s + 2 * rho * thd * c))
+        + bdt2 * (mp * (rhodd * s + 2 * rhod * thd * c + rho * thdd * c - rho * thd**2 * s))
     )
-    r1 = mp * (stdd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
-    force = rho * thdd + 2 * std * thd + a * c + (g - w_dd) * s
+    r1 = mp * (rhodd - rho * thd**2 + a * s + (w_dd - g) * c) + kr * st + cr * std
+    force = rho * thdd + 2 * rhod * thd + a * c + (g - w_dd) * s
     r2 = mp * rho * force
     f1 = mp * c
     f2 = -mp * rho * s
     d11 = mp + gdt * cr + bdt2 * (kr - mp * thd**2)
     d12 = gdt * (-2 * mp * rho * thd) + bdt2 * (mp * (a * c - (w_dd - g) * s))
     d21 = gdt * (2 * mp * rho * thd) + bdt2 * (mp * (force + rho * thdd))
-    d22 = mp * rho**2 + gdt * (2 * mp * rho * std) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
+    d22 = mp * rho**2 + gdt * (2 * mp * rho * rhod) + bdt2 * (mp * rho * (-a * s + (g - w_dd) * c))
     return (
         load,
-        m,
+        mc + mp,
         (r1, r2, 0.0, 0.0),
         (e1, e2, 0.0, 0.0),
         (f1, f2, 0.0, 0.0),
@@ -265,12 +353,27 @@ def _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
 
 @njit(**_JIT)
 def _elastic_outputs(w_dd, dv, y, yd, ydd, par):
-    m, mp, g = par[P_M], par[P_MP], par[P_G]
-    st, th, std, thd, stdd, thdd = y[0], y[1], yd[0], yd[1], ydd[0], ydd[1]
-    rho = par[P_L] + st
-    s, c = np.sin(th), np.cos(th)
-    load = m * (g - w_dd) - mp * (stdd * c - 2 * std * thd * s - rho * thdd * s - rho * thd**2 * c)
-    return th, thd, load, par[P_K] * st + par[P_CR] * std
+    mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load = _elastic_state(
+        w_dd, dv, y, yd, ydd, par
+    )
+    tension = kr * st + cr * std
+    return th, thd, load, tension, mc * a - tension * s, rho * c
+
+
+@njit(**_JIT)
+def _elastic_events(w_dd, dv, y, yd, ydd, par):
+    """payloads.ElasticRopeBlock.events: (largest event function, its index)."""
+    mp = _payload_mass(dv, par)
+    kr, cr = _rope_spring(dv, par, par[P_L] + dv[D_DL])
+    taut = dv[D_SLACK] == 0.0
+    best, which = -np.inf, -1
+    if taut and dv[D_GROUNDED] > 0.0:
+        best, which = kr * y[0] + cr * yd[0] - mp * par[P_G], 0
+    if taut and -y[0] > best:
+        best, which = -y[0], 1
+    if not taut and y[0] > best:
+        best, which = y[0], 2
+    return best, which
 
 
 @njit(**_JIT)
@@ -327,7 +430,8 @@ def _spherical_outputs(w_dd, dv, y, yd, ydd, par):
         sx * cy * ax + cx * sy * ay + cx * cy * spin - 2 * sx * sy * dx * dy
     )
     rope = mp * (grav * cx * cy - a * sx * cy - b * sy + l * (cy * cy * dx * dx + dy * dy))
-    return y[0], dx, load, rope
+    # the trolley drive pulls against the rope's x-component T sinθx cosθy
+    return y[0], dx, load, rope, par[P_MC] * a - rope * sx * cy, l * cx * cy
 
 
 @njit(**_INLINE)
@@ -358,16 +462,36 @@ def _outputs(model, w_dd, dv, y, yd, ydd, par):
     return _spherical_outputs(w_dd, dv, y, yd, ydd, par)
 
 
+@njit(**_INLINE)
+def _events(model, w_dd, dv, y, yd, ydd, par):
+    """Dispatch :data:`MODEL_IDS` -> the block's largest event function and its index
+    (``-inf, -1`` for a block without events)."""
+    if model == 3:
+        return _elastic_events(w_dd, dv, y, yd, ydd, par)
+    return -np.inf, -1
+
+
 # Inlined into the step loop (numba IR inlining, straight-line code), so the arrays they read
 # add no call and no reference counting there.
 @njit(**_INLINE)
 def _drive(dr, j):
     """Row ``j`` of the drive rows as a tuple, in the order of DRIVE_COLUMNS (one entry per
-    column: extend it with the columns); rows of the trolley alone (TROLLEY_WIDTH columns, a
-    run without a bridge) give zeros for the bridge's."""
-    if dr.shape[1] == TROLLEY_WIDTH:
-        return dr[j, D_X], dr[j, D_V], dr[j, D_A], 0.0, 0.0, 0.0
-    return dr[j, D_X], dr[j, D_V], dr[j, D_A], dr[j, D_Y], dr[j, D_YD], dr[j, D_YDD]
+    column: extend it with the columns); rows without the bridge's (PLANAR_WIDTH columns, a
+    run without a bridge) give zeros for them."""
+    planar = (
+        dr[j, D_X],
+        dr[j, D_V],
+        dr[j, D_A],
+        dr[j, D_DL],
+        dr[j, D_LD],
+        dr[j, D_LDD],
+        dr[j, D_RELEASED],
+        dr[j, D_GROUNDED],
+        dr[j, D_SLACK],
+    )
+    if dr.shape[1] == PLANAR_WIDTH:
+        return (*planar, 0.0, 0.0, 0.0)
+    return (*planar, dr[j, D_Y], dr[j, D_YD], dr[j, D_YDD])
 
 
 @njit(**_INLINE)
@@ -455,7 +579,7 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d):
 def _run(
     model, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
     t, ds, de, on_span, restart,
-    first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
+    first_row, last_row, every, stop_row, gamma, beta, tol, max_iter, events_mode, initial_row,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
 ):  # fmt: skip
     """Integrate the steps of one chunk of the grid, carrying ``(u, vel, acc)`` in place.
@@ -466,7 +590,9 @@ def _run(
     last are written to ``rows_h`` (time and :data:`HISTORY_COLUMNS`) and ``rows_state`` (u, and
     vel and acc if it has room), and the running ``extremes`` are updated at every row. On
     failure ``counters[1]`` holds the status code, ``counters[2]`` the local step and
-    ``info[0]`` the last ``|Δü|``.
+    ``info[0]`` the last ``|Δü|``. ``events_mode`` (:data:`NO_EVENTS`, ...) says what to do
+    with the block's event functions at the end of each step (``EVENT``: the step is not
+    committed); a restart at grid point ``initial_row`` records the initial state.
     """
     n = k.size
     dof = u.size
@@ -609,11 +735,35 @@ def _run(
             if not converged:
                 counters[0], counters[1], counters[2] = j_out, NO_CONVERGENCE, step
                 return
+            if phase == 1 and events_mode != NO_EVENTS:
+                # The block's event functions at the step's end (solve/events.py); the step
+                # is not committed when one fires, so the caller can locate it inside.
+                direct, first, second = 0.0, 0.0, 0.0
+                for i in range(dof):
+                    u_new[i] = u_pred[i] + bdt2 * new[i]
+                    v_new[i] = v_pred[i] + gdt * new[i]
+                for i in range(n):
+                    direct += phi[i] * new[i]
+                    first += hq[i] * v_new[i]
+                    second += hk[i] * u_new[i]
+                c_end, which = _events(
+                    model,
+                    direct + (first + second),
+                    dv,
+                    _padded(u_new, n),
+                    _padded(v_new, n),
+                    _padded(new, n),
+                    par,
+                )
+                info[1], info[2] = c_end, which
+                if events_mode == STOP_AT_EVENT and c_end > 0.0:
+                    counters[0], counters[1], counters[2] = j_out, EVENT, step
+                    return
             for i in range(dof):
                 acc[i] = new[i]
             if phase == 0:
-                if row != 0:
-                    continue  # a restart records nothing, except the initial state (row 0)
+                if row != initial_row:
+                    continue  # a restart records nothing, except the initial state
                 rec, tp = 0, t[0]
             else:
                 for i in range(dof):
@@ -631,7 +781,7 @@ def _run(
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
             w_dd = direct + (first + second)
-            angle, rate, wheel, rope = _outputs(
+            angle, rate, wheel, rope, drive, depth = _outputs(
                 model,
                 w_dd,
                 dv,
@@ -692,6 +842,7 @@ def _run(
             extremes[E_MAX_MOMENT_CORRECTED] = max(extremes[E_MAX_MOMENT_CORRECTED], corrected)
             extremes[E_MIN_X] = min(extremes[E_MIN_X], xp)
             extremes[E_MAX_X] = max(extremes[E_MAX_X], xp)
+            extremes[E_MAX_DRIVE] = max(extremes[E_MAX_DRIVE], abs(drive))
             # The outputs are checked here, once: a finite acceleration can still give an
             # overflowing load or moment (the sum is not finite if any term is not).
             if not np.isfinite(
@@ -712,12 +863,16 @@ def _run(
                 rows_h[j_out, 8] = wheel
                 rows_h[j_out, 9] = rope
                 rows_h[j_out, 10] = moment
+                rows_h[j_out, 11] = par[P_L] + dv[D_DL]
+                # the load's depth below the girder's line; run() turns it into the height
+                rows_h[j_out, 12] = under + depth
+                rows_h[j_out, 13] = drive
                 if spatial:
-                    rows_h[j_out, 11] = dv[D_Y]
-                    rows_h[j_out, 12] = dv[D_YD]
-                    rows_h[j_out, 13] = dv[D_YDD]
-                    rows_h[j_out, 14] = angle_y
-                    rows_h[j_out, 15] = rate_y
+                    rows_h[j_out, 14] = dv[D_Y]
+                    rows_h[j_out, 15] = dv[D_YD]
+                    rows_h[j_out, 16] = dv[D_YDD]
+                    rows_h[j_out, 17] = angle_y
+                    rows_h[j_out, 18] = rate_y
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
@@ -784,6 +939,8 @@ class KernelRun:
         Summary values over every step, keyed by summary key (:data:`EXTREME_KEYS`).
     newton_iterations : int
         Newton iterations of the whole run.
+    events : list of (float, str)
+        The events located inside steps: time (s) and name (``lift_off``, ``slack``, ...).
     """
 
     rows: np.ndarray
@@ -792,6 +949,7 @@ class KernelRun:
     u: np.ndarray
     extremes: dict
     newton_iterations: int
+    events: list = field(default_factory=list)
 
 
 def _fail(code: int, time: float, delta: float, settings: NewmarkSettings):
@@ -817,6 +975,28 @@ def _spatial(model_id: int, bridge: bool) -> bool:
     """Whether a run keeps the spatial histories and extremes (:data:`HISTORY_COLUMNS` after
     :data:`PLANAR_HISTORY_COLUMNS`): it has a bridge, or the spherical block."""
     return bridge or model_id == MODEL_IDS["spherical_pendulum"]
+
+
+def _history_columns(spatial: bool) -> tuple[str, ...]:
+    """The history columns a run's rows hold (after the time)."""
+    return HISTORY_COLUMNS if spatial else PLANAR_HISTORY_COLUMNS
+
+
+def _summary_and_histories(extremes, stops: bool, spatial: bool, rows_h):
+    """A run's summary values (:data:`EXTREME_KEYS`, the spatial ones for a spatial run only)
+    from its running ``extremes``, and its histories from its kept rows ``rows_h``; the stop
+    state None when the trolley does not stop within the run."""
+    summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes), strict=True))
+    if not stops:
+        for key in ("max_abs_swing_after_stop_rad", *STOP_STATE, *SPATIAL_EXTREMES[1:3]):
+            summary[key] = None
+    if not spatial:
+        for key in SPATIAL_EXTREMES:
+            del summary[key]
+    histories = {name: rows_h[:, j + 1] for j, name in enumerate(_history_columns(spatial))}
+    depth = histories["load_height"]
+    histories["load_height"] = depth[0] - depth  # the rise from t = 0
+    return summary, histories
 
 
 def _new_extremes() -> np.ndarray:
@@ -856,7 +1036,7 @@ def _run_cases(
             tz[c], w2[c], k[c], s_mid[c], c_mid[c], c_static[c], span[c],
             t[p0:p1], ds[s0:s1], de[s0:s1], on_span[s0:s1], restart[s0:s1],
             first_row[c], last_row[c], every[c], stop_row[c],
-            gamma[c], beta[c], tol[c], max_iter[c],
+            gamma[c], beta[c], tol[c], max_iter[c], NO_EVENTS, 0,
             u[c], vel[c], acc[c], extremes[c], iterations[s0:s1],
             rows_h[r0:r1], rows_state[r0:r1], counters[c], info[c],
         )  # fmt: skip
@@ -875,6 +1055,137 @@ class Job:
     settings: NewmarkSettings
     output_every: int = 1
     stop_time: float | None = None
+    rope: object = None
+    release: tuple[float, float] | None = None
+
+    @property
+    def stepped(self) -> bool:
+        """Whether the case runs through :func:`run` alone, not in a batch: a block with
+        events (they are located between compiled calls) or a hoist or release (drive
+        columns the batch does not sample)."""
+        return bool(self.model.block.EVENTS) or self.rope is not None or self.release is not None
+
+
+class _Stepper:
+    """Calls ``_run`` over a chunk of the grid and handles the block's events in Python.
+
+    ``_run`` stops before committing a step whose end fires an event (``EVENT``); the event
+    is then located inside the step (:func:`cranedyn.solve.events.locate`, each trial one
+    compiled step from copies of the state), the step is taken to it, the contact state
+    switches, and the rest of the step is integrated from a restart, recording the grid
+    point at its end as usual. The contact state enters ``_run`` through the drive rows'
+    contact columns.
+    """
+
+    def __init__(self, model, settings, output, last_row, every, extremes, counters, info):
+        self.model = model
+        self.consts = _parameters(model)
+        self.settings = settings
+        self.rows_h, self.rows_state = output
+        self.last_row, self.every = last_row, every
+        self.extremes, self.counters, self.info = extremes, counters, info
+        self.events_mode = STOP_AT_EVENT if model.block.EVENTS else NO_EVENTS
+        self.events: list[tuple[float, str]] = []
+        self.extra_iterations = 0
+
+    def _call(self, t, ds, de, on, restart, first_row, stop_row, mode, initial_row, state,
+              iterations, record=True):  # fmt: skip
+        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = self.consts
+        st = self.settings
+        u, vel, acc = state
+        if record:
+            rows_h, rows_state, extremes = self.rows_h, self.rows_state, self.extremes
+            every, last_row = self.every, self.last_row
+        else:  # a trial or a part step: no grid point, nothing recorded
+            rows_h, rows_state = self.rows_h[:0], self.rows_state[:0]
+            extremes, every, last_row = _new_extremes(), 1 << 62, -1
+            saved = int(self.counters[0])
+        _run(
+            model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
+            t, ds, de, on, restart,
+            first_row, last_row, every, stop_row, st.gamma, st.beta, st.tol, st.max_iter,
+            mode, initial_row, u, vel, acc, extremes, iterations, rows_h, rows_state,
+            self.counters, self.info,
+        )  # fmt: skip
+        if not record:
+            self.counters[0] = saved
+
+    def chunk(self, drive, first_row, stop_row, state, contact, iterations, initial_row=0):
+        """Integrate every step of ``drive`` (its first grid point has the global index
+        ``first_row``); returns the contact state at its end and fills ``iterations``."""
+        n = drive.n_steps
+        ds, de = drive.start.copy(), drive.end.copy()
+        restart = np.asarray(drive.restart, dtype=bool)
+        j = 0
+        while j < n:
+            ds[j:, D_GROUNDED], ds[j:, D_SLACK] = contact
+            de[j:, D_GROUNDED], de[j:, D_SLACK] = contact
+            self._call(
+                drive.t[j:], ds[j:], de[j:], drive.on_span[j:], restart[j:], first_row + j,
+                stop_row, self.events_mode, initial_row if j == 0 else -1, state,
+                iterations[j:],
+            )  # fmt: skip
+            status = int(self.counters[1])
+            if status == OK:
+                break
+            step = j + int(self.counters[2])
+            if status != EVENT:
+                _fail(status, float(drive.t[step + 1]), float(self.info[0]), self.settings)
+            contact = self._events_in_step(drive, ds, de, step, first_row, stop_row, state,
+                                           contact, iterations)  # fmt: skip
+            j = step + 1
+        return contact
+
+    def _trial(self, drive, t0, tau, start_row, contact, on, state):
+        """One compiled step of length ``tau`` (s) from ``t0`` on ``state`` (changed in
+        place), recording nothing: its end's largest event function, and the index."""
+        end = drive.inputs.rows(np.array([t0 + tau]), side=-1)
+        end[:, D_GROUNDED], end[:, D_SLACK] = contact
+        scratch = np.zeros(1, dtype=np.int64)
+        self._call(
+            np.array([t0, t0 + tau]), start_row, end, on, np.zeros(1, bool), 0, 1 << 62,
+            REPORT_EVENTS, -1, state, scratch, record=False,
+        )  # fmt: skip
+        if int(self.counters[1]) != OK:
+            _fail(int(self.counters[1]), t0 + tau, float(self.info[0]), self.settings)
+        self.extra_iterations += int(scratch[0])
+        return float(self.info[1]), int(self.info[2])
+
+    def _events_in_step(self, drive, ds, de, step, first_row, stop_row, state, contact, its):
+        """The step ``step`` of ``drive`` holds an event: locate it, take the step to it,
+        switch, and integrate the rest (which may hold another event)."""
+        t0, t1 = float(drive.t[step]), float(drive.t[step + 1])
+        on = drive.on_span[step : step + 1]
+        start_row = ds[step : step + 1].copy()
+        c_end = float(self.info[1])
+        while True:
+            fixed = (drive, t0, start_row, contact, on)
+            tau = locate(
+                lambda x, f=fixed: self._trial(f[0], f[1], x, f[2], f[3], f[4],
+                                               tuple(a.copy() for a in state))[0],
+                t1 - t0, c_end,
+            )  # fmt: skip
+            _, which = self._trial(drive, t0, tau, start_row, contact, on, state)
+            contact = self.model.block.switch(contact, which)
+            t0 += tau
+            self.events.append((t0, self.model.block.EVENTS[which]))
+            # The rest of the step, from a restart with the switched block.
+            start_row = drive.inputs.rows(np.array([t0]), side=+1)
+            start_row[:, D_GROUNDED], start_row[:, D_SLACK] = contact
+            rest_end = de[step : step + 1].copy()
+            rest_end[:, D_GROUNDED], rest_end[:, D_SLACK] = contact
+            self._call(
+                np.array([t0, t1]), start_row, rest_end, on, np.ones(1, bool), first_row + step,
+                stop_row, self.events_mode, -1, state, its[step : step + 1],
+            )  # fmt: skip
+            status = int(self.counters[1])
+            if status == OK:
+                return contact
+            if status != EVENT:
+                _fail(status, t1, float(self.info[0]), self.settings)
+            c_end = float(self.info[1])
+            # The next event is in the rest: its start carries the restarted acceleration,
+            # so the trials go on without a restart from the same start row.
 
 
 def run(
@@ -889,6 +1200,8 @@ def run(
     stop_time: float | None = None,
     progress=None,
     chunk_steps: int = CHUNK_STEPS,
+    rope=None,
+    release: tuple[float, float] | None = None,
 ) -> KernelRun:
     """Integrate over a time grid, building its points and sampling the motion one chunk at
     a time: memory is the kept rows plus one chunk, whatever the duration.
@@ -914,17 +1227,74 @@ def run(
         ``progress(done_steps, total_steps)``, called after each chunk.
     chunk_steps : int
         Steps per chunk of sampled motion.
+    rope, release
+        The hoist's rope length and a release of part of the load, as
+        :meth:`~cranedyn.solve.reference.Drive.sample` takes them.
 
     Raises
     ------
     SimulationError
         As :func:`cranedyn.solve.reference.integrate`, with the same message.
     """
-    job = Job(model, motion, grid, span, u0, v0, settings, output_every, stop_time)
+    job = Job(model, motion, grid, span, u0, v0, settings, output_every, stop_time, rope, release)
+    if job.stepped:
+        return _run_stepped(job, progress, chunk_steps)
     (outcome,) = run_many([job], progress, chunk_steps)
     if isinstance(outcome, BaseException):
         raise outcome
     return outcome
+
+
+def _run_stepped(job: Job, progress=None, chunk_steps: int = CHUNK_STEPS) -> KernelRun:
+    """:func:`run` for a case with events, a hoist or a release: chunk by chunk through
+    :class:`_Stepper`, which locates the events between compiled calls."""
+    model, motion, grid, span = job.model, job.motion, job.grid, job.span
+    u0, v0, settings, output_every, stop_time = (
+        job.u0, job.v0, job.settings, job.output_every, job.stop_time
+    )  # fmt: skip
+    rope, release = job.rope, job.release
+    n = grid.n_steps
+    every = int(output_every)
+    rows = output_rows(n, every)
+    duration = grid.duration
+    stops = stop_time is not None and stop_time <= duration
+    # The same "after the stop" test as Result.summary; the row is found chunk by chunk.
+    threshold = stop_threshold(stop_time, duration) if stops else np.inf
+    stop_row = n + 1
+    spatial = _spatial(MODEL_IDS.get(model.name, -1), hasattr(motion, "evaluate_bridge"))
+    rows_h = np.empty((len(rows), 1 + len(_history_columns(spatial))))
+    rows_state = np.empty((len(rows), 1, model.n_dof))
+    extremes = _new_extremes()
+    counters = np.zeros(3, dtype=np.int64)
+    info = np.zeros(3)
+    stepper = _Stepper(model, settings, (rows_h, rows_state), n, every, extremes, counters, info)
+    u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(model.n_dof)
+    contact = model.block.initial_contact(u[model.N :])
+    iterations = np.zeros(min(chunk_steps, n), dtype=np.int64)
+    total_iterations = 0
+    for lo in range(0, n, chunk_steps):
+        hi = min(lo + chunk_steps, n)
+        t = grid.points(lo, hi + 1)
+        drive = Drive.sample(motion, t, span, rope=rope, release=release)
+        # Drive.sample marks its first step as a restart; only a real breakpoint is one.
+        drive.restart[0] = lo == 0 or bool(np.isin(t[0], drive.inputs.breakpoints))
+        if stop_row > n and t[-1] >= threshold:
+            stop_row = lo + int(np.searchsorted(t, threshold, side="left"))
+        iterations[:] = 0
+        contact = stepper.chunk(drive, lo, stop_row, (u, vel, acc), contact, iterations)
+        total_iterations += int(iterations[: hi - lo].sum())
+        if progress is not None:
+            progress(hi, n)
+    summary, histories = _summary_and_histories(extremes, stops, spatial, rows_h)
+    return KernelRun(
+        rows=rows,
+        time=rows_h[:, 0],
+        histories=histories,
+        u=rows_state[:, 0, :],
+        extremes=summary,
+        newton_iterations=total_iterations + stepper.extra_iterations,
+        events=stepper.events,
+    )
 
 
 def run_many(
@@ -938,6 +1308,23 @@ def run_many(
     """
     if not jobs:
         return []
+    if any(job.stepped for job in jobs):
+        # The cases with events, a hoist or a release run one by one; the rest together.
+        out: list = [None] * len(jobs)
+        rest = [c for c, job in enumerate(jobs) if not job.stepped]
+        for c, job in enumerate(jobs):
+            if job.stepped:
+                try:
+                    out[c] = _run_stepped(job, None, chunk_steps)
+                except SimulationError as exc:
+                    out[c] = exc
+        for c, outcome in zip(rest, run_many([jobs[c] for c in rest], None, chunk_steps),
+                              strict=True):  # fmt: skip
+            out[c] = outcome
+        if progress is not None:
+            total = sum(job.grid.n_steps for job in jobs)
+            progress(total, total)
+        return out
     count = len(jobs)
     params = [_parameters(job.model) for job in jobs]
     bridges = {hasattr(job.motion, "evaluate_bridge") for job in jobs}  # motion.CraneMotion
@@ -947,7 +1334,6 @@ def run_many(
             "in all or in none"
         )
     spatial = _spatial(params[0][0], bridges.pop())
-    columns_h = HISTORY_COLUMNS if spatial else PLANAR_HISTORY_COLUMNS
     n_steps = np.array([job.grid.n_steps for job in jobs], dtype=np.int64)
     every = np.array([int(job.output_every) for job in jobs], dtype=np.int64)
     rows = [output_rows(int(n), int(e)) for n, e in zip(n_steps, every, strict=True)]
@@ -960,7 +1346,7 @@ def run_many(
     ]
     stop_row = n_steps + 1
     dof = jobs[0].model.n_dof
-    rows_h = np.empty((int(row_at[-1]), 1 + len(columns_h)))
+    rows_h = np.empty((int(row_at[-1]), 1 + len(_history_columns(spatial))))
     rows_state = np.empty((int(row_at[-1]), 1, dof))
     extremes = np.stack([_new_extremes() for _ in jobs])
     counters = np.zeros((count, 3), dtype=np.int64)
@@ -1025,19 +1411,13 @@ def run_many(
         if failed[c] is not None:
             out.append(failed[c])
             continue
-        summary = dict(zip(EXTREME_KEYS, (float(e) for e in extremes[c]), strict=True))
-        if not stops[c]:
-            for key in ("max_abs_swing_after_stop_rad", *STOP_STATE, *SPATIAL_EXTREMES[1:3]):
-                summary[key] = None
-        if not spatial:
-            for key in SPATIAL_EXTREMES:
-                del summary[key]
         mine_h = rows_h[row_at[c] : row_at[c + 1]]
+        summary, histories = _summary_and_histories(extremes[c], stops[c], spatial, mine_h)
         out.append(
             KernelRun(
                 rows=rows[c],
                 time=mine_h[:, 0],
-                histories={name: mine_h[:, j + 1] for j, name in enumerate(columns_h)},
+                histories=histories,
                 u=rows_state[row_at[c] : row_at[c + 1], 0, :],
                 extremes=summary,
                 newton_iterations=int(iterations_total[c]),
@@ -1071,22 +1451,26 @@ def integrate(
 
     Returns every step, like the reference; :func:`run` is the memory-lean path.
     """
-    model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = _parameters(model)
     n, dof = drive.n_steps, model.n_dof
-    spatial = _spatial(model_id, drive.start.shape[1] > TROLLEY_WIDTH)
-    rows_h = np.empty((n + 1, 1 + len(HISTORY_COLUMNS if spatial else PLANAR_HISTORY_COLUMNS)))
+    spatial = _spatial(MODEL_IDS.get(model.name, -1), drive.start.shape[1] > PLANAR_WIDTH)
+    rows_h = np.empty((n + 1, 1 + len(_history_columns(spatial))))
     rows_state = np.empty((n + 1, 3, dof))
     counters = np.zeros(3, dtype=np.int64)
-    info = np.zeros(1)
+    info = np.zeros(3)
     iterations = np.zeros(n, dtype=np.int64)
+    stepper = _Stepper(model, settings, (rows_h, rows_state), n, 1, _new_extremes(), counters,
+                       info)  # fmt: skip
     u, vel, acc = np.array(u0, float), np.array(v0, float), np.zeros(dof)
-    _run(
-        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
-        drive.t, drive.start, drive.end, drive.on_span, np.asarray(drive.restart, dtype=bool),
-        0, n, 1, n + 1, settings.gamma, settings.beta, settings.tol, settings.max_iter,
-        u, vel, acc, _new_extremes(), iterations, rows_h, rows_state, counters, info,
+    contact = model.block.initial_contact(u[model.N :])
+    stepper.chunk(drive, 0, n + 1, (u, vel, acc), contact, iterations)
+    # The contact state of each grid point: the initial one, switched at every event.
+    contact_all = np.empty((n + 1, 2))
+    contact_all[:] = contact
+    for time, name in stepper.events:
+        after = int(np.searchsorted(drive.t, time, side="right"))
+        contact = model.block.switch(contact, model.block.EVENTS.index(name))
+        contact_all[after:] = contact
+    return Trajectory(
+        rows_state[:, 0], rows_state[:, 1], rows_state[:, 2], iterations, contact_all,
+        stepper.events,
     )  # fmt: skip
-    if counters[1] != OK:
-        step = int(counters[2])
-        _fail(int(counters[1]), float(drive.t[step + 1]), float(info[0]), settings)
-    return Trajectory(rows_state[:, 0], rows_state[:, 1], rows_state[:, 2], iterations)
