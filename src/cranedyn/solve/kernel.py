@@ -465,7 +465,8 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d):
     if nb == 0:
         return 0.0, Z4
     if nb == 1:
-        y1 = (-r[0] - f[0] * rho / s) / (d[0][0] - f[0] * e[0] * sigma / s)
+        # multiplied through by s: one division instead of three
+        y1 = (-r[0] * s - f[0] * rho) / (d[0][0] * s - f[0] * e[0] * sigma)
         return e[0] * y1, (y1, 0.0, 0.0, 0.0)
     if nb == 2:
         a11 = d[0][0] - f[0] * e[0] * sigma / s
@@ -588,17 +589,23 @@ def _run(
                 b[i] = phi[i] + gdt * hq[i] + bdt2 * hk[i]
                 sigma += b[i] * z[i]
             converged = False
+            # Ẅ at the iterate, its change bᵀδ_q in the last update, and the wheel load
+            # linearised at the last iterate (for the iterations after the first, below).
+            w_dd, b_delta, load_lin = 0.0, 0.0, 0.0
             for it in range(1, iters + 1):
-                for i in range(dof):
+                for i in range(n, dof):
                     u_new[i] = u_pred[i] + bdt2 * new[i]
                     v_new[i] = v_pred[i] + gdt * new[i]
-                # Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (aφ' + v²φ'')ᵀq, then the block's coupling terms.
-                direct, first, second = 0.0, 0.0, 0.0
-                for i in range(n):
-                    direct += phi[i] * new[i]
-                    first += hq[i] * v_new[i]
-                    second += hk[i] * u_new[i]
-                w_dd = direct + (first + second)
+                if it == 1:
+                    # Ẅ = φᵀq̈ + 2v φ'ᵀq̇ + (aφ' + v²φ'')ᵀq, then the block's coupling terms.
+                    direct, first, second = 0.0, 0.0, 0.0
+                    for i in range(n):
+                        direct += phi[i] * new[i]
+                        first += hq[i] * (v_pred[i] + gdt * new[i])
+                        second += hk[i] * (u_pred[i] + bdt2 * new[i])
+                    w_dd = direct + (first + second)
+                else:
+                    w_dd += b_delta  # Ẅ is affine in q̈ along the Newmark update
                 load, alpha, r_y, e_y, f_y, d_y = _terms(
                     model,
                     w_dd,
@@ -614,26 +621,45 @@ def _run(
                 # s = 1 + ασ. Sherman–Morrison: (D + αφbᵀ)⁻¹φ = z/s, bᵀ(D + αφbᵀ)⁻¹(−R_q) = ρ/s;
                 # the border solves its Schur complement (d − f eᵀ σ/s) y = −R_y − f ρ/s, and
                 # δ_q = w − z (αρ + eᵀy)/s.
-                rho = 0.0
-                for i in range(n):
-                    r = mb * (new[i] + tz[i] * v_new[i] + w2[i] * u_new[i]) - phi[i] * load
-                    delta[i] = -r * dinv[i]
-                    rho += b[i] * delta[i]
+                if it == 1:
+                    rho = 0.0
+                    for i in range(n):
+                        vn = v_pred[i] + gdt * new[i]
+                        un = u_pred[i] + bdt2 * new[i]
+                        r = mb * (new[i] + tz[i] * vn + w2[i] * un) - phi[i] * load
+                        delta[i] = -r * dinv[i]
+                        rho += b[i] * delta[i]
+                else:
+                    # The girder rows are affine in the girder unknowns but for −φP, and the
+                    # last update solved their linearisation: their residual is now
+                    # R_q = −φ (P − P_lin) up to round-off, so w = z (P − P_lin) and
+                    # ρ = σ (P − P_lin). Exact Newton in O(1) (and one O(N) update).
+                    excess = load - load_lin
+                    rho = sigma * excess
                 s = 1.0 + alpha * sigma
                 ey, y = _border_solve(nb, s, sigma, rho, r_y, e_y, f_y, d_y)
                 for i in range(nb):
                     delta[n + i] = y[i]
                 factor = (alpha * rho + ey) / s
-                for i in range(n):
-                    delta[i] -= z[i] * factor
-                finite = True
+                if it == 1:
+                    for i in range(n):
+                        delta[i] -= z[i] * factor
+                else:
+                    for i in range(n):
+                        delta[i] = z[i] * (excess - factor)
+                # bᵀδ_q, and P + dP·δ with dP·δ = −α bᵀδ_q − eᵀδ_y
+                b_delta = rho - sigma * factor
+                load_lin = load - alpha * b_delta - ey
+                # x * 0 is 0 for a finite x and NaN otherwise: a sum that vectorises
+                nonfinite = 0.0
                 big_delta = 0.0
                 big_new = 0.0
                 for i in range(dof):
                     new[i] += delta[i]
-                    finite = finite and np.isfinite(new[i])
+                    nonfinite += new[i] * 0.0
                     big_delta = max(big_delta, abs(delta[i]))
                     big_new = max(big_new, abs(new[i]))
+                finite = nonfinite == 0.0
                 if phase == 1:
                     iterations[step] = it
                 info[0] = big_delta
