@@ -21,15 +21,40 @@ from cranedyn.solve import kernel
 GIRDER = ModalGirder(31.0, 6.7e10, 6.0e3, 3, 0.02)
 MASSES = (8.0e4, 3.0e5, 12.0, 9.81)
 OPTIONS = {"elastic_pendulum": {"rope_stiffness": 4.0e7, "rope_damping": 3.0e3}}
+#: the elastic rope whose stiffness follows the hoisted length, k = n EA / l(t)
+EA_ROPE = {"rope_EA": 6 * 2.0e8, "rope_damping": 3.0e3}
+#: contact states (grounded, slack) of the drive row: hanging, slack, grounded, both
+CONTACTS = [(0.0, 0.0), (0.0, 1.0), (1.0, 0.0), (1.0, 1.0)]
 
 
-def _model(name):
-    return MODELS[name](GIRDER, *MASSES, **OPTIONS.get(name, {}))
+def _model(name, options=None):
+    return MODELS[name](GIRDER, *MASSES, **(OPTIONS.get(name, {}) if options is None else options))
 
 
-@pytest.mark.parametrize("name", list(kernel.MODEL_IDS))
-def test_compiled_block_matches_reference_block(name):
-    model = _model(name)
+def _row(rng, hoist, contact=(0.0, 0.0)):
+    """A random drive row; with ``hoist`` also random rope-length change, rates, released
+    mass and the contact state."""
+    if not hoist:
+        return drive_row(rng.uniform(0, 31), rng.normal(), rng.normal())
+    grounded, slack = contact
+    return drive_row(
+        rng.uniform(0, 31), rng.normal(), rng.normal(), dl=rng.uniform(-3.0, 3.0),
+        ld=rng.normal(), ldd=rng.normal(), released=rng.uniform(0.0, 2.0e5),
+        grounded=grounded, slack=slack,
+    )  # fmt: skip
+
+
+CASES = [(name, False, None, (0.0, 0.0)) for name in kernel.MODEL_IDS] + [
+    (name, True, options, contact)
+    for name, options in (("force", None), ("mass", None), ("pendulum", None),
+                          ("elastic_pendulum", None), ("elastic_pendulum", EA_ROPE))
+    for contact in (CONTACTS if name == "elastic_pendulum" else [(0.0, 0.0)])
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("name", "hoist", "options", "contact"), CASES)
+def test_compiled_block_matches_reference_block(name, hoist, options, contact):
+    model = _model(name, options)
     block, n, k = model.block, model.N, model.block.size
     model_id, nb, _, par, *_ = kernel._parameters(model)
     assert nb == k
@@ -37,7 +62,7 @@ def test_compiled_block_matches_reference_block(name):
     for _ in range(5):
         u, v, acc = (rng.normal(scale=0.3, size=n + k) for _ in range(3))
         w_dd = rng.normal(scale=0.5)
-        row = drive_row(rng.uniform(0, 31), rng.normal(), rng.normal())
+        row = _row(rng, hoist, contact)
         p = model.point(row, True)
         gdt, bdt2 = rng.uniform(1e-3, 1e-2), rng.uniform(1e-6, 1e-4)
         y, yd, ydd = u[n:], v[n:], acc[n:]
@@ -57,6 +82,14 @@ def test_compiled_block_matches_reference_block(name):
         assert len(out) == len(kernel.BLOCK_OUTPUTS)
         for j, key in enumerate(kernel.BLOCK_OUTPUTS):
             assert out[j] == pytest.approx(ref_out[key][0], rel=1e-12, abs=1e-12), key
+        # the events: the largest event function and which it is (inactive ones -inf)
+        c_end, which = kernel._events(model_id, w_dd, tuple(row), *padded, par)
+        functions = block.events(w_dd, y, yd, ydd, p)
+        if functions.size == 0 or not np.isfinite(functions).any():
+            assert (c_end, which) == (-np.inf, -1)
+        else:
+            assert which == int(np.argmax(functions))
+            assert c_end == pytest.approx(functions.max(), rel=1e-12, abs=1e-12 * scale)
         if k == 0:
             continue
         e_ref = -sum(w * part for w, part in zip(weights, ref.load_y, strict=True))
