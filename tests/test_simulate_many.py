@@ -66,3 +66,35 @@ def test_a_failing_case_leaves_the_others_of_its_batch(cases):
     assert isinstance(outcomes[1], cranedyn.SimulationError)
     for i in (0, 2):
         assert outcomes[i].summary() == cranedyn.simulate(cases[i]).summary()
+
+
+def test_hoisting_lift_off_and_release_cases_in_a_batch_each_equal_simulate(short_qd300):
+    """Cases with a hoist, a release or an elastic rope (events) run alone inside the batch
+    of their model and modes; the others of the batch are batched as before. Each equals
+    simulate, summary and histories."""
+    from scenario_keys import EXAMPLES
+
+    lift = cranedyn.load_scenario(EXAMPLES / "lift_off.toml").replace(
+        {"simulation.duration": 0.9, "simulation.modes": 4}
+    )
+    hoist = {"hoist.profile": "constant", "hoist.speed": 0.3, "hoist.accel_time": 0.5,
+             "hoist.distance": 0.6}  # fmt: skip
+    mixed = [
+        short_qd300.replace({"simulation.modes": 4}),
+        short_qd300.replace({"simulation.modes": 4, **hoist}),
+        lift,
+        cranedyn.load_scenario(EXAMPLES / "grab_release.toml").replace(
+            {"simulation.duration": 0.9, "simulation.modes": 4}
+        ),
+        lift.replace({"payload.rope_EA": 2.5e7}),
+        short_qd300.replace({"simulation.modes": 4, "payload.cable_length": 12.0}),
+    ]  # fmt: skip
+    for scenario, result in zip(mixed, cranedyn.simulate_many(mixed), strict=True):
+        alone = cranedyn.simulate(scenario)
+        assert result.summary() == alone.summary()
+        assert result.stats["events"] == alone.stats["events"]
+        for name, values in alone.histories.items():
+            assert (result[name] == values).all(), name
+    lean = cranedyn.simulate_many(mixed, summary_only=True)
+    for scenario, result in zip(mixed, lean, strict=True):
+        assert result.summary() == cranedyn.simulate(scenario).summary()

@@ -102,7 +102,8 @@ def stop_threshold(stop_time: float, duration: float) -> float:
 def run_summary(stats: dict[str, Any]) -> dict[str, Any]:
     """The summary keys that describe the integration rather than the crane: ``dt_s``, the
     step (s), and ``estimated_error``, the estimated relative error of the max midspan
-    deflection and the residual swing amplitude (None unless simulation.tolerance or
+    deflection and the residual swing amplitude (and of φ2, φ3 in a lift-off or release run;
+    :data:`cranedyn.solve.accuracy.CONTROLLED`) (None unless simulation.tolerance or
     simulation.error_estimate asked for it)."""
     dt = stats.get("dt")
     return {

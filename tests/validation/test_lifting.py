@@ -196,3 +196,25 @@ def test_event_location_makes_phi2_independent_of_the_grid():
     assert fine["phi2_simulated"] == pytest.approx(coarse["phi2_simulated"], rel=1e-4)
     # the lift-off time itself carries Newmark's O(dt²) error of the rise before it
     assert fine["lift_off_time_s"] == pytest.approx(coarse["lift_off_time_s"], rel=1e-4)
+
+
+def test_a_tolerance_bounds_the_error_of_phi2():
+    """simulation.tolerance controls φ2 of a lift-off too (solve/accuracy.CONTROLLED): the
+    chosen run's first peak is within the tolerance of a run at a step 40 times finer, and
+    a φ2 that changes between the runs raises the estimate even when nothing else does."""
+    from cranedyn.solve.accuracy import estimated_error
+
+    data = cranedyn.load_scenario(__import__("scenario_keys").EXAMPLES / "lift_off.toml").to_dict()
+    data["simulation"].pop("dt")
+    data["simulation"].update(duration=1.2, tolerance=1e-4)
+    chosen = cranedyn.simulate(data).summary()
+    data["simulation"].update(tolerance=None, dt=chosen["dt_s"] / 40)
+    fine = cranedyn.simulate(data).summary()
+    # the fine run's own error is 1/1600 of the chosen run's (second order)
+    assert chosen["phi2_first_peak"] == pytest.approx(fine["phi2_first_peak"], rel=1e-4)
+    # Runs at h, h/2, h/4 that agree on everything but φ2, which changes as C h²
+    runs = [{"max_midspan_deflection_m": 0.03, "phi2_first_peak": 1.2 + 1e-3 / 4**i}
+            for i in range(3)]  # fmt: skip
+    # the module's estimate: SAFETY (3) times the finest difference d_h = 1e-3 (1/4 − 1/16)
+    expected = 3.0 * 1e-3 * (1 / 4 - 1 / 16) / runs[-1]["phi2_first_peak"]
+    assert estimated_error(runs) == pytest.approx(expected, rel=1e-12)

@@ -1,12 +1,12 @@
 """An accuracy instead of a time step: step doubling on the second-order Newmark scheme.
 
 ``simulation.tolerance`` asks for a relative accuracy of the two quantities a crane study
-reads first, the max midspan deflection and the residual swing amplitude
-(:data:`CONTROLLED`). The run is repeated on a sequence of steps ``h_0, h_0/2, h_0/4, ...``
-(each grid keeps every motion breakpoint on a step boundary, :class:`~cranedyn.motion.TimeGrid`)
-until the estimated error of the last run is within the tolerance; that run is the result.
-``simulation.error_estimate`` estimates the error of a run at the given dt from runs at 2 dt,
-4 dt and 8 dt.
+reads first, the max midspan deflection and the residual swing amplitude, and the simulated
+φ2 (first peak) and φ3 of a lift-off or a release (:data:`CONTROLLED`). The run is repeated
+on a sequence of steps ``h_0, h_0/2, h_0/4, ...`` (each grid keeps every motion breakpoint
+on a step boundary, :class:`~cranedyn.motion.TimeGrid`) until the estimated error of the
+last run is within the tolerance; that run is the result. ``simulation.error_estimate``
+estimates the error of a run at the given dt from runs at 2 dt, 4 dt and 8 dt.
 
 The estimate. For a second-order scheme the error of a quantity at step h is ``C h²`` once h
 is small enough, so the difference ``d`` between the runs at h and 2h is three times the error
@@ -32,7 +32,14 @@ from ..motion import MAX_STEPS
 from ..motion.swing import pendulum_frequency, rope_stiffness, swing_length
 
 #: summary keys whose relative error the tolerance bounds
-CONTROLLED = ("max_midspan_deflection_m", "residual_swing_amplitude_rad")
+#: (and, in a lift-off or a release run, the simulated dynamic factors φ2 and φ3, which are
+#: None and skipped elsewhere)
+CONTROLLED = (
+    "max_midspan_deflection_m",
+    "residual_swing_amplitude_rad",
+    "phi2_first_peak",
+    "phi3_simulated",
+)
 
 #: factor on the largest scaled difference (see the module docstring)
 SAFETY = 3.0
