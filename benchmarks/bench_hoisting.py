@@ -9,16 +9,19 @@ taut and lift-off events located inside their steps. Beside it, in the same proc
 crane with the load hanging and no hoist (the same steps, no events, no rope length), so the
 ratio is the cost of hoisting and events; and the representative QD-300t/31m move
 (examples/qd300t31m.toml: pendulum, N = 10, 69 795 steps), the kernel's documented baseline
-(docs/performance.md). Times are the best of several warm runs (the machine is shared: the
-best run measures the code, not the neighbours) of the integration, ``kernel.run`` (sampling
-the drive chunk by chunk, the compiled steps, the events located in Python), and of the whole
-``cranedyn.simulate`` (plus the Result and its summary).
+(docs/performance.md). Times are the best of several warm rounds, the three cases
+interleaved in each round (the machine is shared: the best run measures the code, not the
+neighbours), as wall time and as CPU time of this process (``time.process_time``, steadier
+under load), of the integration, ``kernel.run`` (sampling the drive chunk by chunk, the
+compiled steps, the events located in Python), and of the whole ``cranedyn.simulate`` (plus
+the Result and its summary). The load average is printed before and after.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import platform
 import time
 from pathlib import Path
@@ -32,13 +35,11 @@ EXAMPLE = HERE.parent / "examples" / "lift_off.toml"
 BASELINE = HERE.parent / "examples" / "qd300t31m.toml"
 
 
-def best(fn, repeats: int) -> float:
-    wall = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        wall = min(wall, time.perf_counter() - start)
-    return wall
+def timed(fn) -> tuple[float, float]:
+    """Wall and CPU time (s) of one call of ``fn``."""
+    wall, cpu = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - wall, time.process_time() - cpu
 
 
 def integration(scenario):
@@ -72,26 +73,42 @@ def main() -> None:
         ("hanging", hanging),
         ("qd300t31m", cranedyn.load_scenario(BASELINE)),
     )
+    results["load_average_before"] = os.getloadavg()
+    runs, best = {}, {}
     for name, scenario in cases:
-        run = cranedyn.simulate(scenario)  # warm: compiled code cached
-        go, steps = integration(scenario)
-        wall = best(go, args.repeats)
-        total = best(lambda s=scenario: cranedyn.simulate(s), args.repeats)
+        runs[name] = cranedyn.simulate(scenario)  # warm: compiled code cached
+        best[name] = {"integration": [float("inf")] * 2, "simulate": [float("inf")] * 2}
+    calls = {name: integration(scenario) for name, scenario in cases}
+    for _ in range(args.repeats):  # rounds, the cases interleaved in each
+        for name, scenario in cases:
+            for part, fn in (("integration", calls[name][0]),
+                             ("simulate", lambda s=scenario: cranedyn.simulate(s))):  # fmt: skip
+                best[name][part] = [min(b, t) for b, t in zip(best[name][part], timed(fn),
+                                                               strict=True)]  # fmt: skip
+    results["load_average_after"] = os.getloadavg()
+    for name, _ in cases:
+        steps = calls[name][1]
+        (wall, cpu), (total, total_cpu) = best[name]["integration"], best[name]["simulate"]
         results[name] = {
             "steps": steps,
             "integration_s": wall,
             "us_per_step": 1e6 * wall / steps,
+            "cpu_us_per_step": 1e6 * cpu / steps,
             "simulate_us_per_step": 1e6 * total / steps,
-            "events": [n for _, n in run.stats["events"]],
+            "simulate_cpu_us_per_step": 1e6 * total_cpu / steps,
+            "events": [n for _, n in runs[name].stats["events"]],
         }
+        r = results[name]
         print(
-            f"{name:>9}: {steps} steps, integration {1e6 * wall / steps:.3f} us/step, "
-            f"simulate {1e6 * total / steps:.3f} us/step, events {results[name]['events']}"
+            f"{name:>9}: {steps} steps, integration {r['us_per_step']:.3f} us/step wall, "
+            f"{r['cpu_us_per_step']:.3f} CPU; simulate {r['simulate_us_per_step']:.3f} wall, "
+            f"{r['simulate_cpu_us_per_step']:.3f} CPU; events {r['events']}"
         )
     for other in ("hanging", "qd300t31m"):
-        ratio = results["lift_off"]["us_per_step"] / results[other]["us_per_step"]
-        results[f"ratio_lift_off_to_{other}"] = ratio
-        print(f"lift-off run per step / {other} run per step: {ratio:.2f}")
+        ratio = results["lift_off"]["cpu_us_per_step"] / results[other]["cpu_us_per_step"]
+        results[f"cpu_ratio_lift_off_to_{other}"] = ratio
+        print(f"lift-off run per step / {other} run per step (CPU): {ratio:.2f}")
+    print(f"load average {results['load_average_before']} -> {results['load_average_after']}")
     if args.json:
         print(json.dumps(results))
 
