@@ -218,3 +218,34 @@ def test_a_tolerance_bounds_the_error_of_phi2():
     # the module's estimate: SAFETY (3) times the finest difference d_h = 1e-3 (1/4 − 1/16)
     expected = 3.0 * 1e-3 * (1 / 4 - 1 / 16) / runs[-1]["phi2_first_peak"]
     assert estimated_error(runs) == pytest.approx(expected, rel=1e-12)
+
+
+def midspan_static_deflection(force, span, ei, modes):
+    """Static midspan deflection (m) of the simply supported girder under ``force`` (N) at
+    midspan, N-mode series: Σ 2 F L³ sin²(iπ/2) / (EI (iπ)⁴) (it converges to F L³ / 48 EI)."""
+    i = np.arange(1, modes + 1)
+    return float(np.sum(2 * force * span**3 * np.sin(i * np.pi / 2) ** 2 / (ei * (i * np.pi) ** 4)))
+
+
+@pytest.mark.parametrize("slack", [0.02, 0.0])
+def test_a_static_girder_carries_the_trolley_alone_while_the_load_is_grounded(slack):
+    scenario = cranedyn.load_scenario(
+        __import__("scenario_keys").EXAMPLES / "lift_off.toml"
+    ).replace({"simulation.duration": 0.6, "payload.slack": slack})
+    g, span = scenario.girder, scenario.girder.length
+    ei, modes = g.youngs_modulus * g.second_moment, scenario.simulation.modes
+    run = cranedyn.simulate(scenario)
+    trolley = midspan_static_deflection(8000.0 * 9.81, span, ei, modes)
+    # at rest on the static girder: the modal series of the same N modes, to round-off
+    assert run["midspan_deflection"][0] == pytest.approx(trolley, rel=1e-12)
+    # with slack the rope carries nothing until it tightens: the girder stays still
+    if slack:
+        before = run.time < run.stats["events"][0][0]
+        np.testing.assert_allclose(run["midspan_deflection"][before], trolley, rtol=1e-12)
+    # the same load hanging: trolley and load
+    hanging = cranedyn.simulate(scenario.replace({
+        "payload.initial": "hanging", "payload.slack": 0.0, "hoist.profile": "none",
+        "hoist.speed": None, "hoist.accel_time": None, "hoist.distance": None,
+    }))  # fmt: skip
+    loaded = midspan_static_deflection(28000.0 * 9.81, span, ei, modes)
+    assert hanging["midspan_deflection"][0] == pytest.approx(loaded, rel=1e-12)
