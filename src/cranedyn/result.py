@@ -346,7 +346,7 @@ class Result:
             out["residual_swing_amplitude_rad"] = free_swing_amplitude(
                 out["swing_angle_at_stop_rad"],
                 out["swing_rate_at_stop_rad_s"],
-                swing_length(self.scenario),
+                swing_length(self.scenario, self.stop_time),  # the hoist's l at the stop
                 self.scenario.simulation.gravity,
                 out["trolley_deflection_rate_at_stop_m_s"],
             )

@@ -99,3 +99,40 @@ def test_energy_changes_by_the_hoisting_work_with_a_second_order_error():
     assert coarse < 1e-4 * work
     # Newmark (average acceleration) and the trapezoidal work are second order
     assert coarse / fine == pytest.approx(4.0, rel=0.25)
+
+
+def raise_during_a_move(**changes) -> cranedyn.Scenario:
+    """The rigid-girder crane of :func:`hoisting_pendulum` (no initial swing) moving 3 m with
+    a 2 s constant acceleration to 0.4 m/s while the hoist raises 4 m (10 m -> 6 m of rope)
+    at 0.5 m/s; the hoist stops at 9 s, the trolley at 9.5 s."""
+    return hoisting_pendulum(**{
+        "payload.cable_length": 10.0, "payload.initial_angle": 0.0, "motion.profile": "constant",
+        "motion.start": 2.0, "motion.max_speed": 0.4, "motion.accel_time": 2.0,
+        "motion.distance": 3.0, "hoist.speed": 0.5, "hoist.distance": 4.0, "hoist.start_time": 0.0,
+        "simulation.dt": 2e-3, "simulation.duration": 30.0, **changes,
+    })  # fmt: skip
+
+
+def test_residual_swing_uses_the_rope_length_at_the_stop():
+    """After the stop the rope (6 m) and the trolley are still: the swing is free, and its
+    amplitude is the largest |θ| of the 20 s (four periods) that follow. The summary's
+    residual amplitude, from the state at the stop, must use that length, not l(0) = 10 m
+    (which gives 0.091 rad instead of 0.077)."""
+    summary = cranedyn.simulate(raise_during_a_move()).summary()
+    assert summary["trolley_stop_time_s"] == pytest.approx(9.5)
+    # the sampled maximum is low by at most (ω dt)²/8 ≈ 1e-6 relative, and the 1e-8
+    # compliance of the girder is far below it
+    assert summary["residual_swing_amplitude_rad"] == pytest.approx(
+        summary["max_abs_swing_after_stop_rad"], rel=1e-5
+    )
+
+
+def test_a_shaper_is_designed_at_the_rope_length_at_the_stop():
+    from cranedyn.motion import trolley_motion
+    from cranedyn.motion.shapers import design_frequency
+
+    scenario = raise_during_a_move()
+    # the stop at 9.5 s is after the hoist's 9 s: 10 m − 4 m
+    assert design_frequency(scenario, trolley_motion(scenario)) == pytest.approx(
+        np.sqrt(G / 6.0), rel=1e-12
+    )

@@ -27,7 +27,7 @@ import math
 import numpy as np
 
 from .profiles import Kinematics, TrolleyMotion, local_time
-from .swing import cable_length_at, pendulum_frequency, swing_length
+from .swing import pendulum_frequency, swing_length
 
 #: the shapers, in order of growing robustness and length
 SHAPER_KINDS = ("none", "zv", "zvd", "zvdd", "ei")
@@ -168,9 +168,8 @@ def design_frequency(scenario, base: TrolleyMotion | None = None) -> float:
 
     ``motion.shaper_frequency`` if given; else the centre of the frequency band of
     ``motion.shaper_cable_range``; else ``√(g/l)`` at the current cable length, which is the
-    length when the trolley stops (``base.stop_time``, the start of the residual swing; today
-    the cable length is constant, and :func:`cranedyn.motion.swing.cable_length_at` is the
-    one place a hoist's length schedule enters).
+    length when the trolley stops (``base.stop_time``, the start of the residual swing; the
+    hoist's rope length there, :func:`cranedyn.motion.swing.cable_length_at`).
     """
     m, g = scenario.motion, scenario.simulation.gravity
     if m.shaper_frequency is not None:
@@ -178,5 +177,4 @@ def design_frequency(scenario, base: TrolleyMotion | None = None) -> float:
     if m.shaper_cable_range is not None:
         return band_centre_frequency(g, *m.shaper_cable_range)
     stop = base.stop_time if base is not None else None
-    stretch = swing_length(scenario) - scenario.payload.cable_length
-    return pendulum_frequency(g, cable_length_at(scenario, stop) + stretch)
+    return pendulum_frequency(g, swing_length(scenario, stop))

@@ -6,15 +6,17 @@ from __future__ import annotations
 import math
 
 
-def rope_stiffness(scenario) -> float | None:
-    """Axial rope stiffness k (N/m) at t = 0 of an ``elastic_pendulum`` scenario (n EA / l with
-    ``payload.rope_falls`` = n), else None."""
+def rope_stiffness(scenario, length: float | None = None) -> float | None:
+    """Axial rope stiffness k (N/m) of an ``elastic_pendulum`` scenario at the rope length
+    ``length`` (m; default ``payload.cable_length``, the length at t = 0): a fixed
+    ``payload.rope_stiffness``, or n EA / l with ``payload.rope_falls`` = n. None for the other
+    models."""
     p = scenario.payload
     if scenario.simulation.model != "elastic_pendulum":
         return None
     if p.rope_stiffness is not None:
         return p.rope_stiffness
-    return p.rope_falls * p.rope_EA / p.cable_length
+    return p.rope_falls * p.rope_EA / (p.cable_length if length is None else length)
 
 
 def pendulum_frequency(gravity: float, cable_length: float) -> float:
@@ -22,11 +24,13 @@ def pendulum_frequency(gravity: float, cable_length: float) -> float:
     return math.sqrt(gravity / cable_length)
 
 
-def swing_length(scenario) -> float:
-    """Pendulum length (m) at rest: the cable length plus the static stretch of an elastic rope."""
-    k = rope_stiffness(scenario)
+def swing_length(scenario, time: float | None = None) -> float:
+    """Pendulum length (m) at rest: the cable length at ``time`` (s; None: t = 0, before any
+    hoisting; :func:`cable_length_at`) plus the static stretch of an elastic rope there."""
+    length = cable_length_at(scenario, time)
+    k = rope_stiffness(scenario, length)
     stretch = 0.0 if k is None else scenario.payload.mass * scenario.simulation.gravity / k
-    return scenario.payload.cable_length + stretch
+    return length + stretch
 
 
 def free_swing_amplitude(
@@ -55,9 +59,14 @@ def free_swing_amplitude(
 
 
 def cable_length_at(scenario, time: float | None = None) -> float:
-    """The unstretched cable length (m) at ``time`` (s; None: at rest before the move).
+    """The unstretched cable length (m) at ``time`` (s; None: at rest before the move, t = 0):
+    the hoist's rope length l(t) (:func:`cranedyn.motion.hoist.rope_length`; the constant
+    ``payload.cable_length`` without a hoist). The residual swing and every shaper designed
+    "at the current length" read the length here."""
+    p = scenario.payload
+    hoist = getattr(scenario, "hoist", None)
+    if time is None or hoist is None or hoist.profile == "none":
+        return p.cable_length
+    from .hoist import rope_length
 
-    The cable length is constant today; a hoist's length schedule replaces this one function,
-    and every shaper designed "at the current length" follows it.
-    """
-    return scenario.payload.cable_length
+    return float(rope_length(scenario).evaluate(float(time), side=+1).x)
