@@ -40,8 +40,13 @@ Write, next to the blocks below (the contract is docs/model.md, "Payload blocks"
    MAX_BLOCK floats and d a tuple of MAX_BLOCK such tuples, zero past k (``Z4``, ``Z44``). They
    must match ``load``, ``residual`` and ``partials`` of the block in
    :mod:`cranedyn.model.payloads` (``tests/test_payload_blocks.py`` compares them).
-2. ``_<name>_outputs(w_dd, dv, y, yd, ydd, par)``: return the tuple of :data:`BLOCK_OUTPUTS`,
-   as the block's ``outputs``.
+2. ``_<name>_outputs(w_dd, dv, y, yd, ydd, par)``: return the tuple of :data:`BLOCK_OUTPUTS`
+   (six floats, the drive force and the payload's depth below the trolley included), as the
+   block's ``outputs``. A block with events (``EVENTS``) also has
+   ``_<name>_events(w_dd, dv, y, yd, ydd, par) -> (c, i)``: its largest event function and
+   that function's index (``-inf, -1`` when none is active), and a branch in ``_events``.
+   A block with a rope reads the hoist's length ``par[P_L] + dv[D_DL]``, its rates
+   ``dv[D_LD]``, ``dv[D_LDD]`` and the mass left after a release ``_payload_mass(dv, par)``.
 3. Give it the next id in :data:`MODEL_IDS` and one branch in ``_terms`` and ``_outputs``; if it
    needs constants of its own, list them in :data:`BLOCK_CONSTANTS` (they arrive in
    ``par[P_X:]``).
