@@ -20,6 +20,7 @@ Codes
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -60,17 +61,22 @@ def newmark_period_error(omega_dt, gamma: float = 0.5, beta: float = 0.25) -> np
     return np.where(w == 0, 0.0, error)
 
 
+@functools.lru_cache(maxsize=256)
 def largest_step(omega: float, accuracy: float, gamma: float, beta: float) -> float:
     """The largest Δt (s) for which the period error at ``omega`` (rad/s) is <= ``accuracy``."""
-    from scipy.optimize import brentq
-
     # The error grows monotonically with Ω up to the loss of oscillation (below Ω = 2π, where
-    # Ω̄ reaches π for the trapezoidal rule at Ω → ∞, and sooner for γ > ½).
-    hi = 1.0
+    # Ω̄ reaches π for the trapezoidal rule at Ω → ∞, and sooner for γ > ½), so the points of
+    # a grid below the accuracy are a prefix of it: six grids of 1024 intervals narrow the
+    # bracket by 2⁶⁰, to the last bit. (This feeds a warning's message; scipy.optimize's
+    # brentq would add a tenth of a second of import to a run's start-up.)
+    lo, hi = 0.0, 1.0
     while newmark_period_error(hi, gamma, beta) < accuracy and hi < 1e6:
-        hi *= 2
-    w = brentq(lambda x: float(newmark_period_error(x, gamma, beta)) - accuracy, 0.0, hi)
-    return w / omega
+        lo, hi = hi, 2 * hi
+    for _ in range(6):
+        grid = np.linspace(lo, hi, 1025)
+        below = int(np.count_nonzero(newmark_period_error(grid, gamma, beta) < accuracy))
+        lo, hi = grid[max(below - 1, 0)], grid[min(below, 1024)]
+    return float(lo) / omega
 
 
 def time_step_warnings(scenario, dt: float | None = None) -> list[RunWarning]:

@@ -63,7 +63,6 @@ def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
     h = result.histories
     weight = s.payload.mass * s.simulation.gravity
     rope = np.asarray(h["rope_tension"], float)
-    drive = np.abs(np.asarray(h["drive_force"], float))
     out: dict[str, Any] = dict.fromkeys(LIFTING_KEYS)
     scale = 1e-9 * max(1.0, float(t[-1]))
     lift = extremes.get("lift_off_time_s")
@@ -79,10 +78,16 @@ def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
     if s.payload.release_time is not None:
         after = rope[t >= s.payload.release_time - scale]
         out["phi3_simulated"] = max(float(after.min()), 0.0) / weight
-    out["max_drive_force_N"] = float(extremes.get("max_drive_force_N", drive.max()))
+    # From the histories only what the integrator did not take over every step.
+    drive = extremes.get("max_drive_force_N")
+    if drive is None:
+        drive = np.abs(np.asarray(h["drive_force"], float)).max()
+    out["max_drive_force_N"] = float(drive)
     out["min_rope_force_N"] = float(extremes["min_rope_tension_N"])
-    accel = float(np.abs(h["trolley_acceleration"]).max())
-    accel = float(extremes.get("max_abs_trolley_acceleration_m_s2", accel))
+    accel = extremes.get("max_abs_trolley_acceleration_m_s2")
+    if accel is None:
+        accel = np.abs(h["trolley_acceleration"]).max()
+    accel = float(accel)
     if accel > 0:
         out["phi5_simulated"] = out["max_drive_force_N"] / (
             (s.trolley.mass + s.payload.mass) * accel
