@@ -1,5 +1,7 @@
 """Drive sampling: the shortcut for motions that never turn back gives the same on-span flags
-as evaluating the motion in the middle of every step."""
+as evaluating the motion in the middle of every step, and a symmetric move evaluated on a
+sorted grid (phases as slices) gives the same numbers as on the same times shuffled (phases as
+masks)."""
 
 from __future__ import annotations
 
@@ -8,6 +10,7 @@ import pytest
 
 import cranedyn
 from cranedyn.motion import TimeGrid, trolley_motion
+from cranedyn.motion.profiles import SymmetricMove
 from cranedyn.solve.reference import Drive
 
 
@@ -41,3 +44,21 @@ def test_a_table_move_is_not_taken_as_monotone(qd300):
     data = qd300.to_dict()
     data["motion"] = {"profile": "table", "times": [0.0, 10.0, 20.0], "positions": [2, 8, 4]}
     assert not trolley_motion(cranedyn.load_scenario(data)).monotone
+
+
+@pytest.mark.parametrize("profile", ["constant", "ramp", "sine"])
+@pytest.mark.parametrize("distance", [27.0, -20.0])
+@pytest.mark.parametrize("side", [-1, 1])
+def test_sorted_times_give_the_same_kinematics_as_shuffled(profile, distance, side):
+    move = SymmetricMove(profile, 2.0, 0.4167, 5.0, distance)
+    # every breakpoint twice (a grid point on it, and the one-sided limits), and times
+    # before the start and after the end
+    t = np.sort(
+        np.concatenate(
+            [np.linspace(-1.0, move.end_time + 3.0, 2001), move.breakpoints, move.breakpoints]
+        )
+    )
+    order = np.random.default_rng(1).permutation(t.size)
+    on_grid, shuffled = move.evaluate(t, side), move.evaluate(t[order], side)
+    for name in ("x", "v", "a"):
+        np.testing.assert_array_equal(getattr(on_grid, name)[order], getattr(shuffled, name))

@@ -133,18 +133,24 @@ class SymmetricMove(TrolleyMotion):
         a0 = v_max / t_a
         edges = np.array([t_a, t_a + t_c, self.end_time])
         # Phase 0 accelerate, 1 cruise, 2 decelerate, 3 rest; at an edge the side decides.
-        phase = np.searchsorted(edges, t, side="right" if side > 0 else "left")
-        phase = np.where(t < 0, 0, phase)
+        if t.ndim == 1 and t.size > 1 and not (t[1:] < t[:-1]).any():
+            # Sorted times (a time grid): each phase is a slice, found by bisection.
+            cuts = np.searchsorted(t, edges, side="left" if side > 0 else "right").tolist()
+            bounds = [0, *cuts]
+            phases = [slice(bounds[p], bounds[p + 1]) for p in (0, 1, 2)]
+        else:
+            phase = np.searchsorted(edges, t, side="right" if side > 0 else "left")
+            phase = np.where(t < 0, 0, phase)
+            phases = [phase == p for p in (0, 1, 2)]
         x = np.full(t.shape, float(self.distance))  # phase 3: at rest at the end
         v = np.zeros(t.shape)
         a = np.zeros(t.shape)
         x_cruise = v_max * t_a / 2
         # Each phase's formula only where it applies: sampling long grids stays cheap.
-        for p in (0, 1, 2):
-            here = phase == p
-            if not here.any():
-                continue
+        for p, here in enumerate(phases):
             tp = t[here]
+            if tp.size == 0:
+                continue
             if p == 0:
                 s = np.clip(tp / t_a, 0.0, 1.0)
                 alpha, nu, xi = _accel_shape(self.profile, s)
