@@ -655,13 +655,15 @@ def _run(
                 # bᵀδ_q, and P + dP·δ with dP·δ = −α bᵀδ_q − eᵀδ_y
                 b_delta = rho - sigma * factor
                 load_lin = load - alpha * b_delta - ey
-                # x * 0 is 0 for a finite x and NaN otherwise: a sum that vectorises
+                # x * 0 is 0 for a finite x and NaN otherwise: a sum that vectorises (in a
+                # loop of its own: the maxima below do not, and would keep it scalar)
                 nonfinite = 0.0
-                big_delta = 0.0
-                big_new = 0.0
                 for i in range(dof):
                     new[i] += delta[i]
                     nonfinite += new[i] * 0.0
+                big_delta = 0.0
+                big_new = 0.0
+                for i in range(dof):
                     big_delta = max(big_delta, abs(delta[i]))
                     big_new = max(big_new, abs(new[i]))
                 finite = nonfinite == 0.0
