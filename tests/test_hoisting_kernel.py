@@ -42,6 +42,17 @@ CASES = {
     "lift-off with slack rope": cranedyn.load_scenario(EXAMPLES / "lift_off.toml").replace(
         {"simulation.duration": 1.2, "simulation.dt": 2e-3, "simulation.modes": 4}
     ),
+    "pendulum: 100 t released during the move": _moving_pendulum(**{
+        "payload.release_mass": 1.0e5, "payload.release_time": 2.5,
+    }),
+    "mass: release": _moving_pendulum(**{
+        "simulation.model": "mass", "payload.initial_angle": 0.0,
+        "payload.release_mass": 1.0e5, "payload.release_time": 2.5,
+    }),
+    "force: release": _moving_pendulum(**{
+        "simulation.model": "force", "payload.initial_angle": 0.0,
+        "payload.release_mass": 1.0e5, "payload.release_time": 2.5,
+    }),
     "release: slack and taut again": cranedyn.load_scenario(
         EXAMPLES / "grab_release.toml"
     ).replace({"simulation.duration": 1.5, "simulation.dt": 2e-3, "simulation.modes": 4}),
