@@ -119,3 +119,66 @@ def test_bad_class_options_of_factors(tmp_path, capsys):
             main(["factors", str(folder / "lift_off.toml"), option, value])
         err = capsys.readouterr().err
         assert info.value.code == 2 and f"{option} = '{value}'" in err and allowed in err
+
+
+#: the keys of hoisting, lift-off and release, and the values the fuzz gives them
+LIFTING_KEYS = [
+    *(f"hoist.{k}" for k in ("profile", "speed", "accel_time", "distance", "start_time",
+                             "times", "lengths", "max_length")),
+    *(f"payload.{k}" for k in ("initial", "slack", "release_mass", "release_time", "rope_EA",
+                               "rope_falls", "rope_stiffness", "initial_angle",
+                               "cable_length")),
+]  # fmt: skip
+
+
+def _values():
+    from hypothesis import strategies as st
+
+    number = st.one_of(
+        st.floats(allow_nan=True, allow_infinity=True),
+        st.sampled_from([0.0, -1.0, 1e-300, 1e300, 0.5, 3.0, 12.0, 20000.0]),
+        # plausible values, so that many draws are accepted and built
+        st.sampled_from([0.01, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0, 5000.0, 1.9e7]),
+        st.sampled_from([0.01, 0.05, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0, 5000.0, 1.9e7]),
+        st.integers(-5, 10),
+    )
+    return st.one_of(
+        number,
+        st.none(),
+        st.sampled_from(["none", "constant", "ramp", "sine", "table", "grounded", "hanging", "x"]),
+        st.lists(number, max_size=4),
+        st.booleans(),
+    )
+
+
+def test_fuzz_lifting_keys_give_a_scenario_or_a_one_line_error(lift_off):
+    """Random values for several lifting keys at once, from the lift-off example: the loader
+    gives a scenario or a one-line ScenarioError naming a key, nothing else."""
+    import numpy as np
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    from cranedyn.motion.hoist import rope_length
+    from cranedyn.solve.simulate import _setup as setup
+
+    keys = st.sampled_from(LIFTING_KEYS)
+
+    # one key at a time (a sixth of those draws is accepted, so the build runs), or several
+    @settings(derandomize=True, max_examples=300, deadline=None,
+              suppress_health_check=[HealthCheck.too_slow])  # fmt: skip
+    @given(st.one_of(st.dictionaries(keys, _values(), min_size=1, max_size=1),
+                     st.dictionaries(keys, _values(), min_size=2, max_size=4)))  # fmt: skip
+    def check(changes):
+        try:
+            scenario = lift_off.replace(changes)
+        except ScenarioError as exc:
+            text = str(exc)
+            assert text and "\n" not in text, text
+            assert any(key.split(".")[0] in text for key in (*LIFTING_KEYS, "simulation")), text
+            return
+        # an accepted scenario builds: model, motion, grid, initial state, rope length
+        setup(scenario)
+        rope = rope_length(scenario)
+        assert np.isfinite(rope.evaluate(np.linspace(0.0, 10.0, 5)).x).all()
+
+    check()
