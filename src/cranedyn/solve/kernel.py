@@ -583,12 +583,13 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d):
 # model beyond ``_terms``, ``_outputs`` and the border size ``nb``.
 @njit(**_JIT)
 def _run(
-    model, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
+    block, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
     t, ds, de, on_span, restart,
     first_row, last_row, every, stop_row, gamma, beta, tol, max_iter, events_mode, initial_row,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
 ):  # fmt: skip
-    """Integrate the steps of one chunk of the grid, carrying ``(u, vel, acc)`` in place.
+    """Integrate the steps of one chunk of the grid, carrying ``(u, vel, acc)`` in place, for
+    the payload block ``block`` (:func:`block_tag`: each block compiles a loop of its own).
 
     ``ds`` and ``de`` are the drive rows (:data:`cranedyn.model.drive.DRIVE_COLUMNS`) at the
     start and the end of each step, shape (n, C). ``first_row`` is the global index of
@@ -600,6 +601,8 @@ def _run(
     with the block's event functions at the end of each step (``EVENT``: the step is not
     committed); a restart at grid point ``initial_row`` records the initial state.
     """
+    # the block's id, a constant of the compiled code (block_tag): the dispatch folds away
+    model = len(block) - 1
     n = k.size
     dof = u.size
     mb, ei = par[P_MB], par[P_EI]
@@ -1004,6 +1007,14 @@ def _fail(code: int, time: float, delta: float, settings: NewmarkSettings):
     )
 
 
+def block_tag(model_id: int) -> tuple[int, ...]:
+    """The payload block's id as the compiled loop takes it: a tuple of ``model_id + 1``
+    zeros. Its length is part of its type, so each block gets its own compiled loop in which
+    the block dispatch is a constant (no branch, no merge of the other blocks' results); an
+    int would be one loop for all blocks."""
+    return (0,) * (model_id + 1)
+
+
 def _spatial(model_id: int, bridge: bool) -> bool:
     """Whether a run keeps the spatial histories and extremes (:data:`HISTORY_COLUMNS` after
     :data:`PLANAR_HISTORY_COLUMNS`): it has a bridge, or the spherical block."""
@@ -1045,12 +1056,13 @@ def _new_extremes() -> np.ndarray:
 
 @njit(**_JIT)
 def _run_cases(
-    model, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+    block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
     t, ds, de, on_span, restart, point_at, step_at, row_at,
     first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
 ):  # fmt: skip
-    """One chunk of steps of several cases (same N and payload block) in one call.
+    """One chunk of steps of several cases (same N and payload block, ``block`` its
+    :func:`block_tag`) in one call.
 
     Case ``c`` has its scalars and per-mode arrays at index ``c`` (``pars[c]`` is its
     parameter tuple as an array), its grid points at ``t[point_at[c]:point_at[c + 1]]``, its
@@ -1058,14 +1070,14 @@ def _run_cases(
     ``[row_at[c]:row_at[c + 1]]``; a case with no step in the chunk is skipped. Each case runs
     :func:`_run` on its slices: the cases of a sweep batch cost one compiled call per chunk.
     """
-    for c in range(model.size):
+    for c in range(nb.size):
         p0, p1 = point_at[c], point_at[c + 1]
         s0, s1 = step_at[c], step_at[c + 1]
         r0, r1 = row_at[c], row_at[c + 1]
         if p1 - p0 < 2:
             continue
         _run(
-            model[c], nb[c], linear[c], to_fixed_tuple(pars[c], N_PAR),
+            block, nb[c], linear[c], to_fixed_tuple(pars[c], N_PAR),
             tz[c], w2[c], k[c], s_mid[c], c_mid[c], c_static[c], span[c],
             t[p0:p1], ds[s0:s1], de[s0:s1], on_span[s0:s1], restart[s0:s1],
             first_row[c], last_row[c], every[c], stop_row[c],
@@ -1134,7 +1146,7 @@ class _Stepper:
             extremes, every, last_row = _new_extremes(), 1 << 62, -1
             saved = int(self.counters[0])
         _run(
-            model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
+            block_tag(model_id), nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
             t, ds, de, on, restart,
             first_row, last_row, every, stop_row, st.gamma, st.beta, st.tol, st.max_iter,
             mode, initial_row, u, vel, acc, extremes, iterations, rows_h, rows_state,
@@ -1418,7 +1430,7 @@ def run_many(
         step_at = _offsets([0 if d is None else d.n_steps for d in drives])
         iterations = np.zeros(int(step_at[-1]), dtype=np.int64)
         _run_cases(
-            model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+            block_tag(int(model_id[0])), nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
             *_joined(live),
             point_at, step_at, row_at,
             np.full(count, lo, dtype=np.int64), n_steps, every, stop_row,
