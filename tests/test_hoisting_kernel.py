@@ -93,7 +93,7 @@ def test_decimated_output_keeps_the_factor_keys_of_every_step():
         thin = cranedyn.simulate(
             scenario.replace({"simulation.output_every": 7, "simulation.integrator": integrator})
         ).summary()
-        for key in ("lift_off_time_s", "max_drive_force_N", "min_rope_force_N"):
+        for key in ("lift_off_time_s", "max_drive_force_N", "min_rope_force_N", "phi2_simulated"):
             assert thin[key] == pytest.approx(full[key], rel=1e-9), (integrator, key)
 
 

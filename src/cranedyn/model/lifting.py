@@ -69,7 +69,15 @@ def lifting_summary(result, extremes: dict[str, Any]) -> dict[str, Any]:
     if s.payload.initial == "grounded" and lift is not None:
         out["lift_off_time_s"] = float(lift)
         after = t >= lift - scale
-        out["phi2_simulated"] = float(rope[after].max()) / weight
+        # Until lift-off the rope pulls less than the load's weight (the event fires when it
+        # reaches it), so the run's largest rope force, which the integrators take at every
+        # step (exact also for decimated rows), is the largest after lift-off; unless part of
+        # the load was released before, which lowers the weight the event compares with.
+        released_before = s.payload.release_time is not None and s.payload.release_time < lift
+        largest = extremes.get("max_rope_tension_N")
+        if largest is None or released_before:
+            largest = rope[after].max()
+        out["phi2_simulated"] = float(largest) / weight
         # The girder's own vibration ripples the force: its first local maximum need not be
         # the load's. The first peak is the largest force within one bounce of the load.
         length = float(np.interp(lift, t, h["rope_length"]))
