@@ -62,3 +62,82 @@ def test_sorted_times_give_the_same_kinematics_as_shuffled(profile, distance, si
     on_grid, shuffled = move.evaluate(t, side), move.evaluate(t[order], side)
     for name in ("x", "v", "a"):
         np.testing.assert_array_equal(getattr(on_grid, name)[order], getattr(shuffled, name))
+
+
+# -- the compiled sampling of a kernel chunk (cranedyn.solve.sampling) ----------------------
+CHUNKS = [
+    {},
+    {"motion.profile": "ramp"},
+    {"motion.profile": "sine", "motion.start": 0.0, "motion.distance": 31.0},
+    {"motion.start": 29.0, "motion.distance": -29.0},
+    # no cruise: |D| = v_max t_a, the two inner breakpoints coincide
+    {"motion.profile": "ramp", "motion.distance": 0.4167 * 5.0},
+    # at rest after the move: the fourth phase
+    {"motion.profile": "sine", "simulation.duration": 80.0},
+    # runs off the span at 31 m: the steps around the exit need their midpoints
+    {"motion.profile": "uniform", "simulation.duration": 90.0},
+    # no compiled twin: sampled by Drive.sample and copied in
+    {
+        "motion.profile": "scurve",
+        "motion.accel_time": None,
+        "motion.max_accel": 0.2,
+        "motion.max_jerk": 0.5,
+    },
+    {"motion.shaper": "zvd"},
+]
+
+
+def _sampled_into(motion, grid, span, first, stop):
+    from cranedyn.model.drive import DRIVE_COLUMNS
+    from cranedyn.solve.sampling import sample_into
+
+    n = stop - first
+    t = np.full(n + 1, np.nan)
+    start, end = np.full((n, len(DRIVE_COLUMNS)), np.nan), np.full((n, len(DRIVE_COLUMNS)), np.nan)
+    on_span, restart = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+    sample_into(motion, grid, span, first, t, start, end, on_span, restart)
+    return t, start, end, on_span, restart
+
+
+@pytest.mark.parametrize("changes", CHUNKS)
+def test_a_chunk_sampled_in_place_equals_drive_sample(qd300, changes):
+    """Grid points, drive rows, on-span and restart flags of a kernel chunk against
+    Drive.sample of the same points (numpy), for chunks that start at 0, on a breakpoint and
+    between breakpoints."""
+    scenario = qd300.replace({"simulation.dt": 0.01, **changes})
+    motion = trolley_motion(scenario)
+    duration = scenario.simulation.duration or motion.end_time
+    grid = TimeGrid.build(motion.breakpoints, duration, scenario.simulation.dt)
+    span = scenario.girder.length
+    offsets = np.concatenate([[0], np.cumsum(grid.counts)])
+    # from 0; from the first inner breakpoint to the end; from just after it, for 700 steps
+    for first, stop in ((0, grid.n_steps), (offsets[1], grid.n_steps), (offsets[1] + 3, None)):
+        stop = min(grid.n_steps, first + 700) if stop is None else stop
+        t, start, end, on_span, restart = _sampled_into(motion, grid, span, first, stop)
+        expected_t = grid.points(first, stop + 1)
+        np.testing.assert_array_equal(t, expected_t)
+        drive = Drive.sample(motion, expected_t, span)
+        expected_restart = drive.restart.copy()
+        # a chunk's first step restarts only on a breakpoint (the run's first always)
+        expected_restart[0] = first == 0 or bool(np.isin(expected_t[0], motion.breakpoints))
+        np.testing.assert_array_equal(restart, expected_restart)
+        np.testing.assert_array_equal(on_span, drive.on_span)
+        for mine, theirs in ((start, drive.start), (end, drive.end)):
+            # the same formulas: equal but for numpy's vectorised sine and power against the
+            # C library's, a few units in the last place of the column's largest value
+            scale = np.max(np.abs(theirs), axis=0)
+            assert np.all(np.abs(mine - theirs) <= 8 * np.finfo(float).eps * scale)
+
+
+def test_restarts_take_the_right_limit_of_a_jump(qd300):
+    """At the breakpoints of a constant-acceleration move the acceleration jumps: the step
+    leaving one starts from the new value, the step arriving ends with the old one."""
+    scenario = qd300.replace({"simulation.dt": 0.01})
+    motion = trolley_motion(scenario)
+    grid = TimeGrid.build(motion.breakpoints, motion.end_time, 0.01)
+    t, start, end, _, restart = _sampled_into(motion, grid, scenario.girder.length, 0, grid.n_steps)
+    a0 = 0.4167 / 5.0  # v_max / t_a of the example's move
+    k = int(np.flatnonzero(np.isclose(t, 5.0))[0])  # the end of the acceleration
+    assert restart[k] and not restart[k - 1]
+    assert end[k - 1, 2] == pytest.approx(a0, rel=1e-12) and start[k, 2] == 0.0
+    assert start[0, 2] == pytest.approx(a0, rel=1e-12)

@@ -19,7 +19,8 @@ shapes ``sin(iπx/L)``, ``cos(iπx/L)`` come from the angle-addition recurrence 
 stable), so each step costs two transcendental calls instead of 2N.
 
 The step loop is one compiled function (``_run``) that allocates its work arrays once per
-chunk of steps. numba is imported here and nowhere else; the rest of the package imports this
+chunk of steps. numba is imported here and in :mod:`cranedyn.solve.sampling` (the drive of a
+chunk; only this module imports it); the rest of the package imports this
 module only when a kernel run is requested, so ``import cranedyn`` stays light. Compiled code
 is cached (``cache=True``) next to this file, or, where that is read-only, in numba's user
 cache directory (``NUMBA_CACHE_DIR`` chooses another). numba's cache is invalidated only by a
@@ -76,10 +77,12 @@ from ..model.drive import (
     D_SLACK,
     D_V,
     D_X,
+    DRIVE_COLUMNS,
 )
 from ..result import STEP_EXTREMES, STOP_STATE, stop_threshold
 from .events import locate
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
+from .sampling import sample_into
 
 #: model name -> integer id used by the compiled dispatchers
 MODEL_IDS: dict[str, int] = {"force": 0, "mass": 1, "pendulum": 2, "elastic_pendulum": 3}
@@ -1257,45 +1260,49 @@ def run_many(
     failed: list[SimulationError | None] = [None] * count
     total, done = int(n_steps.sum()), 0
     for lo in range(0, int(n_steps.max()), chunk_steps):
-        drives = []
-        for c, job in enumerate(jobs):
-            hi = min(lo + chunk_steps, int(n_steps[c]))
-            if failed[c] is not None or lo >= hi:
-                drives.append(None)
-                continue
-            t = job.grid.points(lo, hi + 1)
-            drive = Drive.sample(job.motion, t, job.span)
-            # Drive.sample marks its first step as a restart; only a real breakpoint is one.
-            drive.restart[0] = lo == 0 or bool(np.isin(t[0], job.motion.breakpoints))
-            if stop_row[c] > n_steps[c] and t[-1] >= threshold[c]:
-                stop_row[c] = lo + int(np.searchsorted(t, threshold[c], side="left"))
-            drives.append(drive)
-        live = [d for d in drives if d is not None]
-        if not live:
+        # This chunk's steps of every live case, one case after the other in one set of
+        # arrays, sampled in place (solve.sampling): no per-case arrays to join.
+        live = [failed[c] is None and lo < n_steps[c] for c in range(count)]
+        sizes = [min(chunk_steps, int(n_steps[c]) - lo) if live[c] else 0 for c in range(count)]
+        if not any(live):
             break  # every case left has failed
-        point_at = _offsets([0 if d is None else len(d.t) for d in drives])
-        step_at = _offsets([0 if d is None else d.n_steps for d in drives])
+        point_at = _offsets([n + 1 if n else 0 for n in sizes])
+        step_at = _offsets(sizes)
+        t = np.empty(int(point_at[-1]))
+        ds = np.empty((int(step_at[-1]), len(DRIVE_COLUMNS)))
+        de = np.empty_like(ds)
+        on_span = np.empty(int(step_at[-1]), dtype=bool)
+        restart = np.empty_like(on_span)
+        for c, job in enumerate(jobs):
+            if not live[c]:
+                continue
+            p0, p1, s0, s1 = point_at[c], point_at[c + 1], step_at[c], step_at[c + 1]
+            tc = t[p0:p1]
+            sample_into(job.motion, job.grid, job.span, lo, tc, ds[s0:s1], de[s0:s1],
+                        on_span[s0:s1], restart[s0:s1])  # fmt: skip
+            if stop_row[c] > n_steps[c] and tc[-1] >= threshold[c]:
+                stop_row[c] = lo + int(np.searchsorted(tc, threshold[c], side="left"))
         iterations = np.zeros(int(step_at[-1]), dtype=np.int64)
         _run_cases(
             model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
-            *_joined(live),
+            t, ds, de, on_span, restart,
             point_at, step_at, row_at,
             np.full(count, lo, dtype=np.int64), n_steps, every, stop_row,
             gamma, beta, tol, max_iter,
             u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
         )  # fmt: skip
-        for c, drive in enumerate(drives):
-            if drive is None:
+        for c in range(count):
+            if not live[c]:
                 continue
             iterations_total[c] += int(iterations[step_at[c] : step_at[c + 1]].sum())
             if counters[c, 1] != OK:
                 step = int(counters[c, 2])
                 try:
-                    _fail(int(counters[c, 1]), float(drive.t[step + 1]), float(info[c, 0]),
-                          settings[c])  # fmt: skip
+                    _fail(int(counters[c, 1]), float(t[point_at[c] + step + 1]),
+                          float(info[c, 0]), settings[c])  # fmt: skip
                 except SimulationError as exc:
                     failed[c] = exc
-            done += drive.n_steps
+            done += sizes[c]
         if progress is not None:
             progress(done, total)
     out: list[KernelRun | SimulationError] = []
@@ -1322,19 +1329,6 @@ def run_many(
             )
         )
     return out
-
-
-def _joined(drives: list[Drive]) -> tuple[np.ndarray, ...]:
-    """The drives' ``t, start, end, on_span, restart`` one after the other (one drive: its
-    own arrays, not a copy)."""
-    fields = [
-        [d.t for d in drives],
-        [d.start for d in drives],
-        [d.end for d in drives],
-        [d.on_span for d in drives],
-        [np.asarray(d.restart, dtype=bool) for d in drives],
-    ]
-    return tuple(f[0] if len(f) == 1 else np.concatenate(f) for f in fields)
 
 
 def _offsets(sizes: list[int]) -> np.ndarray:
