@@ -266,6 +266,19 @@ def _connect(scheduler: str | None, workers: int | None, stack):
     return stack.enter_context(Client(cluster))
 
 
+#: dask settings of cranedyn's LocalCluster: every scheduler, nanny and worker samples its
+#: process's CPU and memory every 500 ms and the host's disk counters (the dashboard's
+#: plots), each nanny polls its worker's memory every 100 ms (a worker above 95 % of its
+#: memory limit is restarted), and every server checks its event loop every 20 ms. Once a
+#: second (5 s for the plots, without the disk) is enough for runs of minutes.
+HOUSEKEEPING = {
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.admin.system-monitor.disk": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.tick.interval": "1s",
+}
+
+
 def local_cluster(n_workers: int):
     """A dask ``LocalCluster`` of ``n_workers`` single-threaded worker processes, set up for
     cases of numerical work.
@@ -275,6 +288,10 @@ def local_cluster(n_workers: int):
     back to the system, and the next case's arrays are page-faulted in again, 22 % more CPU
     per case in a 40-case measurement. cranedyn's workers keep glibc's default; the other
     variables (one BLAS and OpenMP thread per worker) stay.
+
+    The servers' housekeeping (:data:`HOUSEKEEPING`) runs less often than dask's defaults:
+    with them, the scheduler and the nannies in this process took 5 % of a core on an idle
+    cluster, CPU that the two worker processes of a 2-core machine then lack.
     """
     import logging
 
@@ -282,7 +299,7 @@ def local_cluster(n_workers: int):
     from distributed import LocalCluster
 
     unset = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
-    with dask.config.set(unset):
+    with dask.config.set({**unset, **HOUSEKEEPING}):
         return LocalCluster(
             n_workers=n_workers,
             threads_per_worker=1,
@@ -390,7 +407,8 @@ def run_sweep(
         variables = sweep.histories.variables if save_histories else ()
 
         payloads = [
-            [(i, sweep.cases[i].scenario.to_dict()) for i in members] for members in groups.values()
+            [(i, sweep.cases[i].scenario.to_dict()) for i in members]
+            for members in longest_first(sweep, list(groups.values()))
         ]
         with SweepProgress(len(sweep), report.done, report.failed, progress) as bar:
             for outcomes in compute_batches(client, payloads, history_time, variables):
@@ -407,6 +425,22 @@ def run_sweep(
                     on_batch(report)
         report.elapsed = time.perf_counter() - start
     return report
+
+
+def longest_first(sweep: Sweep, groups: list[list[int]]) -> list[list[int]]:
+    """Groups of case indices in decreasing order of their time steps (duration / dt).
+
+    The scheduler starts tasks in the order they are sent: with the longest first, the last
+    tasks to finish are short ones, and no worker waits long for the other at the end.
+    """
+
+    def steps(members: list[int]) -> float:
+        return sum(
+            case_duration(sweep.cases[i].scenario) / sweep.cases[i].scenario.simulation.dt
+            for i in members
+        )
+
+    return sorted(groups, key=steps, reverse=True)  # a stable sort: ties keep their order
 
 
 def compute_batches(
