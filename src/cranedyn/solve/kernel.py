@@ -1259,20 +1259,24 @@ def run_many(
     iterations_total = np.zeros(count, dtype=np.int64)
     failed: list[SimulationError | None] = [None] * count
     total, done = int(n_steps.sum()), 0
+    # The chunk's steps of every live case, one case after the other in one set of arrays,
+    # sampled in place (solve.sampling): no per-case arrays to join, and the same memory for
+    # every chunk (fresh arrays of this size are new pages, page-faulted in at every chunk).
+    most = int(np.minimum(n_steps, chunk_steps).sum())
+    t_all = np.empty(most + count)
+    ds_all = np.empty((most, len(DRIVE_COLUMNS)))
+    de_all = np.empty_like(ds_all)
+    on_all = np.empty(most, dtype=bool)
+    restart_all = np.empty_like(on_all)
     for lo in range(0, int(n_steps.max()), chunk_steps):
-        # This chunk's steps of every live case, one case after the other in one set of
-        # arrays, sampled in place (solve.sampling): no per-case arrays to join.
         live = [failed[c] is None and lo < n_steps[c] for c in range(count)]
         sizes = [min(chunk_steps, int(n_steps[c]) - lo) if live[c] else 0 for c in range(count)]
         if not any(live):
             break  # every case left has failed
         point_at = _offsets([n + 1 if n else 0 for n in sizes])
         step_at = _offsets(sizes)
-        t = np.empty(int(point_at[-1]))
-        ds = np.empty((int(step_at[-1]), len(DRIVE_COLUMNS)))
-        de = np.empty_like(ds)
-        on_span = np.empty(int(step_at[-1]), dtype=bool)
-        restart = np.empty_like(on_span)
+        t, ds, de = t_all[: point_at[-1]], ds_all[: step_at[-1]], de_all[: step_at[-1]]
+        on_span, restart = on_all[: step_at[-1]], restart_all[: step_at[-1]]
         for c, job in enumerate(jobs):
             if not live[c]:
                 continue

@@ -35,20 +35,21 @@ _PROFILE_IDS = {"constant": CONSTANT, "ramp": RAMP, "sine": SINE}
 _JIT = {"cache": True, "error_model": "numpy"}
 
 
-def compiled_motion(motion) -> tuple[int, np.ndarray] | None:
+def compiled_motion(motion) -> tuple[int, tuple[float, ...]] | None:
     """``(id, parameters)`` of a motion that has a compiled twin, or None.
 
-    The parameters, shape (7,): for a symmetric move its start (m), direction (±1), v_max
-    (m/s), t_a, t_c, the end time (s) and the travel |D| (m); for uniform motion its start (m)
-    and signed speed (m/s). Only these exact classes qualify: a subclass may evaluate
-    differently.
+    The parameters, a tuple of 7 floats (not an array: numba reference-counts an array at
+    every call of a helper that takes it): for a symmetric move its start (m), direction
+    (±1), v_max (m/s), t_a, t_c, the end time (s) and the travel |D| (m); for uniform motion
+    its start (m) and signed speed (m/s). Only these exact classes qualify: a subclass may
+    evaluate differently.
     """
     if type(motion) is SymmetricMove:
         m = motion
         par = (m.start, m.direction, m.max_speed, m.accel_time, m.cruise_time, m.end_time)
-        return _PROFILE_IDS[m.profile], np.array([*par, m.distance], dtype=float)
+        return _PROFILE_IDS[m.profile], tuple(float(p) for p in (*par, m.distance))
     if type(motion) is UniformMotion:
-        return UNIFORM, np.array([motion.start, motion.speed, 0, 0, 0, 0, 0], dtype=float)
+        return UNIFORM, (float(motion.start), float(motion.speed), 0.0, 0.0, 0.0, 0.0, 0.0)
     return None
 
 
