@@ -231,3 +231,47 @@ def test_progress_bar_shows_done_failed_rate_and_eta_on_a_terminal_only():
     with SweepProgress(10, 0, 0, console=Console(file=piped, force_terminal=False)) as bar:
         bar.advance(1, 0)
     assert piped.getvalue() == ""
+
+
+def test_tasks_hold_the_validated_scenarios_longest_first():
+    """A task is one store chunk of cases, sent as the sweep's own Scenario objects (not
+    validated again on the worker), the chunks with the most steps first."""
+    from cranedyn.sweep.run import task_batches
+
+    sweep = _sweep(
+        {"motion.max_speed": [0.3, 0.25, 0.4167, 0.35, 0.2], "simulation.dt": [0.01, 0.02]},
+        overrides={"simulation.modes": 2},
+    )
+    todo = np.arange(len(sweep))
+    batches = task_batches(sweep, todo, chunk=3)
+    assert sorted(i for b in batches for i, _ in b) == list(range(len(sweep)))
+    for batch in batches:
+        assert len({i // 3 for i, _ in batch}) == 1  # within one store chunk
+        for i, scenario in batch:
+            assert scenario is sweep.cases[i].scenario
+    steps = [sum(_move_time(s) / s.simulation.dt for _, s in b) for b in batches]
+    assert steps == sorted(steps, reverse=True)
+    # only pending cases travel
+    assert [i for b in task_batches(sweep, np.array([1, 7]), chunk=3) for i, _ in b] in (
+        [1, 7],
+        [7, 1],
+    )
+
+
+def _move_time(scenario) -> float:
+    """t_a + D / v_max (s): the duration of a symmetric move, written out here."""
+    m = scenario.motion
+    return m.accel_time + abs(m.distance) / m.max_speed
+
+
+def test_a_batch_takes_scenarios_and_dictionaries_alike():
+    from cranedyn.sweep.run import run_batch
+
+    sweep = _sweep(
+        {"payload.mass": [1e5, 2e5]},
+        overrides={"simulation.dt": 0.02, "simulation.modes": 2, "motion.distance": 3.0},
+    )
+    as_objects = run_batch([(c.index, c.scenario) for c in sweep.cases])
+    as_dicts = run_batch([(c.index, c.scenario.to_dict()) for c in sweep.cases])
+    assert [o["metrics"] for o in as_objects] == [o["metrics"] for o in as_dicts]
+    assert [o["status"] for o in as_objects] == ["done", "done"]

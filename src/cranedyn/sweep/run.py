@@ -52,7 +52,7 @@ def metric_kinds(summary: Mapping[str, Any]) -> dict[str, str]:
 
 
 def run_batch(
-    cases: Sequence[tuple[int, dict[str, Any]]],
+    cases: Sequence[tuple[int, Any]],
     history_time: np.ndarray | None = None,
     variables: Sequence[str] = (),
     measure: Callable[[Any], Any] | None = None,
@@ -62,7 +62,8 @@ def run_batch(
     Parameters
     ----------
     cases
-        ``(index, scenario dictionary)`` pairs.
+        ``(index, scenario)`` pairs: a validated :class:`~cranedyn.scenario.Scenario` (used
+        as it is) or anything :func:`~cranedyn.scenario.load_scenario` accepts.
     history_time : ndarray, shape (n_t,), optional
         Shared time grid (s) onto which the histories are interpolated; None: no histories.
     variables
@@ -398,20 +399,10 @@ def run_sweep(
             report.failed -= int(np.sum(store.status_of(todo) == "failed"))
         if save_histories:
             history_time = store.time
-
-        # A task is the pending cases of one store chunk: writes of different tasks never
-        # touch the same chunk, and a chunk's cases are written by one atomic file replace.
-        groups: dict[int, list[int]] = {}
-        for i in todo:
-            groups.setdefault(int(i) // store.chunk, []).append(int(i))
         variables = sweep.histories.variables if save_histories else ()
-
-        payloads = [
-            [(i, sweep.cases[i].scenario.to_dict()) for i in members]
-            for members in longest_first(sweep, list(groups.values()))
-        ]
+        batches = task_batches(sweep, todo, store.chunk)
         with SweepProgress(len(sweep), report.done, report.failed, progress) as bar:
-            for outcomes in compute_batches(client, payloads, history_time, variables):
+            for outcomes in compute_batches(client, batches, history_time, variables):
                 store.write(outcomes)
                 n_done = sum(o["status"] == "done" for o in outcomes)
                 report.done += n_done
@@ -425,6 +416,23 @@ def run_sweep(
                     on_batch(report)
         report.elapsed = time.perf_counter() - start
     return report
+
+
+def task_batches(sweep: Sweep, todo: np.ndarray, chunk: int) -> list[list[tuple[int, Any]]]:
+    """The ``(index, Scenario)`` cases of each task, longest task first.
+
+    A task is the pending cases of one store chunk: writes of different tasks never touch
+    the same chunk, and a chunk's cases are written by one atomic file replace. The cases go
+    as the validated :class:`Scenario` objects of the sweep (pickled, not validated again on
+    the worker: validating a scenario from its dictionary costs 0.5 ms, a sixtieth of a run).
+    """
+    groups: dict[int, list[int]] = {}
+    for i in todo:
+        groups.setdefault(int(i) // chunk, []).append(int(i))
+    return [
+        [(i, sweep.cases[i].scenario) for i in members]
+        for members in longest_first(sweep, list(groups.values()))
+    ]
 
 
 def longest_first(sweep: Sweep, groups: list[list[int]]) -> list[list[int]]:
@@ -445,12 +453,13 @@ def longest_first(sweep: Sweep, groups: list[list[int]]) -> list[list[int]]:
 
 def compute_batches(
     client: Any,
-    batches: Sequence[Sequence[tuple[int, dict[str, Any]]]],
+    batches: Sequence[Sequence[tuple[int, Any]]],
     history_time: np.ndarray | None = None,
     variables: Sequence[str] = (),
     measure: Callable[[Any], Any] | None = None,
 ):
-    """Run batches of ``(index, scenario dict)`` cases on a distributed client.
+    """Run batches of ``(index, scenario)`` cases (a Scenario or anything
+    :func:`~cranedyn.scenario.load_scenario` accepts) on a distributed client.
 
     Yields the outcomes of :func:`run_batch` one batch at a time, as batches finish. A task
     that dies (e.g. ``KilledWorker`` after retries) yields its cases as failed.
