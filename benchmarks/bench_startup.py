@@ -11,8 +11,11 @@ command runs as a fresh process, interleaved with the baselines and repeated (be
 - ``python -c "import numpy, numba"``: the libraries every kernel run needs;
 - ``cranedyn --help`` and the run itself.
 
-Then one ``python -X importtime`` run of the command splits its imports by top-level package,
-and an in-process timeline splits the rest (loading the compiled kernel, the run, the output).
+Each command's CPU time (user + system, from the children's resource usage) is printed beside
+its wall time: on a shared machine the CPU time is the steadier of the two. Then one
+``python -X importtime`` run of the command splits its imports by top-level package, and an
+in-process timeline (wall and CPU) splits the rest: numba's registries (which import
+``scipy.linalg`` for numba's BLAS check), loading the compiled kernel, the run, the output.
 """
 
 from __future__ import annotations
@@ -22,6 +25,7 @@ import json
 import math
 import os
 import re
+import resource
 import subprocess
 import sys
 import time
@@ -39,18 +43,24 @@ COMMANDS = {
 
 TIMELINE = f"""
 import time
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 marks = []
 def mark(name):
-    marks.append((name, time.perf_counter()))
+    marks.append((name, time.perf_counter(), time.process_time()))
 from cranedyn.cli.app import app
 mark("import the CLI (typer)")
 from cranedyn.scenario import load_scenario
 mark("import the scenario schema (pydantic, numpy)")
 scenario = load_scenario({str(EXAMPLE)!r})
 mark("load and check the scenario")
+from cranedyn.analysis.frequencies import resonance_warning
+resonance_warning(scenario)
+mark("the CLI's resonance check")
 from cranedyn.solve import kernel
 mark("import the kernel module (numba)")
+from numba.core.registry import cpu_target
+cpu_target.target_context.refresh()
+mark("numba's registries (with scipy.linalg)")
 from cranedyn.solve.simulate import simulate
 result = simulate(scenario)
 mark("first simulate: load the compiled kernel, and run")
@@ -60,18 +70,23 @@ mark("summary as JSON")
 result = simulate(scenario)
 mark("(a second simulate, for comparison)")
 import json as j
-prev, out = t0, []
-for name, t in marks:
-    out.append((name, t - prev))
-    prev = t
+prev, prev_cpu, out = t0, c0, []
+for name, t, c in marks:
+    out.append((name, t - prev, c - prev_cpu))
+    prev, prev_cpu = t, c
 print(j.dumps(out))
 """
 
 
-def wall(command: list[str]) -> float:
+def timed(command: list[str]) -> tuple[float, float]:
+    """Wall and CPU time (user + system, s) of a fresh process running ``command``."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     subprocess.run(command, capture_output=True, check=True)
-    return time.perf_counter() - t0
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
 
 
 def import_split() -> dict[str, float]:
@@ -96,13 +111,16 @@ def main() -> None:
     args = parser.parse_args()
     subprocess.run(RUN, capture_output=True, check=True)  # warm the numba cache and the disk
     best = dict.fromkeys(COMMANDS, math.inf)
+    best_cpu = dict.fromkeys(COMMANDS, math.inf)
     for _ in range(args.repeats):
         for name, command in COMMANDS.items():
-            best[name] = min(best[name], wall(command))
-    out = {"load_average_1min": os.getloadavg()[0], "wall_s": best}
-    print("fresh processes, best of", args.repeats)
+            wall, cpu = timed(command)
+            best[name], best_cpu[name] = min(best[name], wall), min(best_cpu[name], cpu)
+    out = {"load_average_1min": os.getloadavg()[0], "wall_s": best, "cpu_s": best_cpu}
+    print("fresh processes, best of", args.repeats, f"(load average {os.getloadavg()[0]:.1f})")
+    print(f"  {'':<24} {'wall':>7}   {'CPU':>7}")
     for name, seconds in best.items():
-        print(f"  {name:<24} {seconds:6.3f} s")
+        print(f"  {name:<24} {seconds:6.3f} s  {best_cpu[name]:6.3f} s")
     run = best["cranedyn run --json"]
     out["run_minus_interpreter_s"] = run - best["python -c pass"]
     out["run_over_numpy_numba_import"] = run / best["import numpy, numba"]
@@ -125,12 +143,13 @@ def main() -> None:
             )
             for _ in range(3)
         ),
-        key=lambda marks: sum(t for _, t in marks[:-1]),
+        key=lambda marks: sum(cpu for _, _, cpu in marks[:-1]),
     )
-    out["timeline_s"] = dict(timeline)
-    print("in-process timeline of the run (best of 3):")
-    for name, seconds in timeline:
-        print(f"  {name:<52} {seconds:6.3f} s")
+    out["timeline_s"] = {name: wall for name, wall, _ in timeline}
+    out["timeline_cpu_s"] = {name: cpu for name, _, cpu in timeline}
+    print("in-process timeline of the run (least CPU of 3):")
+    for name, seconds, cpu in timeline:
+        print(f"  {name:<52} {seconds:6.3f} s  {cpu:6.3f} s CPU")
     if args.json:
         print(json.dumps(out))
 
