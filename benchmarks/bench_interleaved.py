@@ -3,13 +3,13 @@
     python benchmarks/bench_interleaved.py --base /path/to/old/src    # this tree's src is new
     python benchmarks/bench_interleaved.py --base OLD --new NEW --rounds 7 --json
 
-Each round starts one process per tree, in alternating order; each process times the warm
-kernel (``cranedyn.solve.kernel.integrate`` on a pre-sampled drive, and the streamed
-scenario -> Result path) for every payload model on the representative QD-300t/31m crane
-(examples/qd300t31m.toml, N = 10, dt = 1 ms, the full move), best of ``--repeats``. The
+Each round starts one process per tree, in alternating order; each process times, wall and
+CPU, the warm kernel (``cranedyn.solve.kernel.integrate`` on a pre-sampled drive, and the
+streamed scenario -> Result path) for every payload model on the representative QD-300t/31m
+crane (examples/qd300t31m.toml, N = 10, dt = 1 ms, the full move), best of ``--repeats``. The
 result is the best over the rounds per tree and model, and the ratio new / base. Alternating
 processes spread a shared machine's load over both trees alike, which one run after the other
-would not.
+would not; on a loaded machine the CPU times are the steadier comparison.
 
 ``--check`` also prints, per tree, a digest of the kernel's raw trajectory for every model and
 of every example's summary, so two trees can be compared bit for bit.
@@ -43,20 +43,25 @@ CHILD = textwrap.dedent(
     out = {"times": {}, "digests": {}}
 
     def best(fn):
-        wall = float("inf")
+        wall = cpu = float("inf")
         for _ in range(repeats):
-            t0 = time.perf_counter()
+            t0, c0 = time.perf_counter(), time.process_time()
             fn()
             wall = min(wall, time.perf_counter() - t0)
-        return wall
+            cpu = min(cpu, time.process_time() - c0)
+        return wall, cpu
 
     for name in sys.argv[4].split(","):
         s = base.replace({"simulation.model": name, **rope})
         args = runner.prepare(s)[:5]
         traj = kernel.integrate(*args)  # compile or load from the cache
+        integrate = best(lambda: kernel.integrate(*args))
+        path = best(lambda: runner._simulate_streamed(s, None))
         out["times"][name] = {
-            "integrate_ms": 1e3 * best(lambda: kernel.integrate(*args)),
-            "path_ms": 1e3 * best(lambda: runner._simulate_streamed(s, None)),
+            "integrate_ms": 1e3 * integrate[0],
+            "path_ms": 1e3 * path[0],
+            "integrate_cpu_ms": 1e3 * integrate[1],
+            "path_cpu_ms": 1e3 * path[1],
         }
         if check:
             h = hashlib.sha256()
@@ -65,8 +70,12 @@ CHILD = textwrap.dedent(
             out["digests"][f"raw/{name}"] = h.hexdigest()[:16]
     if check:
         for path in sorted((root / "examples").glob("*.toml")):
+            try:
+                scenario = cranedyn.load_scenario(path)
+            except cranedyn.ScenarioError:
+                continue  # not a scenario (a duty)
             for integrator in ("kernel", "reference"):
-                s = cranedyn.load_scenario(path).replace({"simulation.integrator": integrator})
+                s = scenario.replace({"simulation.integrator": integrator})
                 if integrator == "reference":
                     s = s.replace({"simulation.duration": 4.0})  # ~0.4 ms per step
                 summary = cranedyn.simulate(s).summary()
@@ -122,13 +131,13 @@ def main() -> None:
                     slot[key] = min(slot[key], value)
     print(f"load average {os.getloadavg()[0]:.2f}; best of {args.rounds} rounds x "
           f"{args.repeats} runs")  # fmt: skip
-    print(f"  {'model':<18} {'path':<10} {'base ms':>9} {'new ms':>9} {'new/base':>9}")
+    print(f"  {'model':<18} {'path':<14} {'base ms':>9} {'new ms':>9} {'new/base':>9}")
     ratios = {}
     for model in MODELS:
-        for key in ("integrate_ms", "path_ms"):
+        for key in ("integrate_ms", "integrate_cpu_ms", "path_ms", "path_cpu_ms"):
             b, n = best["base"][model][key], best["new"][model][key]
             ratios[f"{model}/{key}"] = n / b
-            print(f"  {model:<18} {key[:-3]:<10} {b:9.2f} {n:9.2f} {n / b:9.3f}")
+            print(f"  {model:<18} {key[:-3]:<14} {b:9.2f} {n:9.2f} {n / b:9.3f}")
     if args.check:
         same = digests["base"] == digests["new"]
         print("result digests identical" if same else "result digests DIFFER:")

@@ -641,7 +641,9 @@ def _run(
                     # The girder rows are affine in the girder unknowns but for −φP, and the
                     # last update solved their linearisation: their residual is now
                     # R_q = −φ (P − P_lin) up to round-off, so w = z (P − P_lin) and
-                    # ρ = σ (P − P_lin). Exact Newton in O(1) (and one O(N) update).
+                    # ρ = σ (P − P_lin). Exact Newton in O(1) (and one O(N) update). This
+                    # holds while −φP is the girder rows' only coupling to the block: a
+                    # second load on the girder (another set of modes) needs its own term.
                     excess = load - load_lin
                     rho = sigma * excess
                 s = 1.0 + alpha * sigma
