@@ -18,13 +18,15 @@ end). On a machine shared with other work the loop and the sweep see different l
 load-independent measures are also printed: ``overhead_fraction_in_sweep`` uses the time
 the workers themselves spent in the cases instead of the loop, and ``overhead_fraction_cpu``
 is the CPU time of every sweep process (client + scheduler, workers) beyond the CPU time of
-the cases, over the latter.
+the cases, over the latter. The 1-minute load average at the start and the end is printed
+too: on a shared machine read the CPU figures (``overhead_vs_kernel_cpu``).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
 import tempfile
 import time
@@ -80,6 +82,7 @@ def main() -> None:
 
     sweep = make_sweep(args.cases, args.dt, args.modes, args.batch_size)
     n = len(sweep)
+    load_start = os.getloadavg()[0]
 
     _warm_up()
     sample = n if args.loop_sample <= 0 else min(n, args.loop_sample)
@@ -177,6 +180,9 @@ def main() -> None:
         "done": report.done,
         "failed": report.failed,
         "store_MB": store_bytes / 1e6,
+        # the machine's 1-minute load average at the start and at the end (2 cores)
+        "load_average_start": load_start,
+        "load_average_end": os.getloadavg()[0],
     }
     if args.json:
         print(json.dumps(out))
