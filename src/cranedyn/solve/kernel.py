@@ -1264,51 +1264,51 @@ def run_many(
     # The chunk's steps of every live case, one case after the other in one set of arrays,
     # sampled in place (solve.sampling): no per-case arrays to join, and the same memory for
     # every chunk (fresh arrays of this size are new pages, page-faulted in at every chunk).
-    most = int(np.minimum(n_steps, chunk_steps).sum())
-    t_all = np.empty(most + count)
-    ds_all = np.empty((most, len(DRIVE_COLUMNS)))
-    de_all = np.empty_like(ds_all)
-    on_all = np.empty(most, dtype=bool)
-    restart_all = np.empty_like(on_all)
+    # One case at a time within each chunk: its drive is sampled (solve.sampling) into one set
+    # of arrays just before the compiled call runs its steps, so the rows (nine columns at
+    # both ends of every step, about 1.2 MB per chunk) are still in the cache when the kernel
+    # reads them. Sampling every case of a 32-case batch first and then running them all in
+    # one call cost three times as much sampling time; a compiled call costs 6 us.
+    longest = int(min(chunk_steps, n_steps.max()))
+    t = np.empty(longest + 1)
+    ds = np.empty((longest, len(DRIVE_COLUMNS)))
+    de = np.empty_like(ds)
+    on_span = np.empty(longest, dtype=bool)
+    restart = np.empty_like(on_span)
+    iterations = np.empty(longest, dtype=np.int64)
     for lo in range(0, int(n_steps.max()), chunk_steps):
-        live = [failed[c] is None and lo < n_steps[c] for c in range(count)]
-        sizes = [min(chunk_steps, int(n_steps[c]) - lo) if live[c] else 0 for c in range(count)]
-        if not any(live):
-            break  # every case left has failed
-        point_at = _offsets([n + 1 if n else 0 for n in sizes])
-        step_at = _offsets(sizes)
-        t, ds, de = t_all[: point_at[-1]], ds_all[: step_at[-1]], de_all[: step_at[-1]]
-        on_span, restart = on_all[: step_at[-1]], restart_all[: step_at[-1]]
+        first = np.full(count, lo, dtype=np.int64)
         for c, job in enumerate(jobs):
-            if not live[c]:
+            if failed[c] is not None or lo >= n_steps[c]:
                 continue
-            p0, p1, s0, s1 = point_at[c], point_at[c + 1], step_at[c], step_at[c + 1]
-            tc = t[p0:p1]
-            sample_into(job.motion, job.grid, job.span, lo, tc, ds[s0:s1], de[s0:s1],
-                        on_span[s0:s1], restart[s0:s1])  # fmt: skip
+            size = min(chunk_steps, int(n_steps[c]) - lo)
+            tc = t[: size + 1]
+            sample_into(job.motion, job.grid, job.span, lo, tc, ds[:size], de[:size],
+                        on_span[:size], restart[:size])  # fmt: skip
             if stop_row[c] > n_steps[c] and tc[-1] >= threshold[c]:
                 stop_row[c] = lo + int(np.searchsorted(tc, threshold[c], side="left"))
-        iterations = np.zeros(int(step_at[-1]), dtype=np.int64)
-        _run_cases(
-            model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
-            t, ds, de, on_span, restart,
-            point_at, step_at, row_at,
-            np.full(count, lo, dtype=np.int64), n_steps, every, stop_row,
-            gamma, beta, tol, max_iter,
-            u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
-        )  # fmt: skip
-        for c in range(count):
-            if not live[c]:
-                continue
-            iterations_total[c] += int(iterations[step_at[c] : step_at[c + 1]].sum())
+            # case c alone: the compiled call skips the cases with no points in the chunk
+            point_at = np.zeros(count + 1, dtype=np.int64)
+            step_at = np.zeros(count + 1, dtype=np.int64)
+            point_at[c + 1 :], step_at[c + 1 :] = size + 1, size
+            iterations[:size] = 0
+            _run_cases(
+                model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+                tc, ds[:size], de[:size], on_span[:size], restart[:size],
+                point_at, step_at, row_at,
+                first, n_steps, every, stop_row,
+                gamma, beta, tol, max_iter,
+                u, vel, acc, extremes, iterations[:size], rows_h, rows_state, counters, info,
+            )  # fmt: skip
+            iterations_total[c] += int(iterations[:size].sum())
             if counters[c, 1] != OK:
                 step = int(counters[c, 2])
                 try:
-                    _fail(int(counters[c, 1]), float(t[point_at[c] + step + 1]),
-                          float(info[c, 0]), settings[c])  # fmt: skip
+                    _fail(int(counters[c, 1]), float(tc[step + 1]), float(info[c, 0]),
+                          settings[c])  # fmt: skip
                 except SimulationError as exc:
                     failed[c] = exc
-            done += sizes[c]
+            done += size
         if progress is not None:
             progress(done, total)
     out: list[KernelRun | SimulationError] = []
