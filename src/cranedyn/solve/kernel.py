@@ -920,7 +920,8 @@ def _run_cases(
     parameter tuple as an array), its grid points at ``t[point_at[c]:point_at[c + 1]]``, its
     steps at ``[step_at[c]:step_at[c + 1]]`` of the step arrays and its kept rows at
     ``[row_at[c]:row_at[c + 1]]``; a case with no step in the chunk is skipped. Each case runs
-    :func:`_run` on its slices: the cases of a sweep batch cost one compiled call per chunk.
+    :func:`_run` on its slices (:func:`run_many` calls it for one case at a time, the others
+    with no step, so that the case's freshly sampled drive is still in the cache).
     """
     for c in range(model.size):
         p0, p1 = point_at[c], point_at[c + 1]
@@ -1203,7 +1204,8 @@ def run_many(
     jobs: list[Job], progress=None, chunk_steps: int = CHUNK_STEPS
 ) -> list[KernelRun | SimulationError]:
     """:func:`run` for several cases with the same number of modes and the same payload
-    model, one compiled call (:func:`_run_cases`) per chunk of steps for all of them.
+    model: one set of arrays for all, and per chunk of steps each case's drive sampled
+    (:mod:`cranedyn.solve.sampling`) and run by :func:`_run_cases` in turn.
 
     Returns, in order, each case's :class:`KernelRun`, or the :class:`SimulationError` it
     failed with (the other cases go on). ``progress(done, total)`` counts the steps of all.

@@ -3,11 +3,12 @@
 The kernel runs the cases of a batch one chunk of steps at a time (:func:`kernel.run_many`);
 for each chunk every case needs its grid points and the drive rows at the start and the end of
 every step, exactly as :meth:`cranedyn.solve.reference.Drive.sample` makes them. Sampled in
-numpy, one case at a time, and then joined into the compiled call's arrays, that cost about a
-fifth of the kernel's own time. Here the grid points and, for the motions with a compiled
-twin (the ``constant``, ``ramp`` and ``sine`` moves and ``uniform`` motion, the profiles of
-:mod:`cranedyn.motion.profiles`), the whole drive are written by one compiled call into the
-slices of the batch's arrays; any other motion is sampled by ``Drive.sample`` and copied in.
+numpy into fresh arrays, one case at a time, and then joined into the compiled call's arrays,
+that cost about a fifth of the kernel's own time. Here the grid points and, for the motions
+with a compiled twin (the ``constant``, ``ramp`` and ``sine`` moves and ``uniform`` motion,
+the profiles of :mod:`cranedyn.motion.profiles`), the whole drive are written by one compiled
+call into arrays the kernel reuses; any other motion is sampled by ``Drive.sample`` and copied
+in.
 
 The twins use the same formulas in the same order as the numpy ``evaluate`` of each motion:
 the grid points are the same bits, the kinematics the same to round-off (numpy's and the C

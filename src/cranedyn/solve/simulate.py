@@ -306,8 +306,8 @@ def simulate_many(
     scenarios: Iterable[Scenario | Mapping[str, Any] | str | Path],
     summary_only: bool = False,
 ) -> list[Result]:
-    """Run several scenarios; the kernel runs the cases that share their number of modes in
-    one compiled call.
+    """Run several scenarios; the kernel runs the cases that share their payload model and
+    number of modes together (:func:`cranedyn.solve.kernel.run_many`).
 
     Parameters
     ----------
