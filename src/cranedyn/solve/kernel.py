@@ -720,16 +720,14 @@ def _run(
                     vel[i] = v_pred[i] + gdt * acc[i]
                 rec, tp = row + 1, t[step + 1]
             # -- outputs at grid point `rec`: running extremes, and the row if it is kept --
-            direct, first, second = 0.0, 0.0, 0.0
+            # Ẅ at the accepted acceleration: the last iterate's, moved by the last update's
+            # bᵀδ_q (Ẅ is affine in q̈ along the Newmark update)
+            w_dd += b_delta
             mid, under, curvature = 0.0, 0.0, 0.0
             for i in range(n):
-                direct += phi[i] * acc[i]
-                first += hq[i] * vel[i]
-                second += hk[i] * u[i]
                 mid += u[i] * s_mid[i]
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
-            w_dd = direct + (first + second)
             angle, rate, wheel, rope, drive, depth = _outputs(
                 model,
                 w_dd,
