@@ -18,7 +18,7 @@ from sweep_helpers import (
 import cranedyn
 from cranedyn import CranedynError
 from cranedyn.sweep.plot import plot_sweep
-from cranedyn.sweep.run import local_cluster, run_sweep
+from cranedyn.sweep.run import HOUSEKEEPING, local_cluster, run_sweep
 from cranedyn.sweep.spec import load_sweep
 from cranedyn.sweep.store import export_summary, open_sweep
 
@@ -42,6 +42,20 @@ def test_local_workers_keep_the_default_malloc_trimming(client):
     for env in seen.values():
         assert env["MALLOC_TRIM_THRESHOLD_"] == os.environ.get("MALLOC_TRIM_THRESHOLD_")
         assert env["OPENBLAS_NUM_THREADS"] == "1"
+
+
+def test_local_workers_run_without_the_task_profiler(client):
+    """The workers take cranedyn's housekeeping settings: no 10 ms stack sampling of the task
+    (5.5 % of a case's CPU time), monitors once a second."""
+
+    def settings():
+        import dask
+
+        return {key: dask.config.get(key) for key in HOUSEKEEPING}
+
+    for seen in client.run(settings).values():
+        assert seen == HOUSEKEEPING
+        assert seen["distributed.worker.profile.enabled"] is False
 
 
 @pytest.fixture(scope="module")

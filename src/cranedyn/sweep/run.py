@@ -271,12 +271,15 @@ def _connect(scheduler: str | None, workers: int | None, stack):
 #: process's CPU and memory every 500 ms and the host's disk counters (the dashboard's
 #: plots), each nanny polls its worker's memory every 100 ms (a worker above 95 % of its
 #: memory limit is restarted), and every server checks its event loop every 20 ms. Once a
-#: second (5 s for the plots, without the disk) is enough for runs of minutes.
+#: second (5 s for the plots, without the disk) is enough for runs of minutes. And each worker
+#: samples the stack of the running task every 10 ms for the dashboard's profile, reading
+#: source lines as it goes: 5.5 % of a case's time on the worker; it is off.
 HOUSEKEEPING = {
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.admin.system-monitor.disk": False,
     "distributed.worker.memory.monitor-interval": "1s",
     "distributed.admin.tick.interval": "1s",
+    "distributed.worker.profile.enabled": False,
 }
 
 
