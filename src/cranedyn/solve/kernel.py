@@ -153,6 +153,9 @@ _JIT = {
 #: the blocks and the loop's helpers: copied into ``_run`` (no call, no reference counting)
 _INLINE = {**_JIT, "inline": "always"}
 
+#: clears a double's sign bit in its int64 bit pattern (|x| for the Newton test's maxima)
+ABS_BITS = np.int64(0x7FFFFFFFFFFFFFFF)
+
 # Kernel status codes.
 OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE, EVENT = 0, 1, 2, 3, 4
 #: event tests of ``_run``: none, stop before a step whose end fires one, or only report the
@@ -538,6 +541,11 @@ def _run(
     v_pred = np.empty(dof)
     u_new = np.zeros(dof + MAX_BLOCK)
     v_new = np.zeros(dof + MAX_BLOCK)
+    # the same memory as integers, for the maxima of the Newton test
+    delta_bits = delta.view(np.int64)
+    new_bits = new.view(np.int64)
+    big = np.zeros(2)
+    big_bits = big.view(np.int64)
     d_gdt, d_bdt2 = -1.0, -1.0  # the Newmark weights that dinv holds D⁻¹ for
     j_out = counters[0]
     for step in range(t.size - 1):
@@ -666,11 +674,15 @@ def _run(
                 for i in range(dof):
                     new[i] += delta[i]
                     nonfinite += new[i] * 0.0
-                big_delta = 0.0
-                big_new = 0.0
+                # max |δ|, max |ü| on the bit patterns: for doubles >= 0 (the sign bit
+                # cleared) they order as the numbers do, and an integer maximum vectorises
+                # where a float one (NaN rules) does not; a NaN is caught by the sum above.
+                bits_delta, bits_new = 0, 0
                 for i in range(dof):
-                    big_delta = max(big_delta, abs(delta[i]))
-                    big_new = max(big_new, abs(new[i]))
+                    bits_delta = max(bits_delta, delta_bits[i] & ABS_BITS)
+                    bits_new = max(bits_new, new_bits[i] & ABS_BITS)
+                big_bits[0], big_bits[1] = bits_delta, bits_new
+                big_delta, big_new = big[0], big[1]
                 finite = nonfinite == 0.0
                 if phase == 1:
                     iterations[step] = it
