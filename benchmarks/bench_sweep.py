@@ -19,7 +19,10 @@ load-independent measures are also printed: ``overhead_fraction_in_sweep`` uses 
 the workers themselves spent in the cases instead of the loop, and ``overhead_fraction_cpu``
 is the CPU time of every sweep process (client + scheduler, workers) beyond the CPU time of
 the cases, over the latter. The 1-minute load average at the start and the end is printed
-too: on a shared machine read the CPU figures (``overhead_vs_kernel_cpu``).
+too. On a shared machine the in-process kernel sample and the sweep see different loads, so
+``overhead_vs_worker_kernel_cpu`` takes the kernel's CPU time on the workers themselves,
+during the sweep (the thread time inside the compiled calls): (CPU time of the client +
+scheduler process and of the workers) / (workers' kernel CPU time) - 1. Read that one.
 """
 
 from __future__ import annotations
@@ -65,6 +68,29 @@ def _warm_up() -> None:
     cranedyn.simulate(
         base.replace({"simulation.dt": 0.05, "motion.distance": 3.0, "motion.accel_time": 2.0})
     )
+
+
+def _time_kernel_calls() -> None:
+    """On a worker: from now on, add up the thread time spent inside the compiled calls."""
+    from cranedyn.solve import kernel
+
+    inner = kernel._run_cases
+    spent = [0.0]
+
+    def timed(*a):
+        start = time.thread_time()
+        inner(*a)
+        spent[0] += time.thread_time() - start
+
+    timed.spent = spent
+    kernel._run_cases = timed
+
+
+def _kernel_calls_cpu() -> float:
+    """On a worker: the thread time (s) inside the compiled calls since _time_kernel_calls."""
+    from cranedyn.solve import kernel
+
+    return kernel._run_cases.spent[0]
 
 
 def main() -> None:
@@ -130,6 +156,7 @@ def main() -> None:
         # cranedyn sweep's own cluster set-up (sweep.run.local_cluster)
         with local_cluster(args.workers) as cluster, Client(cluster) as client:
             client.run(_warm_up)
+            client.run(_time_kernel_calls)
             startup = time.perf_counter() - t0
             workers_cpu = sum(client.run(time.process_time).values())
             client_cpu = time.process_time()
@@ -138,6 +165,7 @@ def main() -> None:
             wall = time.perf_counter() - t1
             client_cpu = time.process_time() - client_cpu
             workers_cpu = sum(client.run(time.process_time).values()) - workers_cpu
+            worker_kernel_cpu = sum(client.run(_kernel_calls_cpu).values())
         store_bytes = sum(
             p.stat().st_size for p in (folder / "bench.zarr").rglob("*") if p.is_file()
         )
@@ -169,6 +197,10 @@ def main() -> None:
         # the target's measure: everything beyond the compiled kernel's own time
         "overhead_vs_kernel": wall * args.workers / (kernel_per_case * n) - 1.0,
         "overhead_vs_kernel_cpu": (client_cpu + workers_cpu) / (kernel_cpu_per_case * n) - 1.0,
+        # the same with the kernel's CPU time measured on the workers themselves, in the
+        # sweep: the same load for both, so the steadiest of the three on a shared machine
+        "worker_kernel_cpu_s_per_case": worker_kernel_cpu / n,
+        "overhead_vs_worker_kernel_cpu": (client_cpu + workers_cpu) / worker_kernel_cpu - 1.0,
         "worker_case_s_per_case": report.case_seconds / n,
         "worker_case_cpu_s_per_case": report.case_cpu_seconds / n,
         "overhead_fraction_in_sweep": wall * args.workers / report.case_seconds - 1.0,
