@@ -18,13 +18,18 @@ end). On a machine shared with other work the loop and the sweep see different l
 load-independent measures are also printed: ``overhead_fraction_in_sweep`` uses the time
 the workers themselves spent in the cases instead of the loop, and ``overhead_fraction_cpu``
 is the CPU time of every sweep process (client + scheduler, workers) beyond the CPU time of
-the cases, over the latter.
+the cases, over the latter. The 1-minute load average at the start and the end is printed
+too. On a shared machine the in-process kernel sample and the sweep see different loads, so
+``overhead_vs_worker_kernel_cpu`` takes the kernel's CPU time on the workers themselves,
+during the sweep (the thread time inside the compiled calls): (CPU time of the client +
+scheduler process and of the workers) / (workers' kernel CPU time) - 1. Read that one.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import shutil
 import tempfile
 import time
@@ -65,6 +70,29 @@ def _warm_up() -> None:
     )
 
 
+def _time_kernel_calls() -> None:
+    """On a worker: from now on, add up the thread time spent inside the compiled calls."""
+    from cranedyn.solve import kernel
+
+    inner = kernel._run_cases
+    spent = [0.0]
+
+    def timed(*a):
+        start = time.thread_time()
+        inner(*a)
+        spent[0] += time.thread_time() - start
+
+    timed.spent = spent
+    kernel._run_cases = timed
+
+
+def _kernel_calls_cpu() -> float:
+    """On a worker: the thread time (s) inside the compiled calls since _time_kernel_calls."""
+    from cranedyn.solve import kernel
+
+    return kernel._run_cases.spent[0]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--cases", type=int, default=1000)
@@ -80,6 +108,7 @@ def main() -> None:
 
     sweep = make_sweep(args.cases, args.dt, args.modes, args.batch_size)
     n = len(sweep)
+    load_start = os.getloadavg()[0]
 
     _warm_up()
     sample = n if args.loop_sample <= 0 else min(n, args.loop_sample)
@@ -127,6 +156,7 @@ def main() -> None:
         # cranedyn sweep's own cluster set-up (sweep.run.local_cluster)
         with local_cluster(args.workers) as cluster, Client(cluster) as client:
             client.run(_warm_up)
+            client.run(_time_kernel_calls)
             startup = time.perf_counter() - t0
             workers_cpu = sum(client.run(time.process_time).values())
             client_cpu = time.process_time()
@@ -135,6 +165,7 @@ def main() -> None:
             wall = time.perf_counter() - t1
             client_cpu = time.process_time() - client_cpu
             workers_cpu = sum(client.run(time.process_time).values()) - workers_cpu
+            worker_kernel_cpu = sum(client.run(_kernel_calls_cpu).values())
         store_bytes = sum(
             p.stat().st_size for p in (folder / "bench.zarr").rglob("*") if p.is_file()
         )
@@ -166,6 +197,10 @@ def main() -> None:
         # the target's measure: everything beyond the compiled kernel's own time
         "overhead_vs_kernel": wall * args.workers / (kernel_per_case * n) - 1.0,
         "overhead_vs_kernel_cpu": (client_cpu + workers_cpu) / (kernel_cpu_per_case * n) - 1.0,
+        # the same with the kernel's CPU time measured on the workers themselves, in the
+        # sweep: the same load for both, so the steadiest of the three on a shared machine
+        "worker_kernel_cpu_s_per_case": worker_kernel_cpu / n,
+        "overhead_vs_worker_kernel_cpu": (client_cpu + workers_cpu) / worker_kernel_cpu - 1.0,
         "worker_case_s_per_case": report.case_seconds / n,
         "worker_case_cpu_s_per_case": report.case_cpu_seconds / n,
         "overhead_fraction_in_sweep": wall * args.workers / report.case_seconds - 1.0,
@@ -177,6 +212,9 @@ def main() -> None:
         "done": report.done,
         "failed": report.failed,
         "store_MB": store_bytes / 1e6,
+        # the machine's 1-minute load average at the start and at the end (2 cores)
+        "load_average_start": load_start,
+        "load_average_end": os.getloadavg()[0],
     }
     if args.json:
         print(json.dumps(out))

@@ -19,7 +19,8 @@ shapes ``sin(iπx/L)``, ``cos(iπx/L)`` come from the angle-addition recurrence 
 stable), so each step costs two transcendental calls instead of 2N.
 
 The step loop is one compiled function (``_run``) that allocates its work arrays once per
-chunk of steps. numba is imported here and nowhere else; the rest of the package imports this
+chunk of steps. numba is imported here and in :mod:`cranedyn.solve.sampling` (the drive of a
+chunk; only this module imports it); the rest of the package imports this
 module only when a kernel run is requested, so ``import cranedyn`` stays light. Compiled code
 is cached (``cache=True``) next to this file, or, where that is read-only, in numba's user
 cache directory (``NUMBA_CACHE_DIR`` chooses another). numba's cache is invalidated only by a
@@ -79,11 +80,13 @@ from ..model.drive import (
     D_Y,
     D_YD,
     D_YDD,
+    DRIVE_COLUMNS,
     PLANAR_WIDTH,
 )
 from ..result import SPATIAL_EXTREMES, STEP_EXTREMES, STOP_STATE, stop_threshold
 from .events import locate
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
+from .sampling import sample_into
 
 #: model name -> integer id used by the compiled dispatchers
 MODEL_IDS: dict[str, int] = {
@@ -169,6 +172,9 @@ _JIT = {
 }
 #: the blocks and the loop's helpers: copied into ``_run`` (no call, no reference counting)
 _INLINE = {**_JIT, "inline": "always"}
+
+#: clears a double's sign bit in its int64 bit pattern (|x| for the Newton test's maxima)
+ABS_BITS = np.int64(0x7FFFFFFFFFFFFFFF)
 
 # Kernel status codes.
 OK, DIVERGED, NO_CONVERGENCE, NOT_FINITE, EVENT = 0, 1, 2, 3, 4
@@ -627,6 +633,11 @@ def _run(
     v_pred = np.empty(dof)
     u_new = np.zeros(dof + MAX_BLOCK)
     v_new = np.zeros(dof + MAX_BLOCK)
+    # the same memory as integers, for the maxima of the Newton test
+    delta_bits = delta.view(np.int64)
+    new_bits = new.view(np.int64)
+    big = np.zeros(2)
+    big_bits = big.view(np.int64)
     d_gdt, d_bdt2 = -1.0, -1.0  # the Newmark weights that dinv holds D⁻¹ for
     j_out = counters[0]
     for step in range(t.size - 1):
@@ -730,7 +741,9 @@ def _run(
                     # The girder rows are affine in the girder unknowns but for −φP, and the
                     # last update solved their linearisation: their residual is now
                     # R_q = −φ (P − P_lin) up to round-off, so w = z (P − P_lin) and
-                    # ρ = σ (P − P_lin). Exact Newton in O(1) (and one O(N) update).
+                    # ρ = σ (P − P_lin). Exact Newton in O(1) (and one O(N) update). This
+                    # holds while −φP is the girder rows' only coupling to the block: a
+                    # second load on the girder (another set of modes) needs its own term.
                     excess = load - load_lin
                     rho = sigma * excess
                 s = 1.0 + alpha * sigma
@@ -753,11 +766,15 @@ def _run(
                 for i in range(dof):
                     new[i] += delta[i]
                     nonfinite += new[i] * 0.0
-                big_delta = 0.0
-                big_new = 0.0
+                # max |δ|, max |ü| on the bit patterns: for doubles >= 0 (the sign bit
+                # cleared) they order as the numbers do, and an integer maximum vectorises
+                # where a float one (NaN rules) does not; a NaN is caught by the sum above.
+                bits_delta, bits_new = 0, 0
                 for i in range(dof):
-                    big_delta = max(big_delta, abs(delta[i]))
-                    big_new = max(big_new, abs(new[i]))
+                    bits_delta = max(bits_delta, delta_bits[i] & ABS_BITS)
+                    bits_new = max(bits_new, new_bits[i] & ABS_BITS)
+                big_bits[0], big_bits[1] = bits_delta, bits_new
+                big_delta, big_new = big[0], big[1]
                 finite = nonfinite == 0.0
                 if phase == 1:
                     iterations[step] = it
@@ -807,16 +824,14 @@ def _run(
                     vel[i] = v_pred[i] + gdt * acc[i]
                 rec, tp = row + 1, t[step + 1]
             # -- outputs at grid point `rec`: running extremes, and the row if it is kept --
-            direct, first, second = 0.0, 0.0, 0.0
+            # Ẅ at the accepted acceleration: the last iterate's, moved by the last update's
+            # bᵀδ_q (Ẅ is affine in q̈ along the Newmark update)
+            w_dd += b_delta
             mid, under, curvature = 0.0, 0.0, 0.0
             for i in range(n):
-                direct += phi[i] * acc[i]
-                first += hq[i] * vel[i]
-                second += hk[i] * u[i]
                 mid += u[i] * s_mid[i]
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
-            w_dd = direct + (first + second)
             angle, rate, wheel, rope, drive, depth = _outputs(
                 model,
                 w_dd,
@@ -1068,7 +1083,8 @@ def _run_cases(
     parameter tuple as an array), its grid points at ``t[point_at[c]:point_at[c + 1]]``, its
     steps at ``[step_at[c]:step_at[c + 1]]`` of the step arrays and its kept rows at
     ``[row_at[c]:row_at[c + 1]]``; a case with no step in the chunk is skipped. Each case runs
-    :func:`_run` on its slices: the cases of a sweep batch cost one compiled call per chunk.
+    :func:`_run` on its slices (:func:`run_many` calls it for one case at a time, the others
+    with no step, so that the case's freshly sampled drive is still in the cache).
     """
     for c in range(nb.size):
         p0, p1 = point_at[c], point_at[c + 1]
@@ -1346,7 +1362,8 @@ def run_many(
     jobs: list[Job], progress=None, chunk_steps: int = CHUNK_STEPS
 ) -> list[KernelRun | SimulationError]:
     """:func:`run` for several cases with the same number of modes and the same payload
-    model, one compiled call (:func:`_run_cases`) per chunk of steps for all of them.
+    model: one set of arrays for all, and per chunk of steps each case's drive sampled
+    (:mod:`cranedyn.solve.sampling`) and run by :func:`_run_cases` in turn.
 
     Returns, in order, each case's :class:`KernelRun`, or the :class:`SimulationError` it
     failed with (the other cases go on). ``progress(done, total)`` counts the steps of all.
@@ -1378,7 +1395,8 @@ def run_many(
             "run_many needs cases of one payload model and one number of modes, with a bridge "
             "in all or in none"
         )
-    spatial = _spatial(params[0][0], bridges.pop())
+    bridge = bridges.pop()
+    spatial = _spatial(params[0][0], bridge)
     n_steps = np.array([job.grid.n_steps for job in jobs], dtype=np.int64)
     every = np.array([int(job.output_every) for job in jobs], dtype=np.int64)
     rows = [output_rows(int(n), int(e)) for n, e in zip(n_steps, every, strict=True)]
@@ -1406,49 +1424,59 @@ def run_many(
     beta = np.array([s.beta for s in settings])
     tol = np.array([s.tol for s in settings])
     max_iter = np.array([s.max_iter for s in settings], dtype=np.int64)
+    block = block_tag(int(model_id[0]))
     iterations_total = np.zeros(count, dtype=np.int64)
     failed: list[SimulationError | None] = [None] * count
     total, done = int(n_steps.sum()), 0
+    # The chunk's steps of every live case, one case after the other in one set of arrays,
+    # sampled in place (solve.sampling): no per-case arrays to join, and the same memory for
+    # every chunk (fresh arrays of this size are new pages, page-faulted in at every chunk).
+    # One case at a time within each chunk: its drive is sampled (solve.sampling) into one set
+    # of arrays just before the compiled call runs its steps, so the rows (nine columns at
+    # both ends of every step, about 1.2 MB per chunk) are still in the cache when the kernel
+    # reads them. Sampling every case of a 32-case batch first and then running them all in
+    # one call cost three times as much sampling time; a compiled call costs 6 us.
+    longest = int(min(chunk_steps, n_steps.max()))
+    t = np.empty(longest + 1)
+    # a run without a bridge: rows without its columns (model.drive.PLANAR_WIDTH)
+    ds = np.empty((longest, len(DRIVE_COLUMNS) if bridge else PLANAR_WIDTH))
+    de = np.empty_like(ds)
+    on_span = np.empty(longest, dtype=bool)
+    restart = np.empty_like(on_span)
+    iterations = np.empty(longest, dtype=np.int64)
     for lo in range(0, int(n_steps.max()), chunk_steps):
-        drives = []
+        first = np.full(count, lo, dtype=np.int64)
         for c, job in enumerate(jobs):
-            hi = min(lo + chunk_steps, int(n_steps[c]))
-            if failed[c] is not None or lo >= hi:
-                drives.append(None)
+            if failed[c] is not None or lo >= n_steps[c]:
                 continue
-            t = job.grid.points(lo, hi + 1)
-            drive = Drive.sample(job.motion, t, job.span)
-            # Drive.sample marks its first step as a restart; only a real breakpoint is one.
-            drive.restart[0] = lo == 0 or bool(np.isin(t[0], job.motion.breakpoints))
-            if stop_row[c] > n_steps[c] and t[-1] >= threshold[c]:
-                stop_row[c] = lo + int(np.searchsorted(t, threshold[c], side="left"))
-            drives.append(drive)
-        live = [d for d in drives if d is not None]
-        if not live:
-            break  # every case left has failed
-        point_at = _offsets([0 if d is None else len(d.t) for d in drives])
-        step_at = _offsets([0 if d is None else d.n_steps for d in drives])
-        iterations = np.zeros(int(step_at[-1]), dtype=np.int64)
-        _run_cases(
-            block_tag(int(model_id[0])), nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
-            *_joined(live),
-            point_at, step_at, row_at,
-            np.full(count, lo, dtype=np.int64), n_steps, every, stop_row,
-            gamma, beta, tol, max_iter,
-            u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
-        )  # fmt: skip
-        for c, drive in enumerate(drives):
-            if drive is None:
-                continue
-            iterations_total[c] += int(iterations[step_at[c] : step_at[c + 1]].sum())
+            size = min(chunk_steps, int(n_steps[c]) - lo)
+            tc = t[: size + 1]
+            sample_into(job.motion, job.grid, job.span, lo, tc, ds[:size], de[:size],
+                        on_span[:size], restart[:size])  # fmt: skip
+            if stop_row[c] > n_steps[c] and tc[-1] >= threshold[c]:
+                stop_row[c] = lo + int(np.searchsorted(tc, threshold[c], side="left"))
+            # case c alone: the compiled call skips the cases with no points in the chunk
+            point_at = np.zeros(count + 1, dtype=np.int64)
+            step_at = np.zeros(count + 1, dtype=np.int64)
+            point_at[c + 1 :], step_at[c + 1 :] = size + 1, size
+            iterations[:size] = 0
+            _run_cases(
+                block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+                tc, ds[:size], de[:size], on_span[:size], restart[:size],
+                point_at, step_at, row_at,
+                first, n_steps, every, stop_row,
+                gamma, beta, tol, max_iter,
+                u, vel, acc, extremes, iterations[:size], rows_h, rows_state, counters, info,
+            )  # fmt: skip
+            iterations_total[c] += int(iterations[:size].sum())
             if counters[c, 1] != OK:
                 step = int(counters[c, 2])
                 try:
-                    _fail(int(counters[c, 1]), float(drive.t[step + 1]), float(info[c, 0]),
+                    _fail(int(counters[c, 1]), float(tc[step + 1]), float(info[c, 0]),
                           settings[c])  # fmt: skip
                 except SimulationError as exc:
                     failed[c] = exc
-            done += drive.n_steps
+            done += size
         if progress is not None:
             progress(done, total)
     out: list[KernelRun | SimulationError] = []
@@ -1469,19 +1497,6 @@ def run_many(
             )
         )
     return out
-
-
-def _joined(drives: list[Drive]) -> tuple[np.ndarray, ...]:
-    """The drives' ``t, start, end, on_span, restart`` one after the other (one drive: its
-    own arrays, not a copy)."""
-    fields = [
-        [d.t for d in drives],
-        [d.start for d in drives],
-        [d.end for d in drives],
-        [d.on_span for d in drives],
-        [np.asarray(d.restart, dtype=bool) for d in drives],
-    ]
-    return tuple(f[0] if len(f) == 1 else np.concatenate(f) for f in fields)
 
 
 def _offsets(sizes: list[int]) -> np.ndarray:

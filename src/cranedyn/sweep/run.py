@@ -52,7 +52,7 @@ def metric_kinds(summary: Mapping[str, Any]) -> dict[str, str]:
 
 
 def run_batch(
-    cases: Sequence[tuple[int, dict[str, Any]]],
+    cases: Sequence[tuple[int, Any]],
     history_time: np.ndarray | None = None,
     variables: Sequence[str] = (),
     measure: Callable[[Any], Any] | None = None,
@@ -62,7 +62,8 @@ def run_batch(
     Parameters
     ----------
     cases
-        ``(index, scenario dictionary)`` pairs.
+        ``(index, scenario)`` pairs: a validated :class:`~cranedyn.scenario.Scenario` (used
+        as it is) or anything :func:`~cranedyn.scenario.load_scenario` accepts.
     history_time : ndarray, shape (n_t,), optional
         Shared time grid (s) onto which the histories are interpolated; None: no histories.
     variables
@@ -266,6 +267,22 @@ def _connect(scheduler: str | None, workers: int | None, stack):
     return stack.enter_context(Client(cluster))
 
 
+#: dask settings of cranedyn's LocalCluster: every scheduler, nanny and worker samples its
+#: process's CPU and memory every 500 ms and the host's disk counters (the dashboard's
+#: plots), each nanny polls its worker's memory every 100 ms (a worker above 95 % of its
+#: memory limit is restarted), and every server checks its event loop every 20 ms. Once a
+#: second (5 s for the plots, without the disk) is enough for runs of minutes. And each worker
+#: samples the stack of the running task every 10 ms for the dashboard's profile, reading
+#: source lines as it goes: 5.5 % of a case's time on the worker; it is off.
+HOUSEKEEPING = {
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.admin.system-monitor.disk": False,
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.admin.tick.interval": "1s",
+    "distributed.worker.profile.enabled": False,
+}
+
+
 def local_cluster(n_workers: int):
     """A dask ``LocalCluster`` of ``n_workers`` single-threaded worker processes, set up for
     cases of numerical work.
@@ -275,6 +292,10 @@ def local_cluster(n_workers: int):
     back to the system, and the next case's arrays are page-faulted in again, 22 % more CPU
     per case in a 40-case measurement. cranedyn's workers keep glibc's default; the other
     variables (one BLAS and OpenMP thread per worker) stay.
+
+    The servers' housekeeping (:data:`HOUSEKEEPING`) runs less often than dask's defaults:
+    with them, the scheduler and the nannies in this process took 5 % of a core on an idle
+    cluster, CPU that the two worker processes of a 2-core machine then lack.
     """
     import logging
 
@@ -282,7 +303,7 @@ def local_cluster(n_workers: int):
     from distributed import LocalCluster
 
     unset = {"distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None}
-    with dask.config.set(unset):
+    with dask.config.set({**unset, **HOUSEKEEPING}):
         return LocalCluster(
             n_workers=n_workers,
             threads_per_worker=1,
@@ -381,19 +402,10 @@ def run_sweep(
             report.failed -= int(np.sum(store.status_of(todo) == "failed"))
         if save_histories:
             history_time = store.time
-
-        # A task is the pending cases of one store chunk: writes of different tasks never
-        # touch the same chunk, and a chunk's cases are written by one atomic file replace.
-        groups: dict[int, list[int]] = {}
-        for i in todo:
-            groups.setdefault(int(i) // store.chunk, []).append(int(i))
         variables = sweep.histories.variables if save_histories else ()
-
-        payloads = [
-            [(i, sweep.cases[i].scenario.to_dict()) for i in members] for members in groups.values()
-        ]
+        batches = task_batches(sweep, todo, store.chunk)
         with SweepProgress(len(sweep), report.done, report.failed, progress) as bar:
-            for outcomes in compute_batches(client, payloads, history_time, variables):
+            for outcomes in compute_batches(client, batches, history_time, variables):
                 store.write(outcomes)
                 n_done = sum(o["status"] == "done" for o in outcomes)
                 report.done += n_done
@@ -409,14 +421,48 @@ def run_sweep(
     return report
 
 
+def task_batches(sweep: Sweep, todo: np.ndarray, chunk: int) -> list[list[tuple[int, Any]]]:
+    """The ``(index, Scenario)`` cases of each task, longest task first.
+
+    A task is the pending cases of one store chunk: writes of different tasks never touch
+    the same chunk, and a chunk's cases are written by one atomic file replace. The cases go
+    as the validated :class:`Scenario` objects of the sweep (pickled, not validated again on
+    the worker: validating a scenario from its dictionary costs 0.5 ms, a sixtieth of a run).
+    """
+    groups: dict[int, list[int]] = {}
+    for i in todo:
+        groups.setdefault(int(i) // chunk, []).append(int(i))
+    return [
+        [(i, sweep.cases[i].scenario) for i in members]
+        for members in longest_first(sweep, list(groups.values()))
+    ]
+
+
+def longest_first(sweep: Sweep, groups: list[list[int]]) -> list[list[int]]:
+    """Groups of case indices in decreasing order of their time steps (duration / dt).
+
+    The scheduler starts tasks in the order they are sent: with the longest first, the last
+    tasks to finish are short ones, and no worker waits long for the other at the end.
+    """
+
+    def steps(members: list[int]) -> float:
+        return sum(
+            case_duration(sweep.cases[i].scenario) / sweep.cases[i].scenario.simulation.dt
+            for i in members
+        )
+
+    return sorted(groups, key=steps, reverse=True)  # a stable sort: ties keep their order
+
+
 def compute_batches(
     client: Any,
-    batches: Sequence[Sequence[tuple[int, dict[str, Any]]]],
+    batches: Sequence[Sequence[tuple[int, Any]]],
     history_time: np.ndarray | None = None,
     variables: Sequence[str] = (),
     measure: Callable[[Any], Any] | None = None,
 ):
-    """Run batches of ``(index, scenario dict)`` cases on a distributed client.
+    """Run batches of ``(index, scenario)`` cases (a Scenario or anything
+    :func:`~cranedyn.scenario.load_scenario` accepts) on a distributed client.
 
     Yields the outcomes of :func:`run_batch` one batch at a time, as batches finish. A task
     that dies (e.g. ``KilledWorker`` after retries) yields its cases as failed.
