@@ -88,12 +88,14 @@ CHUNKS = [
 
 
 def _sampled_into(motion, grid, span, first, stop):
-    from cranedyn.model.drive import DRIVE_COLUMNS
+    from cranedyn.model.drive import DRIVE_COLUMNS, PLANAR_WIDTH
     from cranedyn.solve.sampling import sample_into
 
     n = stop - first
     t = np.full(n + 1, np.nan)
-    start, end = np.full((n, len(DRIVE_COLUMNS)), np.nan), np.full((n, len(DRIVE_COLUMNS)), np.nan)
+    # the kernel's width: the bridge's columns only for a motion with a bridge
+    width = len(DRIVE_COLUMNS) if hasattr(motion, "evaluate_bridge") else PLANAR_WIDTH
+    start, end = np.full((n, width), np.nan), np.full((n, width), np.nan)
     on_span, restart = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
     sample_into(motion, grid, span, first, t, start, end, on_span, restart)
     return t, start, end, on_span, restart
