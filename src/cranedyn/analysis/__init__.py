@@ -1,4 +1,5 @@
-"""Analyses built on the model: frequencies and resonance, and anti-sway motion design.
+"""Analyses built on the model: frequencies and resonance, and anti-sway motion design (on
+one axis, :mod:`.motion_design`, and on two, :mod:`.two_axis_design`).
 
 ``cranedyn.analysis`` keeps the names it had as a module (the frequency and resonance
 functions of :mod:`cranedyn.analysis.frequencies`)."""
@@ -22,12 +23,22 @@ from .frequencies import (
     swing_length,
     swing_zero_times,
 )
+from .two_axis_design import (
+    TwoAxisOption,
+    is_two_axis,
+    lateral_swing_frequency,
+    swing_frequencies,
+    two_axis_options,
+)
 
 __all__ = [
+    "TwoAxisOption",
     "FrequencyTable",
     "ResonanceBand",
     "frequencies_along_span",
     "frequency_table",
+    "is_two_axis",
+    "lateral_swing_frequency",
     "loaded_frequencies",
     "local_minima",
     "pendulum_frequency",
@@ -39,6 +50,8 @@ __all__ = [
     "residual_swing_of_motion",
     "rope_stiffness",
     "scenario_frequencies",
+    "swing_frequencies",
     "swing_length",
     "swing_zero_times",
+    "two_axis_options",
 ]

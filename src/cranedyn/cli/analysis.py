@@ -110,6 +110,10 @@ def design_motion_command(
             "motion.profile = 'uniform' is not allowed for design-motion: the trolley never "
             "stops, so there is no residual swing; allowed: constant, ramp, sine, table"
         )
+    from ..analysis.two_axis_design import is_two_axis
+
+    if is_two_axis(scenario):
+        return _two_axis_design(scenario_path, scenario, simulate, plot_dir, json_)
     options = design_options(scenario, simulate=simulate)
     symmetric = is_symmetric(scenario)
     swing_map = residual_swing_map(scenario) if symmetric else None
@@ -177,5 +181,56 @@ def design_motion_command(
         "  residual left at -10 % / +10 % cable length: "
         + "; ".join(f"{k} {100 * v['0.9']:.3g} % / {100 * v['1.1']:.3g} %" for k, v in s.items())
     )
+    for f in data.get("plots", []):
+        typer.echo(f"  figure written to {f}")
+
+
+def _two_axis_design(
+    scenario_path: Path, scenario, simulate: bool, plot_dir: Path | None, json_: bool
+) -> None:
+    """``design-motion`` for a scenario that moves on both axes: each profile × shaper on the
+    trolley and the bridge together, with the residual swing in both planes."""
+    from ..analysis.two_axis_design import swing_frequencies, two_axis_options
+
+    options = two_axis_options(scenario, simulate=simulate)
+    along_x, along_y = swing_frequencies(scenario)
+    data = {
+        "two_axis": True,
+        "swing_frequency_rad_s": along_x,
+        "swing_frequency_y_rad_s": along_y,
+        "options": [o.to_dict() for o in options],
+    }
+    if plot_dir is not None:
+        from ..viz.analysis import plot_two_axis_options
+
+        path = _save_figure(plot_two_axis_options(scenario, options), plot_dir / "two_axis.png")
+        data["plots"] = [str(path)]
+    if json_:
+        typer.echo(json.dumps(data))
+        return
+    typer.echo(f"{scenario_path}: {scenario.title or 'scenario'} (trolley and bridge)")
+    typer.echo(
+        f"  swing frequency along x {along_x:.6g} rad/s, along y {along_y:.6g} rad/s"
+        + (" (laterally rigid girder)" if along_x == along_y else " (lateral girder modes)")
+    )
+    typer.echo(
+        f"  {'profile':<9} {'shaper':<6} {'theory x (rad)':>14} {'theory y (rad)':>14} "
+        f"{'simulated x':>12} {'simulated y':>12} {'peak ax':>8} {'peak ay':>8} "
+        f"{'move time (s)':>13}"
+    )
+
+    def shown(value):
+        return "-" if value is None else f"{value:.4g}"
+
+    for o in options:
+        typer.echo(
+            f"  {o.profile:<9} {o.shaper:<6} {o.residual_swing_theory_rad:>14.4g} "
+            f"{o.residual_swing_theory_y_rad:>14.4g} {shown(o.residual_swing_amplitude_rad):>12} "
+            f"{shown(o.residual_swing_amplitude_y_rad):>12} {o.peak_acceleration_m_s2:>8.4g} "
+            f"{o.peak_acceleration_y_m_s2:>8.4g} {o.move_time_s:>13.5g}"
+        )
+    typer.echo("  (theory: small angles on a rigid girder, each axis at its own swing frequency;")
+    typer.echo("   simulated: residual_swing_amplitude_rad (x) and residual_swing_amplitude_y_rad")
+    typer.echo("   (y) of the spherical model, taken when both axes have stopped; accel in m/s2)")
     for f in data.get("plots", []):
         typer.echo(f"  figure written to {f}")

@@ -153,3 +153,39 @@ def plot_pareto_front(report):
     ax.legend(fontsize=8, loc="upper left")
     ax.grid(True, alpha=0.3)
     return fig
+
+
+def plot_two_axis_options(scenario, options):
+    """Residual swing in each plane of every two-axis option (:class:`TwoAxisOption` list):
+    bars of the simulated amplitudes (θx, θy; the closed form where not simulated) on a
+    logarithmic scale, with the closed form as a tick on each bar."""
+    fig, ax = _figure(width=8.0, height=4.4)
+    labels = [f"{o.profile}\n{o.shaper}" for o in options]
+    x = np.arange(len(options))
+    width = 0.38
+    floor = 1e-9  # rad: a shaped move's residual is round-off in theory; draw it at the floor
+    for k, (plane, sim, theory) in enumerate(
+        (
+            ("θx (along the girder)", "residual_swing_amplitude_rad", "residual_swing_theory_rad"),
+            ("θy (across it)", "residual_swing_amplitude_y_rad", "residual_swing_theory_y_rad"),
+        )
+    ):
+        found = [getattr(o, sim) for o in options]
+        closed = np.maximum([getattr(o, theory) for o in options], floor)
+        shown = [c if f is None else max(f, floor) for f, c in zip(found, closed, strict=True)]
+        where = x + (k - 0.5) * width
+        ax.bar(where, shown, width, color=f"C{k}", label=f"{plane}, simulated")
+        tick = "closed form (below 1e-9 rad: drawn at 1e-9)" if k else None
+        ax.plot(where, closed, "_", color="k", ms=14, mew=1.5, label=tick)
+    ax.set_yscale("log")
+    ax.set_ylim(floor / 2, None)
+    ax.set_xticks(x, labels, fontsize=8)
+    ax.set_ylabel("residual swing amplitude (rad)")
+    ax.set_title(
+        f"{scenario.title or 'two-axis move'}\n"
+        "residual swing in each plane, both drives shaped alike",
+        fontsize=9,
+    )
+    fig.legend(fontsize=8, loc="outside lower center", ncols=3)  # the bars fill the axes
+    ax.grid(True, axis="y", alpha=0.3)
+    return fig
