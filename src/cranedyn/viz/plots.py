@@ -83,7 +83,10 @@ def time_histories(result: Result):
     ax[0].set_ylabel("deflection (mm, downward +)")
     ax[0].set_title("girder deflection")
     ax[0].legend(loc="best", fontsize="small")
-    ax[1].plot(t, h["swing_angle"], color="C2", label="θ")
+    spatial = "swing_angle_y" in h
+    ax[1].plot(t, h["swing_angle"], color="C2", label="θx, along the girder" if spatial else "θ")
+    if spatial:
+        ax[1].plot(t, h["swing_angle_y"], color="C9", label="θy, across the girder")
     ax[1].set_ylabel("swing angle θ (rad)")
     ax[1].set_title("payload swing")
     ax[1].legend(loc="best", fontsize="small")
@@ -458,13 +461,19 @@ def differences(curves: Mapping[str, Sequence[np.ndarray]], title: str):
 def run_figures(result: Result, out: str | Path, stem: str = "") -> list[Path]:
     """Write the time histories and the phase plane of one run as PNG files into ``out``.
 
-    The phase plane is left out for the models without swing (``force``, ``mass``).
+    The phase plane is left out for the models without swing (``force``, ``mass``). A spatial
+    run (a ``[bridge]`` or a spherical swing) adds the plan view, the payload's path seen from
+    above (:func:`cranedyn.viz.spatial.plan_view`), as ``plan_view.png``.
     """
     out = Path(out)
     prefix = f"{stem}_" if stem else ""
     paths = [save_figure(time_histories(result), out / f"{prefix}time_histories.png")]
     if swings(result):
         paths.append(save_figure(phase_plane(result), out / f"{prefix}phase_plane.png"))
+    if "bridge_position" in result.histories:
+        from .spatial import plan_view
+
+        paths.append(save_figure(plan_view(result), out / f"{prefix}plan_view.png"))
     return paths
 
 
