@@ -11,7 +11,9 @@ unshaped) fails ``test_shaped_moves_leave_no_swing_in_either_plane`` in θy (2.3
 swapping the two axes' theory (the bridge's move at θx) fails
 ``test_unshaped_move_leaves_the_planar_closed_form_in_each_plane``; dropping the payload's
 coupling term ``m_p l φ`` from the lateral mass matrix fails
-``test_lateral_swing_frequency_is_the_two_degree_of_freedom_root``.
+``test_lateral_swing_frequency_is_the_two_degree_of_freedom_root``; designing the bridge's
+shaper at √(g/l) on a laterally flexible girder fails
+``test_laterally_flexible_girder_designs_the_bridge_for_the_lower_swing_frequency``.
 """
 
 from __future__ import annotations
@@ -158,3 +160,43 @@ def test_shipped_spatial_example_is_a_diagonal_move_with_both_drives_shaped():
     assert summary["residual_swing_amplitude_rad"] < 1e-3 * unshaped
     assert summary["residual_swing_amplitude_y_rad"] < 1e-3 * unshaped
     assert summary["max_abs_swing_angle_y_rad"] > 0.3 * unshaped  # it does swing on the way
+
+
+class _Overlay:
+    """A scenario section (or scenario) with some attributes added or replaced: the lateral
+    keys ``simulation.lateral_modes`` and ``girder.lateral_second_moment`` of a laterally
+    flexible girder, for the design rule alone (no simulation)."""
+
+    def __init__(self, inner, **extra):
+        self._inner, self._extra = inner, extra
+
+    def __getattr__(self, name):
+        return self._extra[name] if name in self._extra else getattr(self._inner, name)
+
+
+def test_laterally_flexible_girder_designs_the_bridge_for_the_lower_swing_frequency():
+    """With lateral modes the swing across the girder is the coupled mode with the trolley
+    where it stops, and the bridge's shaper is designed there: the linear residual across
+    the girder vanishes at that frequency, while a shaper designed at √(g/l) leaves
+    |cos(πω_y/(2ω_n))| of the unshaped swing (ZV)."""
+    real = cranedyn.load_scenario(SCENARIO)
+    flexible = _Overlay(
+        real,
+        simulation=_Overlay(real.simulation, lateral_modes=3),
+        girder=_Overlay(real.girder, lateral_second_moment=2e-5),
+    )
+    along_x, along_y = swing_frequencies(flexible)
+    g = real.girder
+    stop = 2.0 + TROLLEY["distance"]
+    expected = lateral_swing_frequency(
+        g.length, g.youngs_modulus * 2e-5, g.density * g.area, 3, stop, 2000.0, 8000.0, CABLE, G
+    )
+    assert along_x == pytest.approx(math.sqrt(G / CABLE), rel=1e-15)
+    assert along_y == pytest.approx(expected, rel=1e-12)
+    assert along_y < 0.99 * along_x  # a soft girder: more than 1 % lower
+    options = {o.shaper: o for o in two_axis_options(flexible, False, profiles=("constant",))}
+    assert options["zv"].residual_swing_theory_y_rad < 1e-15
+    assert options["zvd"].residual_swing_theory_y_rad < 1e-15
+    none = options["none"].residual_swing_theory_y_rad
+    at_pendulum = none * abs(math.cos(math.pi * along_y / (2 * along_x)))
+    assert at_pendulum > 1e-3 * none  # what designing at sqrt(g/l) would have left
