@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import CranedynError
 from ..result import Result, atomic_write
+from .spatial import rope_lengths
 
 #: file extensions the pillow writer handles as animations
 FORMATS = (".gif",)
@@ -100,14 +101,16 @@ def build_scene(
 
     s = result.scenario
     girder = ModalGirder.from_scenario(s)
-    span, l = s.girder.length, s.payload.cable_length
+    span = s.girder.length
+    h = result.histories
+    rope = rope_lengths(result)  # per saved row: a hoist changes it
+    l = float(rope.max())
     x = np.linspace(0.0, span, 201)
     q = result.modal_coordinates
     auto_scale, auto_swing_scale = drawing_scales(result, girder, x)
     scale = auto_scale if scale is None else scale
     swing_scale = auto_swing_scale if swing_scale is None else swing_scale
     swings = s.simulation.model == "pendulum"
-    h = result.histories
     spatial = "bridge_position" in h
     n = len(result.time)
     theta_y = h["swing_angle_y"] if spatial else np.zeros(n)
@@ -177,8 +180,9 @@ def build_scene(
         yc = -scale * float(girder.deflection(q[i], xc)) if 0 <= xc <= span else 0.0
         trolley.set_xy((xc - trolley_w / 2, yc))
         theta, across = float(h["swing_angle"][i]) * swing_scale, float(theta_y[i]) * swing_scale
-        px = xc + l * math.sin(theta) * math.cos(across)
-        py = yc - l * math.cos(theta) * math.cos(across)
+        length = float(rope[i])
+        px = xc + length * math.sin(theta) * math.cos(across)
+        py = yc - length * math.cos(theta) * math.cos(across)
         cable.set_data([xc, px] if swings else [], [yc, py] if swings else [])
         payload.center = (px, py)
         lines = [
@@ -218,7 +222,7 @@ class _PlanScene:
         from matplotlib.patches import Circle, Rectangle
 
         s, h = result.scenario, result.histories
-        span, l = s.girder.length, s.payload.cable_length
+        span, l = s.girder.length, rope_lengths(result)
         ax = fig.add_subplot(1, 2, 2)
         ax.set_xlim(*x_limits)
         ax.set_ylim(*y_limits)

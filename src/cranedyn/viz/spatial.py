@@ -42,15 +42,25 @@ class PayloadPath:
     z: np.ndarray
 
 
+def rope_lengths(result: Result) -> np.ndarray:
+    """The rope length l (m) at every saved row, shape (n,): the ``rope_length`` history a
+    hoist sets, else ``payload.cable_length`` throughout."""
+    rope = result.histories.get("rope_length")
+    if rope is None:
+        return np.full(len(result.time), float(result.scenario.payload.cable_length))
+    return np.asarray(rope, dtype=float)
+
+
 def payload_path(result: Result) -> PayloadPath:
     """The trolley's and the payload's positions of a run (:class:`PayloadPath`).
 
+    ``l`` is the rope length of each row (a hoist changes it; else ``payload.cable_length``).
     The models without swing (``force``, ``mass``) carry the payload at the trolley, ``l``
     below it.
     """
     h = result.histories
     n = len(result.time)
-    l = result.scenario.payload.cable_length
+    l = rope_lengths(result)
     swings = result.scenario.simulation.model not in ("force", "mass")
     theta_x = h["swing_angle"] if swings else np.zeros(n)
     theta_y = h.get("swing_angle_y", np.zeros(n))
@@ -125,7 +135,7 @@ def plan_view(result: Result):
     offset.plot(dx[0], dy[0], "o", color="k", ms=6, label=f"t = {path.time[0]:.4g} s")
     offset.plot(dx[-1], dy[-1], "s", color="k", ms=6, label=f"t = {path.time[-1]:.4g} s")
     summary = result.summary()
-    l = s.payload.cable_length
+    l = float(rope_lengths(result)[-1])  # the rope after the stop
     residual_x = summary.get("residual_swing_amplitude_rad")
     residual_y = summary.get("residual_swing_amplitude_y_rad", 0.0)
     if residual_x is not None and residual_y is not None:
