@@ -138,3 +138,26 @@ def test_plot_and_animate_commands_on_a_spatial_file(skew, tmp_path, capsys):
         assert image.format == "GIF" and image.n_frames == 4
         assert image.size[0] > 1.6 * image.size[1]  # two views side by side
     assert "plan_view.png" in capsys.readouterr().out
+
+
+def test_animation_draws_the_hoisted_rope_at_its_length():
+    """A hoist reels in 4 m of a 20 m rope: each frame's cable, trolley to payload, is the
+    run's own ``rope_length`` at that row (the swing scale turns the rope, it does not
+    stretch it)."""
+    data = {
+        "girder": {"length": 20.0, "youngs_modulus": 2.1e11, "density": 7850.0, "area": 0.02,
+                   "second_moment": 8.0e3},
+        "trolley": {"mass": 5000.0},
+        "payload": {"mass": 10000.0, "cable_length": 20.0, "initial_angle": 0.05},
+        "motion": {"profile": "none", "start": 10.0},
+        "hoist": {"profile": "constant", "speed": 0.5, "accel_time": 1.0, "distance": 4.0},
+        "simulation": {"modes": 1, "dt": 0.02, "duration": 12.0, "integrator": "reference"},
+    }  # fmt: skip
+    run = cranedyn.simulate(data)
+    fig, draw, count, _ = build_scene(run, frames=4)
+    (cable,) = [ln for ln in fig.axes[0].lines if ln.get_color() == "0.3"]
+    for k, i in enumerate(frame_indices(run.time, 4)):
+        draw(k)
+        (x0, x1), (z0, z1) = cable.get_xdata(), cable.get_ydata()
+        assert math.hypot(x1 - x0, z1 - z0) == pytest.approx(run["rope_length"][i], rel=1e-12)
+    assert run["rope_length"][-1] == pytest.approx(16.0, rel=1e-9)
