@@ -1,0 +1,89 @@
+"""The spherical swing per step, beside the planar pendulum, in one process.
+
+    python benchmarks/bench_spatial.py              # about half a minute
+    python benchmarks/bench_spatial.py --json
+
+The runs are the QD-300t/31m example (examples/qd300t31m.toml: N = 10 vertical modes, dt = 1
+ms, the 69.8 s move) as it is (planar pendulum), and with ``simulation.swing = "spherical"``
+and a bridge travelling 12 m at 0.5 m/s (4 s acceleration) while the trolley traverses. Both
+are warm and timed alternately, round after round; each figure is the best over the rounds,
+CPU time (``time.process_time``) beside wall time, with the load average. The target of the
+spatial issue (<= 1.5 us/step) is for spherical + 10 vertical + 10 lateral modes; the lateral
+modes are not in this run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import time
+from pathlib import Path
+
+import cranedyn
+from cranedyn.solve import kernel
+from cranedyn.solve import simulate as runner
+
+HERE = Path(__file__).resolve().parent
+EXAMPLE = HERE.parent / "src" / "cranedyn" / "examples" / "qd300t31m.toml"
+BRIDGE = {"profile": "constant", "max_speed": 0.5, "accel_time": 4.0, "distance": 12.0}
+
+
+def once(fn) -> tuple[float, float]:
+    """Wall and CPU time (s) of one call."""
+    t0, c0 = time.perf_counter(), time.process_time()
+    fn()
+    return time.perf_counter() - t0, time.process_time() - c0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rounds", type=int, default=10)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    planar = cranedyn.load_scenario(EXAMPLE)
+    data = planar.model_dump()
+    data["simulation"]["swing"] = "spherical"
+    data["bridge"] = BRIDGE
+    spherical = cranedyn.load_scenario({k: v for k, v in data.items() if v is not None})
+    cases = {"planar pendulum": planar, "spherical + bridge": spherical}
+    parts = {}
+    steps = {}
+    for name, s in cases.items():
+        model, drive, u0, v0, settings, _ = runner.prepare(s)
+        kernel.integrate(model, drive, u0, v0, settings)  # compile or load
+        cranedyn.simulate(s).summary()
+        steps[name] = drive.n_steps
+        parts[f"{name}: integration"] = (
+            name,
+            lambda a=(model, drive, u0, v0, settings): kernel.integrate(*a),
+        )
+        parts[f"{name}: simulate"] = (name, lambda s=s: cranedyn.simulate(s).summary())
+    wall = dict.fromkeys(parts, math.inf)
+    cpu = dict.fromkeys(parts, math.inf)
+    loads = []
+    for _ in range(args.rounds):
+        loads.append(os.getloadavg()[0])
+        for key, (_, fn) in parts.items():
+            w, c = once(fn)
+            wall[key], cpu[key] = min(wall[key], w), min(cpu[key], c)
+    print(
+        f"QD-300t/31m, N = 10; best of {args.rounds} interleaved rounds; load average "
+        f"{min(loads):.1f} to {max(loads):.1f}"
+    )
+    out = {"load_average": [min(loads), max(loads)], "us_per_step": {}, "cpu_us_per_step": {}}
+    for key, (name, _) in parts.items():
+        n = steps[name]
+        out["us_per_step"][key] = wall[key] / n * 1e6
+        out["cpu_us_per_step"][key] = cpu[key] / n * 1e6
+        print(
+            f"  {key:<40} {n:6d} steps  wall {wall[key] / n * 1e6:6.3f} us/step  "
+            f"CPU {cpu[key] / n * 1e6:6.3f} us/step"
+        )
+    if args.json:
+        print(json.dumps(out))
+
+
+if __name__ == "__main__":
+    main()
