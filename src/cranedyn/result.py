@@ -43,6 +43,11 @@ SPATIAL_VARIABLES: dict[str, tuple[str, str]] = {
     "bridge_acceleration": ("m/s^2", "bridge acceleration along the runway"),
     "swing_angle_y": ("rad", "payload swing angle across the girder theta_y (+ toward +y)"),
     "swing_rate_y": ("rad/s", "payload swing rate across the girder"),
+    "lateral_midspan_deflection": (
+        "m",
+        "horizontal midspan deflection of the girder (+ toward +y; 0 if laterally rigid)",
+    ),
+    "lateral_wheel_force": ("N", "horizontal force of the trolley on the girder (+ toward +y)"),
 }
 
 
@@ -61,6 +66,7 @@ SPATIAL_EXTREMES = (
     "swing_rate_y_at_stop_rad_s",
     "max_abs_bridge_acceleration_m_s2",
     "max_bridge_drive_force_N",
+    "max_lateral_midspan_deflection_m",
 )
 
 
@@ -91,6 +97,9 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
         "max_abs_swing_angle_y_rad": float(np.abs(h["swing_angle_y"]).max()),
         "max_abs_bridge_acceleration_m_s2": float(np.abs(h["bridge_acceleration"]).max()),
         "max_bridge_drive_force_N": float(np.abs(bridge_drive_force(scenario, h)).max()),
+        "max_lateral_midspan_deflection_m": float(
+            np.abs(h.get("lateral_midspan_deflection", 0.0)).max()
+        ),
     }
     if stop_time is not None:
         first = int(np.argmax(t >= stop_threshold(stop_time, float(t[-1]))))
@@ -115,7 +124,9 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
     out["phi5_bridge_simulated"] = (
         found["max_bridge_drive_force_N"] / (moving * accel) if accel > 0 else None
     )
-    out["max_lateral_midspan_deflection_m"] = None
+    out["max_lateral_midspan_deflection_m"] = (
+        found["max_lateral_midspan_deflection_m"] if scenario.simulation.lateral_modes else None
+    )
     return out
 
 

@@ -270,6 +270,10 @@ def build_model(scenario) -> CraneModel:
         scenario.simulation.gravity,
     )
     girder = ModalGirder.from_scenario(scenario)
+    if scenario.simulation.lateral_modes:  # the girder bends sideways too (model/lateral.py)
+        from .lateral import LateralCraneModel, lateral_girder
+
+        return LateralCraneModel(girder, block(*masses, **options), lateral_girder(scenario))
     if name in MODELS:  # the named classes, for the attributes they add (ElasticPendulum.k)
         return MODELS[name](girder, *masses, **options)
     return CraneModel(girder, block(*masses, **options))

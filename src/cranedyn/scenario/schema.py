@@ -91,6 +91,12 @@ class Girder(_Section):
     density: float = _field(..., "kg/m^3", "density rho", gt=0)
     area: float = _field(..., "m^2", "cross-section area A", gt=0)
     second_moment: float = _field(..., "m^4", "second moment of area I", gt=0)
+    lateral_second_moment: float | None = _field(
+        None,
+        "m^4",
+        "second moment of area I_z for horizontal bending (with simulation.lateral_modes)",
+        gt=0,
+    )
     damping_ratio: float = _field(0.0, "1", "modal damping ratio, same for every mode", ge=0, lt=1)
     modal_damping: tuple[_Number, ...] | None = _field(
         None,
@@ -374,6 +380,14 @@ class Simulation(_Section):
         "pendulum", "-", "physical model"
     )
     modes: int = _field(10, "1", "number of girder sine modes N", ge=1, le=500)
+    lateral_modes: int = _field(
+        0,
+        "1",
+        "number of lateral (horizontal) girder sine modes; 0: laterally rigid (needs "
+        "girder.lateral_second_moment and the spherical swing)",
+        ge=0,
+        le=500,
+    )
     dt: float = _field(0.001, "s", "time step (default 1 ms; not with simulation.tolerance)", gt=0)
     tolerance: float | None = _field(
         None,
@@ -761,6 +775,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
         )
     problems.extend(_shaper_problems(m))
     problems.extend(_bridge_problems(s))
+    problems.extend(_lateral_problems(s))
     problems.extend(_section_problems(s))
     p = s.payload
     if p.rope_EA is not None and p.rope_stiffness is not None:
@@ -997,6 +1012,40 @@ def _bridge_problems(s: Scenario) -> list[tuple[str, str]]:
     return problems
 
 
+def _lateral_problems(s: Scenario) -> list[tuple[str, str]]:
+    """Lateral modes and the lateral second moment come together, with the spherical swing
+    (the planar payload pulls the girder only in its plane)."""
+    modes, inertia = s.simulation.lateral_modes, s.girder.lateral_second_moment
+    if inertia is not None and modes == 0:
+        return [
+            (
+                "girder.lateral_second_moment",
+                f"girder.lateral_second_moment = {inertia!r} m^4 is not used with "
+                "simulation.lateral_modes = 0 (a laterally rigid girder); set "
+                "simulation.lateral_modes >= 1 or remove it",
+            )
+        ]
+    if modes and inertia is None:
+        return [
+            (
+                "girder.lateral_second_moment",
+                f"girder.lateral_second_moment: missing, needed by simulation.lateral_modes = "
+                f"{modes}; give the girder's second moment for horizontal bending (m^4, > 0), "
+                "or set simulation.lateral_modes = 0",
+            )
+        ]
+    if modes and s.simulation.swing != "spherical":
+        return [
+            (
+                "simulation.lateral_modes",
+                f"simulation.lateral_modes = {modes} is not allowed with simulation.swing = "
+                f"{s.simulation.swing!r} (the planar payload does not pull the girder "
+                "sideways); set simulation.swing = 'spherical' or lateral_modes = 0",
+            )
+        ]
+    return []
+
+
 def _shaper_problems(m: Motion) -> list[tuple[str, str]]:
     """The EI shaper is the undamped one; a cable range is a positive, ordered pair and
     replaces the design frequency."""
@@ -1151,6 +1200,7 @@ def _bytes_per_row(s: Scenario) -> float:
     """Memory (bytes) per stored row of a run's histories; see :func:`history_bytes`."""
     sim = s.simulation
     dof = sim.modes + (2 if sim.swing == "spherical" else _EXTRA_DOF[sim.model])
+    dof += sim.lateral_modes
     # moment, stress and deflection at each output section (midspan by default)
     sections = 3 * len(s.sections)
     if sim.integrator == "kernel":

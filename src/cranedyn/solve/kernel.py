@@ -64,6 +64,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
+from numba.cpython.unsafe.tuple import tuple_setitem
 from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import CranedynError, SimulationError, not_finite
@@ -144,6 +145,8 @@ HISTORY_COLUMNS = (
     "bridge_acceleration",
     "swing_angle_y",
     "swing_rate_y",
+    "lateral_midspan_deflection",
+    "lateral_wheel_force",
 )
 #: the history columns of a planar run (no bridge, no spherical swing)
 PLANAR_HISTORY_COLUMNS = HISTORY_COLUMNS[: HISTORY_COLUMNS.index("bridge_position")]
@@ -156,6 +159,7 @@ E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESI
 E_MIN_ROPE, E_MAX_DRIVE = 16, 17
 # cranedyn.result.SPATIAL_EXTREMES (dropped from the summary of a planar run)
 E_MAX_THETA_Y, E_STOP_ANGLE_Y, E_STOP_RATE_Y, E_MAX_BRIDGE_ACC, E_MAX_BRIDGE_FORCE = range(18, 23)
+E_MAX_LATERAL = 23
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = (*STEP_EXTREMES, *SPATIAL_EXTREMES)
@@ -482,6 +486,60 @@ def _events(model, w_dd, dv, y, yd, ydd, par):
     return -np.inf, -1
 
 
+# -- the lateral girder's coupling (model/lateral.py) -----------------------------------------
+# With lateral modes the block also returns the lateral wheel force H (the trolley's horizontal
+# force on the girder, +y), which loads the lateral rows m_b(r̈ + 2ζω ṙ + ω² r) + m_b c Ÿ − ψ H,
+# for the trolley's lateral acceleration b = Ÿ + V̈ that it reads in the drive column Ÿ
+# (_with_lateral). ``_lateral_terms`` returns ``(H, α_l, e_l, f_l)``: α_l = −∂H/∂b,
+# e_l[j] = −dH/dy_j (the Newmark weights as in ``_terms``), f_l[i] = ∂r_i/∂b. Only the spherical
+# block swings across the girder (the scenario allows lateral modes with it alone).
+@njit(**_JIT)
+def _spherical_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par):
+    # model.lateral.lateral_wheel_force and lateral_partials
+    k = par[P_MP] * par[P_L]
+    sy, cy = np.sin(y[1]), np.cos(y[1])
+    dy, ay = yd[1], ydd[1]
+    force = -par[P_M] * dv[D_YDD] - k * (cy * ay - sy * dy * dy)
+    e2 = -(-k * cy + gdt * (2 * k * sy * dy) + bdt2 * (k * (sy * ay + cy * dy * dy)))
+    return force, par[P_M], (0.0, e2, 0.0, 0.0), (0.0, k * cy, 0.0, 0.0)
+
+
+@njit(**_INLINE)
+def _lateral_terms(model, dv, y, yd, ydd, gdt, bdt2, par):
+    """Dispatch :data:`MODEL_IDS` -> the block's ``(H, α_l, e_l, f_l)`` (zero: no swing across)."""
+    if model == 4:
+        return _spherical_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par)
+    return 0.0, 0.0, Z4, Z4
+
+
+@njit(**_INLINE)
+def _with_lateral(dv, v_dd):
+    """The drive row ``dv`` with the lateral girder's acceleration under the trolley ``v_dd``
+    added to Ÿ: the trolley's lateral acceleration, which the block reads as b."""
+    return tuple_setitem(dv, D_YDD, dv[D_YDD] + v_dd)
+
+
+@njit(**_INLINE)
+def _fold_lateral(r, d, e_l, f_l, sigma_s, rho_s):
+    """The lateral rows eliminated from the block's: ``r + f_l ρ_l/s_l`` and
+    ``d − f_l e_lᵀ σ_l/s_l`` (Sherman–Morrison on the lateral modes, as on the vertical ones)."""
+    rr = (
+        r[0] + f_l[0] * rho_s, r[1] + f_l[1] * rho_s,
+        r[2] + f_l[2] * rho_s, r[3] + f_l[3] * rho_s,
+    )  # fmt: skip
+    dd = (
+        (d[0][0] - f_l[0] * e_l[0] * sigma_s, d[0][1] - f_l[0] * e_l[1] * sigma_s,
+         d[0][2] - f_l[0] * e_l[2] * sigma_s, d[0][3] - f_l[0] * e_l[3] * sigma_s),
+        (d[1][0] - f_l[1] * e_l[0] * sigma_s, d[1][1] - f_l[1] * e_l[1] * sigma_s,
+         d[1][2] - f_l[1] * e_l[2] * sigma_s, d[1][3] - f_l[1] * e_l[3] * sigma_s),
+        (d[2][0] - f_l[2] * e_l[0] * sigma_s, d[2][1] - f_l[2] * e_l[1] * sigma_s,
+         d[2][2] - f_l[2] * e_l[2] * sigma_s, d[2][3] - f_l[2] * e_l[3] * sigma_s),
+        (d[3][0] - f_l[3] * e_l[0] * sigma_s, d[3][1] - f_l[3] * e_l[1] * sigma_s,
+         d[3][2] - f_l[3] * e_l[2] * sigma_s, d[3][3] - f_l[3] * e_l[3] * sigma_s),
+    )  # fmt: skip
+    return rr, dd
+
+
 # Inlined into the step loop (numba IR inlining, straight-line code), so the arrays they read
 # add no call and no reference counting there.
 @njit(**_INLINE)
@@ -589,7 +647,7 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d):
 # model beyond ``_terms``, ``_outputs`` and the border size ``nb``.
 @njit(**_JIT)
 def _run(
-    block, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
+    block, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span, lat,
     t, ds, de, on_span, restart,
     first_row, last_row, every, stop_row, gamma, beta, tol, max_iter, events_mode, initial_row,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
@@ -616,15 +674,24 @@ def _run(
     # A spatial run (a bridge, or the spherical block) has room for the spatial histories;
     # a planar run does none of their work.
     spatial = rows_h.shape[1] == 1 + len(HISTORY_COLUMNS)
+    # The lateral modes (model/lateral.py): ``lat`` holds per mode 2ζω, ω², the inertia factor
+    # c_j, sin(jπ/2) and the wavenumber (rows 0-4); their coordinates follow the block's.
+    # (only the spherical block swings across the girder: for the others nl is the constant 0
+    # and the compiled loop has no lateral work at all)
+    nl = lat.shape[1] if model == 4 else 0
+    o = n + nb
+    nm = max(n, nl)
     # Work arrays: allocated once per chunk, never inside the step loop.
-    phi = np.empty(n)
-    dphi = np.empty(n)
-    ddphi = np.empty(n)
+    phi = np.empty(nm)
+    dphi = np.empty(nm)
+    ddphi = np.empty(nm)
     dinv = np.empty(n)
     z = np.empty(n)
-    b = np.empty(n)
-    hq = np.empty(n)
-    hk = np.empty(n)
+    b = np.empty(nm)
+    hq = np.empty(nm)
+    hk = np.empty(nm)
+    dinvl = np.empty(nl)
+    zl = np.empty(nl)
     delta = np.empty(dof)
     # The Newton iterate, padded with MAX_BLOCK zeros so that the block's unknowns are read
     # without a test of its size (_padded).
@@ -676,8 +743,13 @@ def _run(
                     dphi[i] = k[i] * cn
                     ddphi[i] = -(k[i] * k[i]) * sn
                     sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
+                for i in range(n, nl):  # lateral modes beyond the vertical ones
+                    phi[i] = sn
+                    dphi[i] = lat[4, i] * cn
+                    ddphi[i] = -(lat[4, i] * lat[4, i]) * sn
+                    sn, cn = sn * c1 + cn * s1, cn * c1 - sn * s1
             else:
-                for i in range(n):
+                for i in range(nm):
                     phi[i] = 0.0
                     dphi[i] = 0.0
                     ddphi[i] = 0.0
@@ -687,6 +759,8 @@ def _run(
             if gdt != d_gdt or bdt2 != d_bdt2:
                 for i in range(n):
                     dinv[i] = 1.0 / (mb + gdt * (mb * tz[i]) + bdt2 * (mb * w2[i]))
+                for i in range(nl):
+                    dinvl[i] = 1.0 / (mb + gdt * (mb * lat[0, i]) + bdt2 * (mb * lat[1, i]))
                 d_gdt, d_bdt2 = gdt, bdt2
             # hq, hk: Ẅ = φᵀq̈ + hqᵀq̇ + hkᵀq, with hq = 2vφ' and hk = aφ' + v²φ''.
             sigma = 0.0
@@ -696,6 +770,15 @@ def _run(
                 z[i] = phi[i] * dinv[i]
                 b[i] = phi[i] + gdt * hq[i] + bdt2 * hk[i]
                 sigma += b[i] * z[i]
+            # the lateral modes': the same shapes, so the same b (and σ_l = bᵀD_l⁻¹ψ)
+            for i in range(n, nl):
+                hq[i] = 2 * vp * dphi[i]
+                hk[i] = ap * dphi[i] + vp * vp * ddphi[i]
+                b[i] = phi[i] + gdt * hq[i] + bdt2 * hk[i]
+            sigma_l = 0.0
+            for i in range(nl):
+                zl[i] = phi[i] * dinvl[i]
+                sigma_l += b[i] * zl[i]
             converged = False
             # Ẅ at the iterate, its change bᵀδ_q in the last update, and the wheel load
             # linearised at the last iterate (for the iterations after the first, below).
@@ -714,10 +797,15 @@ def _run(
                     w_dd = direct + (first + second)
                 else:
                     w_dd += b_delta  # Ẅ is affine in q̈ along the Newmark update
+                # V̈ = ψᵀr̈ + 2v ψ'ᵀṙ + (aψ' + v²ψ'')ᵀr: the block reads b = Ÿ + V̈
+                v_dd = 0.0
+                for i in range(nl):
+                    v_dd += phi[i] * new[o + i] + (hq[i] * v_new[o + i] + hk[i] * u_new[o + i])
+                dvb = _with_lateral(dv, v_dd)
                 load, alpha, r_y, e_y, f_y, d_y = _terms(
                     model,
                     w_dd,
-                    dv,
+                    dvb,
                     _padded(u_new, n),
                     _padded(v_new, n),
                     _padded(new, n),
@@ -747,10 +835,33 @@ def _run(
                     excess = load - load_lin
                     rho = sigma * excess
                 s = 1.0 + alpha * sigma
+                force, alpha_l, e_l, f_l, rho_l, s_l = 0.0, 0.0, Z4, Z4, 0.0, 1.0
+                if nl > 0:
+                    # the lateral rows, as the vertical ones: w_l = D_l⁻¹(−R_l), ρ_l = bᵀw_l,
+                    # s_l = 1 + α_l σ_l, folded into the block's Schur complement
+                    force, alpha_l, e_l, f_l = _lateral_terms(
+                        model, dvb, _padded(u_new, n), _padded(v_new, n), _padded(new, n),
+                        gdt, bdt2, par,
+                    )  # fmt: skip
+                    for i in range(nl):
+                        j = o + i
+                        r = mb * (new[j] + lat[0, i] * v_new[j] + lat[1, i] * u_new[j])
+                        r += mb * lat[2, i] * dv[D_YDD] - phi[i] * force
+                        delta[j] = -r * dinvl[i]
+                        rho_l += b[i] * delta[j]
+                    s_l = 1.0 + alpha_l * sigma_l
+                    r_y, d_y = _fold_lateral(r_y, d_y, e_l, f_l, sigma_l / s_l, rho_l / s_l)
                 ey, y = _border_solve(nb, s, sigma, rho, r_y, e_y, f_y, d_y)
                 for i in range(nb):
                     delta[n + i] = y[i]
                 factor = (alpha * rho + ey) / s
+                if nl > 0:  # δr = w_l − z_l (α_l ρ_l + e_lᵀy)/s_l
+                    factor_l = alpha_l * rho_l
+                    for i in range(nb):
+                        factor_l += e_l[i] * y[i]
+                    factor_l /= s_l
+                    for i in range(nl):
+                        delta[o + i] -= zl[i] * factor_l
                 if it == 1:
                     for i in range(n):
                         delta[i] -= z[i] * factor
@@ -832,10 +943,15 @@ def _run(
                 mid += u[i] * s_mid[i]
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
+            lateral_mid, v_dd = 0.0, 0.0
+            for i in range(nl):
+                lateral_mid += u[o + i] * lat[3, i]
+                v_dd += phi[i] * acc[o + i] + (hq[i] * vel[o + i] + hk[i] * u[o + i])
+            dvb = _with_lateral(dv, v_dd)
             angle, rate, wheel, rope, drive, depth = _outputs(
                 model,
                 w_dd,
-                dv,
+                dvb,
                 _unknowns(u, n, nb),
                 _unknowns(vel, n, nb),
                 _unknowns(acc, n, nb),
@@ -862,10 +978,13 @@ def _run(
             # the spatial run's: the swing across the girder (the spherical block's second
             # unknown) and the bridge drive's force (cranedyn.result.bridge_drive_force: girder
             # and trolley at Ÿ, the rope's pull)
-            angle_y, rate_y = 0.0, 0.0
+            angle_y, rate_y, lateral_force = 0.0, 0.0, 0.0
             if spatial:
                 if model == 4:
                     angle_y, rate_y = u[n + 1], vel[n + 1]
+                    # the trolley's horizontal force on the girder, T sinθy − m_c b (b = Ÿ + V̈)
+                    lateral_force = rope * np.sin(angle_y) - par[P_MC] * dvb[D_YDD]
+                extremes[E_MAX_LATERAL] = max(extremes[E_MAX_LATERAL], abs(lateral_mid))
                 if rec == stop_row:
                     extremes[E_STOP_ANGLE_Y] = angle_y
                     extremes[E_STOP_RATE_Y] = rate_y
@@ -896,8 +1015,9 @@ def _run(
             extremes[E_MAX_DRIVE] = max(extremes[E_MAX_DRIVE], abs(drive))
             # The outputs are checked here, once: a finite acceleration can still give an
             # overflowing load or moment (the sum is not finite if any term is not).
+            lateral = lateral_mid + lateral_force
             if not np.isfinite(
-                mid + under + angle + rate + wheel + rope + corrected + angle_y + rate_y
+                mid + under + angle + rate + wheel + rope + corrected + angle_y + rate_y + lateral
             ):
                 # the local index of the step that ends at grid point `rec` (-1: row 0)
                 counters[0], counters[1], counters[2] = j_out, NOT_FINITE, rec - first_row - 1
@@ -924,6 +1044,8 @@ def _run(
                     rows_h[j_out, 16] = dv[D_YDD]
                     rows_h[j_out, 17] = angle_y
                     rows_h[j_out, 18] = rate_y
+                    rows_h[j_out, 19] = lateral_mid
+                    rows_h[j_out, 20] = lateral_force
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
@@ -969,6 +1091,20 @@ def _parameters(model):
         # (model.design.modal_static_moment)
         2.0 * np.sin(kx) / (girder.length * k**2),
         float(girder.length),
+        _lateral_parameters(model),
+    )
+
+
+def _lateral_parameters(model) -> np.ndarray:
+    """The lateral modes' constants for ``_run``, shape (5, N_l) (N_l = 0: laterally rigid):
+    2ζω, ω², the inertia factor c_j, sin(jπ/2) and the wavenumber jπ/L."""
+    lateral = getattr(model, "lateral", None)
+    if lateral is None:
+        return np.zeros((5, 0))
+    k = lateral.wavenumbers
+    mid = np.sin(np.multiply.outer(lateral.length / 2, k))  # as lateral.deflection does
+    return np.ascontiguousarray(
+        np.stack([2 * model.zeta_z * model.omega_z, model.omega_z**2, model.c_inertia, mid, k])
     )
 
 
@@ -1071,7 +1207,7 @@ def _new_extremes() -> np.ndarray:
 
 @njit(**_JIT)
 def _run_cases(
-    block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+    block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span, lat,
     t, ds, de, on_span, restart, point_at, step_at, row_at,
     first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
     u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
@@ -1094,7 +1230,7 @@ def _run_cases(
             continue
         _run(
             block, nb[c], linear[c], to_fixed_tuple(pars[c], N_PAR),
-            tz[c], w2[c], k[c], s_mid[c], c_mid[c], c_static[c], span[c],
+            tz[c], w2[c], k[c], s_mid[c], c_mid[c], c_static[c], span[c], lat[c],
             t[p0:p1], ds[s0:s1], de[s0:s1], on_span[s0:s1], restart[s0:s1],
             first_row[c], last_row[c], every[c], stop_row[c],
             gamma[c], beta[c], tol[c], max_iter[c], NO_EVENTS, 0,
@@ -1151,7 +1287,7 @@ class _Stepper:
 
     def _call(self, t, ds, de, on, restart, first_row, stop_row, mode, initial_row, state,
               iterations, record=True):  # fmt: skip
-        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span = self.consts
+        model_id, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span, lat = self.consts
         st = self.settings
         u, vel, acc = state
         if record:
@@ -1162,7 +1298,7 @@ class _Stepper:
             extremes, every, last_row = _new_extremes(), 1 << 62, -1
             saved = int(self.counters[0])
         _run(
-            block_tag(model_id), nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span,
+            block_tag(model_id), nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span, lat,
             t, ds, de, on, restart,
             first_row, last_row, every, stop_row, st.gamma, st.beta, st.tol, st.max_iter,
             mode, initial_row, u, vel, acc, extremes, iterations, rows_h, rows_state,
@@ -1390,7 +1526,7 @@ def run_many(
     count = len(jobs)
     params = [_parameters(job.model) for job in jobs]
     bridges = {hasattr(job.motion, "evaluate_bridge") for job in jobs}  # motion.CraneMotion
-    if len({(p[0], p[6].size) for p in params}) > 1 or len(bridges) > 1:
+    if len({(p[0], p[6].size, p[11].shape) for p in params}) > 1 or len(bridges) > 1:
         raise ValueError(
             "run_many needs cases of one payload model and one number of modes, with a bridge "
             "in all or in none"
@@ -1417,8 +1553,8 @@ def run_many(
     u = np.array([np.asarray(job.u0, float) for job in jobs])
     vel = np.array([np.asarray(job.v0, float) for job in jobs])
     acc = np.zeros((count, dof))
-    columns = [np.array([p[i] for p in params]) for i in range(11)]
-    model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span = columns
+    columns = [np.array([p[i] for p in params]) for i in range(12)]
+    model_id, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span, lat = columns
     settings = [job.settings for job in jobs]
     gamma = np.array([s.gamma for s in settings])
     beta = np.array([s.beta for s in settings])
@@ -1461,7 +1597,7 @@ def run_many(
             point_at[c + 1 :], step_at[c + 1 :] = size + 1, size
             iterations[:size] = 0
             _run_cases(
-                block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span,
+                block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span, lat,
                 tc, ds[:size], de[:size], on_span[:size], restart[:size],
                 point_at, step_at, row_at,
                 first, n_steps, every, stop_row,

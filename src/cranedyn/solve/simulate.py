@@ -123,6 +123,7 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
         "bridge_acceleration": drive_column(rows, D_YDD),
         "swing_angle_y": out.get("swing_angle_y", np.zeros(len(rows))),
         "swing_rate_y": out.get("swing_rate_y", np.zeros(len(rows))),
+        **lateral_histories(model, rows, traj, out),
     }
     under = np.sum(points.phi * q, axis=-1)
     # The load's depth below the girder's undeformed line, and its rise from t = 0.
@@ -143,6 +144,24 @@ def histories(model, drive: Drive, traj: Trajectory) -> dict[str, np.ndarray]:
         "drive_force": out["drive_force"],
         **spatial,
     }
+
+
+def lateral_histories(model, rows: np.ndarray, traj: Trajectory, out: dict) -> dict:
+    """``lateral_midspan_deflection`` (m, + toward +y; 0 on a laterally rigid girder) and
+    ``lateral_wheel_force`` ``H = T sin θy − m_c b`` (N, the trolley's horizontal force on the
+    girder, b = Ÿ + V̈ its lateral acceleration; 0 without the swing across the girder)."""
+    n = len(rows)
+    lateral = getattr(model, "lateral", None)
+    deflection = np.zeros(n)
+    if lateral is not None:
+        r = traj.u[:, model.N + model.block.size :]
+        deflection = lateral.deflection(r, lateral.length / 2)
+    bridge = rows[:, D_YDD] if rows.shape[1] > D_YDD else np.zeros(n)  # narrow: no bridge
+    b = out.get("lateral_acceleration", bridge)
+    force = np.zeros(n)
+    if "swing_angle_y" in out:
+        force = out["rope_tension"] * np.sin(out["swing_angle_y"]) - model.m_c * b
+    return {"lateral_midspan_deflection": deflection, "lateral_wheel_force": force}
 
 
 def stop_state(model, drive: Drive, traj: Trajectory, swing: dict, stop_time: float | None) -> dict:
@@ -372,11 +391,11 @@ def run_cases(scenarios: Sequence[Scenario], summary_only: bool = False) -> list
     one by one.
     """
     out: list[Any] = [None] * len(scenarios)
-    groups: dict[tuple[str, int, str, bool], list[int]] = {}
+    groups: dict[tuple[str, int, str, bool, int], list[int]] = {}
     for i, scenario in enumerate(scenarios):
         sim = scenario.simulation
         if sim.integrator == "kernel" and sim.tolerance is None and not sim.error_estimate:
-            key = (sim.model, sim.modes, sim.swing, scenario.bridge is not None)
+            key = (sim.model, sim.modes, sim.swing, scenario.bridge is not None, sim.lateral_modes)
             groups.setdefault(key, []).append(i)
             continue
         try:

@@ -1,0 +1,230 @@
+"""Lateral (horizontal) bending of the girder, in the bridge's moving frame.
+
+With ``simulation.lateral_modes = N_l > 0`` the girder also bends sideways:
+``v(x, t) = Σ_{j=1..N_l} ψ_j(x) r_j(t)`` (positive toward +y), ``ψ_j = sin(jπx/L)``, the same
+sine modes as the vertical ones, each with the modal mass ``m_b = ρAL/2`` and the frequency
+``ω_zj = (jπ/L)² √(EI_z/ρA)`` (``girder.lateral_second_moment`` = I_z). Three loads bend it:
+
+- the girder's own inertia in the accelerating bridge: ``−ρA Ÿ`` per metre, on mode j the
+  generalised force ``−ρA Ÿ ∫ψ_j dx = −m_b Ÿ c_j`` with ``c_j = 4/(jπ)`` for odd j, 0 for even;
+- the trolley's inertia and the rope's horizontal pull, both through the lateral wheel force
+  ``H`` (the horizontal force of the trolley on the girder, +y) at the trolley.
+
+The trolley rides on the bending girder, so it moves across by ``Y + V`` with ``V = ψᵀr``
+under it, and the payload swings from there: the spherical block sees the trolley's lateral
+acceleration ``b = Ÿ + V̈``, ``V̈ = ψᵀr̈ + 2v ψ'ᵀṙ + (aψ' + v²ψ'')ᵀr``, where the laterally rigid
+girder gives it Ÿ. Lagrange's equation of lateral mode j is then::
+
+    m_b (r̈_j + 2ζ_j ω_zj ṙ_j + ω_zj² r_j) + m_b c_j Ÿ − ψ_j H = 0,
+    H = −m b − m_p l (cos θy θ̈y − sin θy θ̇y²)        (= T sin θy − m_c b on solutions)
+
+with ``m = m_c + m_p``; the wheel load P and the swing rows are the spherical block's with
+``b`` in place of Ÿ (P does not depend on b). The unknowns are ``u = [q; θx, θy; r]``: the
+lateral coordinates come after the block's, so everything that reads q and the block's
+unknowns reads them where it did. The coupling is again rank one per modal set: in the
+Jacobians the terms ``ψ (∂H/∂b) ψ_bᵀ``, the columns ``ψ ∂H/∂y`` and the rows ``(∂r/∂b) ψ_bᵀ``.
+
+The lateral modes take the girder's damping in the same way as the vertical ones, mode by mode
+(one ratio, a ratio per mode number, or Rayleigh's α, β at the lateral frequencies).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .crane import CraneModel, _dot
+from .drive import D_X, D_YDD, DRIVE_COLUMNS, LoadPoint
+from .girder import ModalGirder
+from .payloads import SphericalPendulumBlock
+
+
+def lateral_girder(scenario) -> ModalGirder | None:
+    """The girder's lateral modal basis (EI_z, N_l modes), or None: laterally rigid."""
+    from ..scenario.damping import damping_ratios, modal_frequencies
+
+    n = scenario.simulation.lateral_modes
+    if not n:
+        return None
+    g = scenario.girder
+    rigidity, mu = g.youngs_modulus * g.lateral_second_moment, g.density * g.area
+    zeta = damping_ratios(g, modal_frequencies(g.length, rigidity, mu, n))
+    return ModalGirder(g.length, rigidity, mu, n, tuple(float(z) for z in zeta))
+
+
+def inertia_factors(modes: int) -> np.ndarray:
+    """``c_j = ∫₀ᴸ ψ_j dx / (L/2) = 2(1 − (−1)ʲ)/(jπ)`` (1), shape (modes,): the girder's
+    distributed inertia under Ÿ loads mode j with ``−m_b c_j Ÿ``."""
+    j = np.arange(1, modes + 1)
+    return 2.0 * (1.0 - (-1.0) ** j) / (j * np.pi)
+
+
+def lateral_wheel_force(block: SphericalPendulumBlock, y, yd, ydd, b):
+    """``H = −m b − m_p l (cos θy θ̈y − sin θy θ̇y²)`` (N): the horizontal force of the trolley
+    on the girder (+y) for the trolley's lateral acceleration ``b`` (m/s²); batched like the
+    block's ``load``."""
+    sy, cy = np.sin(y[..., 1]), np.cos(y[..., 1])
+    return -block.m * b - block.m_p * block.l * (cy * ydd[..., 1] - sy * yd[..., 1] ** 2)
+
+
+def lateral_partials(block: SphericalPendulumBlock, y, yd, ydd):
+    """``(∂H/∂b, (∂H/∂ÿ, ∂H/∂ẏ, ∂H/∂y), ∂r/∂b)`` at one state: H of
+    :func:`lateral_wheel_force`, r the block's rows (only θy's row holds b, as ``b cos θy``)."""
+    k = block.m_p * block.l
+    sy, cy = np.sin(y[1]), np.cos(y[1])
+    dy, ay = yd[1], ydd[1]
+    h_y = (
+        np.array([0.0, -k * cy]),
+        np.array([0.0, 2 * k * sy * dy]),
+        np.array([0.0, k * (sy * ay + cy * dy**2)]),
+    )
+    return -block.m, h_y, np.array([0.0, k * cy])
+
+
+class LateralCraneModel(CraneModel):
+    """The girder bending in both planes and the spherical block: unknowns
+    ``u = [q (N); θx, θy; r (N_l)]``.
+
+    Parameters
+    ----------
+    girder : ModalGirder
+        The vertical modal basis.
+    block : SphericalPendulumBlock
+    lateral : ModalGirder
+        The lateral modal basis (EI_z; the same span and ρA).
+    """
+
+    def __init__(self, girder: ModalGirder, block: SphericalPendulumBlock, lateral: ModalGirder):
+        super().__init__(girder, block)
+        self.lateral = lateral
+        self.NL = lateral.modes
+        self.omega_z = lateral.omega
+        self.zeta_z = lateral.damping_ratios
+        self.c_inertia = inertia_factors(self.NL)
+
+    @property
+    def n_dof(self) -> int:
+        return self.N + self.block.size + self.NL
+
+    def _lateral_split(self, acc, u, vel):
+        """``(r, ṙ, r̈)``: the lateral coordinates of a state."""
+        o = self.N + self.block.size
+        return u[..., o:], vel[..., o:], acc[..., o:]
+
+    def _split(self, acc, u, vel):
+        q, qd, qdd, y, yd, ydd = super()._split(acc, u, vel)
+        k = self.block.size
+        return q, qd, qdd, y[..., :k], yd[..., :k], ydd[..., :k]
+
+    def _lateral_shapes(self, p: LoadPoint):
+        """``(ψ, 2vψ', aψ' + v²ψ'')`` at the trolley, zero off the span; each (..., N_l)."""
+        k = self.lateral.wavenumbers
+        kx = np.multiply.outer(np.asarray(p.drive[..., D_X]), k)
+        on = np.asarray(p.on_span)[..., None]
+        psi = np.where(on, np.sin(kx), 0.0)
+        dpsi = np.where(on, k * np.cos(kx), 0.0)
+        ddpsi = np.where(on, -(k**2) * np.sin(kx), 0.0)
+        v, a = np.asarray(p.v)[..., None], np.asarray(p.a)[..., None]
+        return psi, 2 * v * dpsi, a * dpsi + v**2 * ddpsi
+
+    def _lateral_point(self, p: LoadPoint, v_dd) -> LoadPoint:
+        """``p`` with the trolley's lateral acceleration ``Ÿ + V̈`` in the drive column Ÿ: what
+        the block reads as b."""
+        rows = np.asarray(p.drive, dtype=float)  # rows without the bridge's columns: Ÿ = 0
+        drive = np.zeros((*rows.shape[:-1], len(DRIVE_COLUMNS)))
+        drive[..., : rows.shape[-1]] = rows
+        drive[..., D_YDD] += v_dd
+        return dataclasses.replace(p, drive=drive)
+
+    def _lateral_acceleration(self, acc, u, vel, p: LoadPoint):
+        r, rd, rdd = self._lateral_split(acc, u, vel)
+        psi, hq, hk = self._lateral_shapes(p)
+        return _dot(psi, rdd) + _dot(hq, rd) + _dot(hk, r), psi
+
+    # -- the contract --------------------------------------------------------------------------
+    def release_lateral_force(self, angle: float, rate: float) -> float:
+        """H (N) at the release, trolley and bridge at rest: the rope's pull ``T₀ sin θy₀``."""
+        block = self.block
+        cc = np.cos(angle) * np.cos(block.angle_y)
+        spin = np.cos(block.angle_y) ** 2 * rate**2 + block.rate_y**2
+        tension = block.m_p * (block.g * cc + block.l * spin)
+        return tension * np.sin(block.angle_y)
+
+    def initial_state(self, x0: float, static: bool, angle: float, rate: float):
+        """The vertical girder and the block as :class:`CraneModel`; the lateral girder at rest,
+        with ``static`` in equilibrium under :meth:`release_lateral_force` at ``x0``."""
+        u0, v0 = super().initial_state(x0, static, angle, rate)
+        r0 = np.zeros(self.NL)
+        if static:
+            r0 = self.lateral.static_coordinates(self.release_lateral_force(angle, rate), x0)
+        return np.concatenate([u0, r0]), np.concatenate([v0, np.zeros(self.NL)])
+
+    def residual(self, acc, u, vel, p: LoadPoint) -> np.ndarray:
+        q, qd, qdd, y, yd, ydd = self._split(acc, u, vel)
+        r, rd, rdd = self._lateral_split(acc, u, vel)
+        v_dd, psi = self._lateral_acceleration(acc, u, vel, p)
+        pl = self._lateral_point(p, v_dd)
+        w_dd = p.phi @ qdd + self._h(q, qd, p)
+        load = self.block.load(w_dd, y, yd, ydd, pl)
+        force = lateral_wheel_force(self.block, y, yd, ydd, pl.bridge_acceleration)
+        lateral = (
+            self.m_b * (rdd + 2 * self.zeta_z * self.omega_z * rd + self.omega_z**2 * r)
+            + self.m_b * self.c_inertia * p.bridge_acceleration
+            - psi * force
+        )
+        return np.concatenate(
+            [
+                self._girder_elastic(qdd, qd, q) - p.phi * load,
+                self.block.residual(w_dd, y, yd, ydd, pl),
+                lateral,
+            ]
+        )
+
+    def jacobians(self, acc, u, vel, p: LoadPoint):
+        """``(∂R/∂ü, ∂R/∂u̇, ∂R/∂u)``, each shape (n_dof, n_dof)."""
+        N, k = self.N, self.block.size
+        o = N + k
+        q, qd, qdd, y, yd, ydd = self._split(acc, u, vel)
+        v_dd, _ = self._lateral_acceleration(acc, u, vel, p)
+        pl = self._lateral_point(p, v_dd)
+        w_dd = p.phi @ qdd + self._h(q, qd, p)
+        d = self.block.partials(w_dd, y, yd, ydd, pl)
+        h_b, h_y, res_b = lateral_partials(self.block, y, yd, ydd)
+        # dẄ/d(q̈, q̇, q) and dV̈/d(r̈, ṙ, r)
+        w_q = (p.phi, 2 * p.v * p.dphi, p.a * p.dphi + p.v**2 * p.ddphi)
+        v_r = self._lateral_shapes(p)
+        psi = v_r[0]
+        vertical = _modal_diagonals(self.m_b, self.zeta, self.omega)
+        lateral = _modal_diagonals(self.m_b, self.zeta_z, self.omega_z)
+        out = []
+        for n in range(3):
+            j = np.zeros((self.n_dof, self.n_dof))
+            j[:N, :N] = vertical[n] - d.load_w * np.outer(p.phi, w_q[n])
+            j[:N, N:o] = -np.outer(p.phi, d.load_y[n])
+            j[N:o, :N] = np.outer(d.res_w, w_q[n])
+            j[N:o, N:o] = d.res_y[n]
+            j[N:o, o:] = np.outer(res_b, v_r[n])
+            j[o:, N:o] = -np.outer(psi, h_y[n])
+            j[o:, o:] = lateral[n] - h_b * np.outer(psi, v_r[n])
+            out.append(j)
+        return tuple(out)
+
+    def outputs(self, acc, u, vel, p: LoadPoint) -> dict[str, np.ndarray]:
+        """:meth:`CraneModel.outputs` with the block's b = Ÿ + V̈, and
+        ``lateral_acceleration`` (m/s², the trolley's ``b``) for the lateral wheel force."""
+        o = self.N + self.block.size
+        v_dd, _ = self._lateral_acceleration(acc, u, vel, p)
+        pl = self._lateral_point(p, v_dd)
+        out = super().outputs(acc[..., :o], u[..., :o], vel[..., :o], pl)
+        out["lateral_acceleration"] = pl.bridge_acceleration
+        return out
+
+
+def _modal_diagonals(m_b: float, zeta: np.ndarray, omega: np.ndarray):
+    """The modal rows' own ``∂/∂(r̈, ṙ, r)``: ``m_b I``, ``m_b 2ζω``, ``m_b ω²`` (diagonal)."""
+    return (
+        m_b * np.eye(len(omega)),
+        np.diag(m_b * 2 * zeta * omega),
+        np.diag(m_b * omega**2),
+    )

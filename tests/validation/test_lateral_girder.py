@@ -1,0 +1,318 @@
+"""Lateral girder bending (``girder.lateral_second_moment``, ``simulation.lateral_modes``).
+
+Independent answers: the static deflection of a simply supported beam under a uniform load
+and a point load (closed forms), the beam's natural frequencies ``(jπ/L)²√(EI_z/ρA)`` through
+Newmark's exact discrete frequency, the 3-D Lagrange equations of tests/spatial_reference.py
+(vertical and lateral modes, spherical swing) integrated by ``solve_ivp``, and the compiled
+kernel against the reference integrator.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+
+import numpy as np
+import pytest
+import spatial_reference as ref
+
+import cranedyn
+from cranedyn.errors import ScenarioError
+from cranedyn.solve.simulate import INTEGRATORS, prepare
+
+G = 9.81
+# a 31 m girder (docs/model.md's example section), laterally a quarter as stiff as vertically
+GIRDER = {
+    "length": 31.0,
+    "youngs_modulus": 2.06e11,
+    "density": 7850.0,
+    "area": 0.24,
+    "second_moment": 0.3238,
+    "lateral_second_moment": 0.08,
+}
+M_C, M_P, L_CABLE = 8.0e3, 3.0e4, 10.0
+
+
+def _scenario(trolley_at: float, bridge: dict, payload=None, simulation=None, girder=None):
+    return {
+        "girder": {**GIRDER, **(girder or {})},
+        "trolley": {"mass": M_C},
+        "payload": {"mass": M_P, "cable_length": L_CABLE, **(payload or {})},
+        # the trolley stands still on the girder while the bridge travels
+        "motion": {"profile": "table", "times": [0.0, 1.0], "positions": [trolley_at] * 2},
+        "bridge": bridge,
+        "simulation": {
+            "swing": "spherical",
+            "gravity": G,
+            "modes": 4,
+            "dt": 2e-3,
+            **(simulation or {}),
+        },
+    }
+
+
+def _series_tail(n_modes: int, power: int) -> float:
+    """Σ_{j odd > n_modes} j^-power, the part of a sine series that n_modes leave out."""
+    j = np.arange(n_modes + 1, 200_001, dtype=float)
+    j = j[j % 2 == 1]
+    return float(np.sum(j**-power))
+
+
+@pytest.mark.parametrize("trolley_at", [10.0, 15.5])
+def test_static_deflection_under_a_constant_bridge_acceleration(trolley_at):
+    """The bridge accelerates at a constant b for 8 s with the payload released at its steady
+    angle tan θy = −b/g; the lateral modes are damped (ζ = 0.2: the girder's transient is
+    e^(−ζω₁t) ≈ 1e-18 of its start at t = 7 s), so there the girder is in static equilibrium
+    under
+
+    - its own inertia, the uniform load w = −ρA b: midspan 5wL⁴/(384 EI_z);
+    - the trolley's inertia and the rope's pull, the point load H at x_c = a: midspan
+      H a (3L² − 4a²)/(48 EI_z) for a ≤ L/2. For the payload hanging steadily,
+      H = −m_c b + T sin θy = −(m_c + m_p) b.
+
+    The girder's transient moves the trolley sideways by up to the lateral deflection δ within
+    a fraction of the swing period, which leaves the payload swinging by about δ/l and H
+    varying by m_p g δ/l around −(m_c + m_p) b (bound: twice that). The deflection is compared
+    with the closed forms for the H of that instant: the girder follows the slow variation of
+    H quasi-statically, within (2ζ ω_p/ω₁ + (ω_p/ω₁)²) of its amplitude (ω_p = √(g/l), the
+    lag and the dynamic amplification of a damped mode). Each mode's static deflection is
+    exact, so the rest of the bound is what N_l = 25 modes leave out of the two sine series:
+    mode j holds −4 ρA b L⁴/(π⁵ EI_z j⁵) of the uniform load and 2 H L³ sin(jπa/L)/(π⁴ EI_z j⁴)
+    of the point load, so the tails are at most those coefficients times Σ_{j>25, odd} j⁻⁵
+    and j⁻⁴.
+    """
+    b, n_l, zeta = 0.25, 25, 0.2
+    bridge = {"profile": "constant", "max_speed": 8 * b, "accel_time": 8.0, "distance": 16.0}
+    run = cranedyn.simulate(
+        _scenario(
+            trolley_at,
+            bridge,
+            payload={"initial_angle_y": -np.arctan(b / G)},
+            simulation={"lateral_modes": n_l, "duration": 7.0},
+            girder={"damping_ratio": zeta},
+        )
+    )
+    L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
+    a = min(trolley_at, L - trolley_at)
+    force = run.lateral_wheel_force
+    swing = 2 * M_P * G * np.max(np.abs(run.lateral_midspan_deflection)) / L_CABLE
+    assert np.max(np.abs(force[-2000:] + (M_C + M_P) * b)) < swing
+    influence = a * (3 * L**2 - 4 * a**2) / (48 * ei_z)  # midspan deflection per newton at a
+    uniform = 5 * (-rho_a * b) * L**4 / (384 * ei_z)
+    ratio = np.sqrt(G / L_CABLE) / ((np.pi / L) ** 2 * np.sqrt(ei_z / rho_a))
+    bound = (2 * zeta * ratio + ratio**2) * swing * influence
+    bound += 4 * rho_a * b * L**4 / (np.pi**5 * ei_z) * _series_tail(n_l, 5)
+    bound += 2 * (M_C + M_P) * b * L**3 / (np.pi**4 * ei_z) * _series_tail(n_l, 4)
+    for k in (-1, -250, -500):  # over a quarter of a swing period
+        expected = uniform + force[k] * influence
+        assert run.lateral_midspan_deflection[k] == pytest.approx(expected, abs=bound)
+    summary = run.summary()
+    assert summary["max_lateral_midspan_deflection_m"] >= abs(run.lateral_midspan_deflection[-1])
+
+
+def test_natural_frequencies():
+    """The trolley stands on the support (ψ = 0 there: it does not load the lateral modes), a
+    short bridge move sets the girder vibrating, and after it each lateral modal coordinate
+    vibrates freely. A free undamped mode under Newmark's average acceleration is the exact
+    sinusoid of the discrete frequency ω̃ = (2/Δt) arctan(ωΔt/2) (the trapezoidal rule's
+    rotation), so x_{k+1} + x_{k−1} = 2 cos(ω̃Δt) x_k on its steps: fitted over 2000 steps,
+    each ω̃ agrees with (jπ/L)²√(EI_z/ρA) to 1e-9 (round-off of the fit). The bridge's uniform
+    inertia load has no even component (∫ψ_j = 0), so the even modes stay at zero."""
+    dt = 1e-3
+    bridge = {"profile": "constant", "max_speed": 0.1, "accel_time": 0.2, "distance": 0.05}
+    scenario = cranedyn.load_scenario(
+        _scenario(0.0, bridge, simulation={"lateral_modes": 6, "duration": 2.6, "dt": dt})
+    )
+    model, drive, u0, v0, settings, _ = prepare(scenario)
+    traj = INTEGRATORS["kernel"](model, drive, u0, v0, settings)
+    lateral = traj.u[:, model.N + 2 :]
+    free = drive.t >= 0.75  # the bridge has stopped at 0.7 s
+    L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
+    for j in range(1, 7):
+        x = lateral[free, j - 1]
+        if j % 2 == 0:
+            assert np.all(x == 0.0), j
+            continue
+        assert np.max(np.abs(x)) > 1e-7  # the mode does vibrate
+        cos_w = np.sum((x[2:] + x[:-2]) * x[1:-1]) / (2 * np.sum(x[1:-1] ** 2))
+        omega = (j * np.pi / L) ** 2 * np.sqrt(ei_z / rho_a)
+        expected = (2 / dt) * np.arctan(omega * dt / 2)
+        assert np.arccos(cos_w) / dt == pytest.approx(expected, rel=1e-9), j
+
+
+# The both-axes case of test_spatial_moves.py, on a girder that also bends sideways.
+CRANE = ref.Crane(
+    L=12.0, E=2.1e11, rho=7850.0, A=0.02, I=2e-4, I_z=1e-4, m_c=2000.0, m_p=8000.0, g=9.81
+)
+CABLE = 6.0
+BASE = {
+    "girder": {"length": CRANE.L, "youngs_modulus": CRANE.E, "density": CRANE.rho,
+               "area": CRANE.A, "second_moment": CRANE.I},
+    "trolley": {"mass": CRANE.m_c},
+    "payload": {"mass": CRANE.m_p, "cable_length": CABLE, "initial_angle": 0.05},
+    "motion": {"profile": "constant", "start": 2.0, "max_speed": 0.8, "accel_time": 2.0,
+               "distance": 8.0},
+    "simulation": {"modes": 2, "dt": 1e-3, "duration": 6.0, "initial_girder": "rest"},
+}  # fmt: skip
+SPATIAL = {
+    "simulation": {"swing": "spherical"},
+    "payload": {"initial_angle_y": -0.04, "initial_rate_y": 0.02},
+    "bridge": {"profile": "constant", "max_speed": 0.6, "accel_time": 1.5, "distance": 2.4,
+               "start_time": 0.5},
+}  # fmt: skip
+LATERAL = {
+    **SPATIAL,
+    "girder": {"lateral_second_moment": CRANE.I_z},
+    "simulation": {"swing": "spherical", "lateral_modes": 2},
+}
+
+
+def _with(changes: dict) -> dict:
+    out = copy.deepcopy(BASE)
+    for section, keys in changes.items():
+        out.setdefault(section, {}).update(keys)
+    return out
+
+
+def test_kernel_equals_reference():
+    """More lateral modes than vertical ones (the kernel's shape recurrence runs on past the
+    vertical modes), damping, and the static start under the payload released across the
+    girder: every history and the summary agree to 1e-10 of their scale (round-off over 1500
+    steps; measured 1e-14)."""
+    changes = {
+        **LATERAL,
+        "girder": {"lateral_second_moment": CRANE.I_z, "damping_ratio": 0.03},
+        "simulation": {"swing": "spherical", "lateral_modes": 3, "duration": 1.5,
+                       "initial_girder": "static"},
+    }  # fmt: skip
+    runs = {
+        name: cranedyn.simulate(_with({**changes, "simulation": {**changes["simulation"],
+                                                                 "integrator": name}}))
+        for name in ("reference", "kernel")
+    }  # fmt: skip
+    a, b = runs["reference"], runs["kernel"]
+    assert set(a.histories) == set(b.histories)
+    assert np.max(np.abs(a.lateral_midspan_deflection)) > 1e-3
+    for name, values in a.histories.items():
+        scale = np.max(np.abs(values)) + 1e-300
+        assert np.max(np.abs(b[name] - values)) <= 1e-10 * scale, name
+    sa, sb = a.summary(), b.summary()
+    for key in (
+        "max_lateral_midspan_deflection_m",
+        "max_abs_swing_angle_y_rad",
+        "phi5_bridge_simulated",
+        "max_wheel_load_N",
+        "max_midspan_deflection_m",
+    ):
+        assert sb[key] == pytest.approx(sa[key], rel=1e-10), key
+
+
+def test_against_solve_ivp_with_both_axes_accelerating():
+    """The case of test_spatial_moves (flexible girder, heavy payload, trolley and bridge
+    accelerating, swing in both planes) on a girder that also bends sideways (two lateral
+    modes, f₁ = 4 Hz) and is damped (ζ = 0.02, vertical and lateral), against the
+    sympy-Lagrange equations of tests/spatial_reference.py integrated by DOP853 (rtol 1e-10).
+
+    cranedyn's error is Newmark's, O(dt²): measured at dt = 1 and 0.5 ms, every output's
+    largest difference falls 4.0x per halving (lateral midspan 9.1e-6, 2.3e-6 m of 0.016 m;
+    lateral wheel force 6.5, 1.6 N of 8.8e3 N; θy 1.3e-6, 3.2e-7 rad; midspan 3.3e-5,
+    8.1e-6 m of 0.10 m); the bounds are twice the error measured at 0.5 ms for each output.
+    """
+    t = np.linspace(0.0, 6.0, 301)
+    trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
+    bridge_move = ref.trapezoid(0.0, 0.6, 1.5, 2.4)
+
+    def bridge(time):
+        return bridge_move(time - 0.5)
+
+    breaks = np.union1d(trolley.breakpoints, np.add(bridge_move.breakpoints, 0.5))
+    damped = dataclasses.replace(CRANE, zeta=0.02, zeta_z=0.02)
+    sol = ref.solve(
+        damped, 2, 2, trolley, bridge, ref.constant(CABLE), t, breakpoints=breaks,
+        theta0=(0.05, -0.04), rate0=(0.0, 0.02),
+    )  # fmt: skip
+    girder = {**LATERAL["girder"], "damping_ratio": 0.02}
+    run = cranedyn.simulate(
+        _with({**LATERAL, "girder": girder, "simulation": {**LATERAL["simulation"], "dt": 5e-4}})
+    )
+    assert np.max(np.abs(sol.lateral_midspan_deflection)) > 0.015  # the girder bends sideways
+    for name, expected, bound in [
+        ("midspan_deflection", sol.midspan_deflection, 1.7e-5),
+        ("trolley_deflection", sol.trolley_deflection, 1.3e-5),
+        ("swing_angle", sol.theta_x, 2.7e-7),
+        ("swing_rate", sol.theta_x_rate, 3e-6),
+        ("swing_angle_y", sol.theta_y, 6.5e-7),
+        ("swing_rate_y", sol.theta_y_rate, 9.6e-6),
+        ("wheel_load", sol.wheel_load, 96.0),
+        ("rope_tension", sol.rope_tension, 86.0),
+        ("lateral_midspan_deflection", sol.lateral_midspan_deflection, 4.6e-6),
+        ("lateral_wheel_force", sol.lateral_wheel_force, 3.3),
+    ]:
+        got = np.interp(t, run.time, getattr(run, name))
+        assert np.max(np.abs(got - expected)) < bound, name
+    assert run.summary()["max_lateral_midspan_deflection_m"] == pytest.approx(
+        np.max(np.abs(sol.lateral_midspan_deflection)), rel=1e-3
+    )
+
+
+def test_laterally_rigid_has_no_lateral_deflection_and_the_rope_force():
+    """Without lateral modes the lateral deflection is 0 and null in the summary, and the
+    lateral wheel force is the trolley's inertia and the rope's pull, T sin θy − m_c Ÿ."""
+    run = cranedyn.simulate(_with(SPATIAL))
+    assert np.all(run.lateral_midspan_deflection == 0.0)
+    assert run.summary()["max_lateral_midspan_deflection_m"] is None
+    expected = run.rope_tension * np.sin(run.swing_angle_y) - CRANE.m_c * run.bridge_acceleration
+    np.testing.assert_allclose(run.lateral_wheel_force, expected, rtol=0, atol=1e-9)
+
+
+def test_bad_input_names_the_key():
+    with pytest.raises(ScenarioError, match="girder.lateral_second_moment = 0.0001 m\\^4"):
+        cranedyn.load_scenario(_with({**SPATIAL, "girder": {"lateral_second_moment": 1e-4}}))
+    with pytest.raises(ScenarioError, match="girder.lateral_second_moment: missing"):
+        cranedyn.load_scenario(_with({**SPATIAL, "simulation": {"swing": "spherical",
+                                                                "lateral_modes": 2}}))  # fmt: skip
+    with pytest.raises(ScenarioError, match="simulation.lateral_modes = 2 is not allowed"):
+        cranedyn.load_scenario(
+            _with({"girder": {"lateral_second_moment": 1e-4}, "simulation": {"lateral_modes": 2}})
+        )
+    for changes in (
+        {"girder": {"lateral_second_moment": -1.0}},
+        {"simulation": {"lateral_modes": -1}},
+    ):
+        with pytest.raises(ScenarioError) as info:
+            cranedyn.load_scenario(_with({**LATERAL, **changes}))
+        assert "\n" not in str(info.value)
+
+
+def test_lateral_outputs_survive_the_netcdf_file(tmp_path):
+    """The lateral histories and the summary key are written and read back, decimated too."""
+    changes = {**LATERAL, "simulation": {**LATERAL["simulation"], "duration": 1.5,
+                                         "output_every": 7}}  # fmt: skip
+    run = cranedyn.simulate(_with(changes))
+    back = cranedyn.open_result(run.to_netcdf(tmp_path / "lateral.nc"))
+    for name in ("lateral_midspan_deflection", "lateral_wheel_force"):
+        np.testing.assert_array_equal(back[name], run[name])
+    key = "max_lateral_midspan_deflection_m"
+    # every step counts, not only the kept rows
+    kept = np.max(np.abs(run.lateral_midspan_deflection))
+    assert back.summary()[key] == run.summary()[key] >= kept
+    header = run.to_csv(tmp_path / "lateral.csv").read_text().splitlines()[0]
+    assert "lateral_wheel_force_N" in header and "lateral_midspan_deflection_m" in header
+
+
+def test_simulate_many_mixes_rigid_and_lateral_cases():
+    """Cases with and without lateral modes (two numbers of them) in one batch each run as
+    alone: the kernel batches only cases of one number of lateral modes."""
+    short = {"duration": 1.0}
+    cases = [
+        _with({**SPATIAL, "simulation": {**SPATIAL["simulation"], **short}}),
+        _with({**LATERAL, "simulation": {**LATERAL["simulation"], **short}}),
+        _with({**LATERAL, "simulation": {**LATERAL["simulation"], **short, "lateral_modes": 3}}),
+    ]
+    batch = cranedyn.simulate_many(cases)
+    for case, got in zip(cases, batch, strict=True):
+        alone = cranedyn.simulate(case)
+        np.testing.assert_array_equal(
+            got.lateral_midspan_deflection, alone.lateral_midspan_deflection
+        )
+        assert got.summary() == alone.summary()
