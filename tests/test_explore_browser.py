@@ -35,7 +35,7 @@ from test_cli_errors import cli
 
 pytestmark = pytest.mark.browser
 
-#: explorer update latencies measured in this session (ms), reported in the terminal summary
+#: explorer update latencies measured in this pytest run (ms), reported in the terminal summary
 LATENCIES: list[float] = []
 
 
