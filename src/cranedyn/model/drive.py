@@ -63,7 +63,6 @@ def drive_row(x, v, a, **columns) -> np.ndarray:
     for name, value in zip(values, arrays, strict=True):
         row[..., DRIVE_COLUMNS.index(name)] = value
     return row
-    return row
 
 
 @dataclass(frozen=True)
