@@ -200,3 +200,10 @@ def test_laterally_flexible_girder_designs_the_bridge_for_the_lower_swing_freque
     none = options["none"].residual_swing_theory_y_rad
     at_pendulum = none * abs(math.cos(math.pi * along_y / (2 * along_x)))
     assert at_pendulum > 1e-3 * none  # what designing at sqrt(g/l) would have left
+
+
+def test_options_are_the_shapers_asked_for():
+    """``shapers=`` picks the shaper families tried on both axes, theory only."""
+    scenario = cranedyn.load_scenario(SCENARIO)
+    options = two_axis_options(scenario, False, profiles=("constant",), shapers=("zvd",))
+    assert [o.shaper for o in options] == ["zvd"]

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..motion import bridge_motion, crane_motion
-from ..motion.shapers import band_centre_frequency, design_frequency
+from ..motion.shapers import design_frequency
 from .frequencies import (
     pendulum_frequency,
     residual_swing_closed_form,
@@ -161,18 +161,6 @@ def swing_frequencies(scenario) -> tuple[float, float]:
     return along_x, along_y
 
 
-def bridge_design_frequency(scenario, omega_y: float) -> float:
-    """The frequency (rad/s) the bridge's shaper is designed for: ``bridge.shaper_frequency``
-    if given, else the centre of ``bridge.shaper_cable_range``'s band, else the swing
-    frequency along y, ``omega_y``."""
-    b, g = scenario.bridge, scenario.simulation.gravity
-    if b.shaper_frequency is not None:
-        return b.shaper_frequency
-    if b.shaper_cable_range is not None:
-        return band_centre_frequency(g, *b.shaper_cable_range)
-    return omega_y
-
-
 def bridge_theory(scenario, omega_y: float) -> float:
     """Linear residual swing across the girder (rad) of a scenario's bridge move at the swing
     frequency ``omega_y`` (rad/s): the planar closed form for a constant, ramp or sine move
@@ -243,7 +231,7 @@ def two_axis_options(
     rigid_y = math.isclose(omega_y, omega_x, rel_tol=1e-12)
     options = []
     for profile in profiles:
-        for shaper in SHAPERS:
+        for shaper in shapers:
             changes: dict = {"motion.shaper": shaper}
             if shape_bridge:
                 changes["bridge.shaper"] = shaper
