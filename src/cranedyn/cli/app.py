@@ -14,6 +14,8 @@ from typing import Annotated
 
 import typer
 
+from . import startup
+
 app = typer.Typer(
     name="cranedyn",
     help="Coupled dynamics of overhead cranes: flexible girder, trolley and swinging payload.",
@@ -38,6 +40,7 @@ def _show_version(value: bool) -> None:
 
 @app.callback()
 def _root(
+    ctx: typer.Context,
     version: Annotated[
         bool,
         typer.Option(
@@ -49,6 +52,10 @@ def _root(
     ] = False,
 ) -> None:
     """Coupled dynamics of overhead cranes: flexible girder, trolley and swinging payload."""
+    if ctx.invoked_subcommand != "run":
+        # main() parses with the garbage collector off; run keeps it off until its first
+        # chunk of steps is done (cli.startup)
+        startup.resume()
 
 
 def _print_summary(summary: dict) -> None:
@@ -60,6 +67,17 @@ def _print_summary(summary: dict) -> None:
         else:
             text = str(value)
         typer.echo(f"  {key:<36} {text}")
+
+
+def _resuming_collection(progress):
+    """``progress`` that first turns the garbage collector back on: called after the first
+    chunk of steps, when the start-up (imports, the cached kernel) is over."""
+
+    def report(done: int, total: int) -> None:
+        startup.resume()
+        progress(done, total)
+
+    return report
 
 
 #: file name endings of netCDF files (``run --out``)
@@ -95,7 +113,7 @@ def run(
             output_file(path, option, suffixes)
     _warn_resonance(loaded)
     with ProgressBar("simulating", enabled=False if quiet else None) as bar:
-        result = simulate(loaded, progress=bar.steps)
+        result = simulate(loaded, progress=_resuming_collection(bar.steps))
     print_warnings(result)
     if out is not None:
         result.to_netcdf(out)
@@ -439,9 +457,16 @@ def factors(
 
 def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning every cranedyn error into one line and exit code 2."""
+    args = sys.argv[1:] if argv is None else list(argv)
+    # the process ends with this call when it is the cranedyn command (argv from sys.argv)
+    with startup.collector_off(freeze_at_exit=argv is None):
+        _dispatch(args)
+
+
+def _dispatch(args: list[str]) -> None:
+    """Run the app on ``args``, turning every cranedyn error into one line and exit code 2."""
     from ..errors import CranedynError
 
-    args = sys.argv[1:] if argv is None else list(argv)
     try:
         app(args=args or ["--help"], standalone_mode=False)
     except (CranedynError, UserError) as exc:
