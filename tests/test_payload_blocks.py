@@ -20,7 +20,10 @@ from cranedyn.solve import kernel
 
 GIRDER = ModalGirder(31.0, 6.7e10, 6.0e3, 3, 0.02)
 MASSES = (8.0e4, 3.0e5, 12.0, 9.81)
-OPTIONS = {"elastic_pendulum": {"rope_stiffness": 4.0e7, "rope_damping": 3.0e3}}
+OPTIONS = {
+    "elastic_pendulum": {"rope_stiffness": 4.0e7, "rope_damping": 3.0e3},
+    "spherical_elastic_pendulum": {"rope_stiffness": 4.0e7, "rope_damping": 3.0e3},
+}
 #: the elastic rope whose stiffness follows the hoisted length, k = n EA / l(t)
 EA_ROPE = {"rope_EA": 6 * 2.0e8, "rope_damping": 3.0e3}
 #: contact states (grounded, slack) of the drive row: hanging, slack, grounded, both
@@ -49,8 +52,10 @@ def _row(rng, hoist, contact=(0.0, 0.0)):
 CASES = [(name, False, None, (0.0, 0.0)) for name in kernel.MODEL_IDS] + [
     (name, True, options, contact)
     for name, options in (("force", None), ("mass", None), ("pendulum", None),
-                          ("elastic_pendulum", None), ("elastic_pendulum", EA_ROPE))
-    for contact in (CONTACTS if name == "elastic_pendulum" else [(0.0, 0.0)])
+                          ("elastic_pendulum", None), ("elastic_pendulum", EA_ROPE),
+                          ("spherical_elastic_pendulum", None),
+                          ("spherical_elastic_pendulum", EA_ROPE))
+    for contact in (CONTACTS if "elastic" in name else [(0.0, 0.0)])
 ]  # fmt: skip
 
 
@@ -128,3 +133,28 @@ def test_border_solve_matches_lapack(nb):
         np.testing.assert_allclose(y[:nb], want, rtol=1e-12, atol=1e-13)
         assert not any(y[nb:])
         assert ey == pytest.approx(float(e[:nb] @ want), rel=1e-11, abs=1e-12)
+
+
+@pytest.mark.parametrize("contact", CONTACTS)
+def test_compiled_lateral_terms_match_the_spherical_elastic_block(contact):
+    """The lateral wheel force H and its partials (``_lateral_terms``) against the block's
+    ``lateral_force`` and ``lateral_partials``, at random states, to round-off as above."""
+    model = _model("spherical_elastic_pendulum", EA_ROPE)
+    block, k = model.block, model.block.size
+    model_id, _, _, par, *_ = kernel._parameters(model)
+    rng = np.random.default_rng(4)
+    for _ in range(5):
+        y, yd, ydd = (rng.normal(scale=0.3, size=k) for _ in range(3))
+        row = _row(rng, True, contact)
+        p = model.point(row, True)
+        gdt, bdt2 = rng.uniform(1e-3, 1e-2), rng.uniform(1e-6, 1e-4)
+        padded = [tuple(np.pad(w, (0, kernel.MAX_BLOCK - k))) for w in (y, yd, ydd)]
+        force, alpha, e, f = kernel._lateral_terms(model_id, tuple(row), *padded, gdt, bdt2, par)
+        h_b, h_y, res_b = block.lateral_partials(y, yd, ydd, p)
+        scale = abs(force) + block.m * abs(p.bridge_acceleration)
+        assert force == pytest.approx(float(block.lateral_force(y, yd, ydd, p)), rel=1e-12)
+        assert alpha == pytest.approx(-h_b, rel=1e-12)
+        e_ref = -sum(w * part for w, part in zip((1.0, gdt, bdt2), h_y, strict=True))
+        np.testing.assert_allclose(np.array(e)[:k], e_ref, rtol=1e-12, atol=1e-12 * scale)
+        np.testing.assert_allclose(np.array(f)[:k], res_b, rtol=1e-12, atol=1e-12 * scale)
+        assert not any(e[k:]) and not any(f[k:])

@@ -157,7 +157,7 @@ def test_bad_input_says_what_to_do():
     moving = {"bridge": SPATIAL["bridge"]}
     with pytest.raises(ScenarioError, match="simulation.swing = 'spherical'"):
         cranedyn.load_scenario(_with(moving))
-    with pytest.raises(ScenarioError, match="use model 'pendulum'"):
+    with pytest.raises(ScenarioError, match="allowed models: pendulum, elastic_pendulum"):
         cranedyn.load_scenario(_with({"simulation": {"swing": "spherical", "model": "mass"}}))
     with pytest.raises(ScenarioError, match="payload.initial_angle_y"):
         cranedyn.load_scenario(_with({"payload": {"initial_angle_y": 0.1}}))

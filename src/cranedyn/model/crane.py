@@ -30,6 +30,7 @@ from .payloads import (
     MassBlock,
     PayloadBlock,
     PendulumBlock,
+    SphericalElasticRopeBlock,
     SphericalPendulumBlock,
 )
 
@@ -41,6 +42,7 @@ __all__ = [
     "MovingForce",
     "MovingMass",
     "Pendulum",
+    "SphericalElasticPendulum",
     "SphericalPendulum",
     "build_model",
 ]
@@ -248,18 +250,39 @@ class SphericalPendulum(_Named):
     block_type = SphericalPendulumBlock
 
 
+class SphericalElasticPendulum(ElasticPendulum):
+    """The payload on an elastic rope swinging in two planes
+    (:class:`~.payloads.SphericalElasticRopeBlock`): unknowns ``u = [q; s; θx; θy]``."""
+
+    block_type = SphericalElasticRopeBlock
+
+
+#: simulation.model -> the payload block of its spherical swing (``simulation.swing``)
+SPHERICAL_BLOCKS = {
+    "pendulum": SphericalPendulumBlock.name,
+    "elastic_pendulum": SphericalElasticRopeBlock.name,
+}
+
+
 #: payload block name -> crane model; one per payload block
 MODELS: dict[str, type[_Named]] = {
     cls.block_type.name: cls
-    for cls in (MovingForce, MovingMass, Pendulum, ElasticPendulum, SphericalPendulum)
+    for cls in (
+        MovingForce,
+        MovingMass,
+        Pendulum,
+        ElasticPendulum,
+        SphericalPendulum,
+        SphericalElasticPendulum,
+    )
 }
 
 
 def build_model(scenario) -> CraneModel:
     """The model a scenario asks for (``simulation.model``): the girder and its block."""
     name = scenario.simulation.model
-    if scenario.simulation.swing == "spherical":  # the rigid rope's swing in two planes
-        name = SphericalPendulumBlock.name
+    if scenario.simulation.swing == "spherical":  # the swing in two planes
+        name = SPHERICAL_BLOCKS[name]
     block = BLOCKS[name]
     # Blocks with parameters of their own (the elastic rope's) read them from the scenario.
     options = block.scenario_options(scenario)

@@ -90,7 +90,7 @@ class LateralCraneModel(CraneModel):
     ----------
     girder : ModalGirder
         The vertical modal basis.
-    block : SphericalPendulumBlock
+    block : SphericalPendulumBlock or SphericalElasticRopeBlock
     lateral : ModalGirder
         The lateral modal basis (EI_z; the same span and ρA).
     """
@@ -142,10 +142,25 @@ class LateralCraneModel(CraneModel):
         psi, hq, hk = self._lateral_shapes(p)
         return _dot(psi, rdd) + _dot(hq, rd) + _dot(hk, r), psi
 
+    def _wheel_force(self, y, yd, ydd, pl: LoadPoint):
+        """H (N): the block's own (the elastic rope's ``lateral_force``) or
+        :func:`lateral_wheel_force`; ``pl`` carries the trolley's lateral acceleration."""
+        if hasattr(self.block, "lateral_force"):
+            return self.block.lateral_force(y, yd, ydd, pl)
+        return lateral_wheel_force(self.block, y, yd, ydd, pl.bridge_acceleration)
+
+    def _wheel_force_partials(self, y, yd, ydd, pl: LoadPoint):
+        """:func:`lateral_partials` of :meth:`_wheel_force`."""
+        if hasattr(self.block, "lateral_partials"):
+            return self.block.lateral_partials(y, yd, ydd, pl)
+        return lateral_partials(self.block, y, yd, ydd)
+
     # -- the contract --------------------------------------------------------------------------
     def release_lateral_force(self, angle: float, rate: float) -> float:
         """H (N) at the release, trolley and bridge at rest: the rope's pull ``T₀ sin θy₀``."""
         block = self.block
+        if hasattr(block, "release_lateral_force"):  # the elastic rope's (its own stretch)
+            return block.release_lateral_force(angle, rate)
         cc = np.cos(angle) * np.cos(block.angle_y)
         spin = np.cos(block.angle_y) ** 2 * rate**2 + block.rate_y**2
         tension = block.m_p * (block.g * cc + block.l * spin)
@@ -167,7 +182,7 @@ class LateralCraneModel(CraneModel):
         pl = self._lateral_point(p, v_dd)
         w_dd = p.phi @ qdd + self._h(q, qd, p)
         load = self.block.load(w_dd, y, yd, ydd, pl)
-        force = lateral_wheel_force(self.block, y, yd, ydd, pl.bridge_acceleration)
+        force = self._wheel_force(y, yd, ydd, pl)
         lateral = (
             self.m_b * (rdd + 2 * self.zeta_z * self.omega_z * rd + self.omega_z**2 * r)
             + self.m_b * self.c_inertia * p.bridge_acceleration
@@ -190,7 +205,7 @@ class LateralCraneModel(CraneModel):
         pl = self._lateral_point(p, v_dd)
         w_dd = p.phi @ qdd + self._h(q, qd, p)
         d = self.block.partials(w_dd, y, yd, ydd, pl)
-        h_b, h_y, res_b = lateral_partials(self.block, y, yd, ydd)
+        h_b, h_y, res_b = self._wheel_force_partials(y, yd, ydd, pl)
         # dẄ/d(q̈, q̇, q) and dV̈/d(r̈, ṙ, r)
         w_q = (p.phi, 2 * p.v * p.dphi, p.a * p.dphi + p.v**2 * p.ddphi)
         v_r = self._lateral_shapes(p)

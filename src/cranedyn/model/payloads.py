@@ -636,8 +636,231 @@ class SphericalPendulumBlock(PayloadBlock):
         }
 
 
+class SphericalElasticRopeBlock(ElasticRopeBlock):
+    """The payload on an elastic rope swinging in two planes: three unknowns, the stretch s
+    (m), θx (in the girder's plane) and θy (across it).
+
+    With the unstretched length l(t) (the hoist) and ``ρ = l + s`` the payload sits at
+    ``r = (x_c + ρ sinθx cosθy, Y + ρ sinθy, −W − ρ cosθx cosθy)`` (the public convention of
+    :class:`SphericalPendulumBlock`, with the stretched length). The rope is the planar
+    :class:`ElasticRopeBlock`'s: ``k = n EA / l(t)`` or a fixed k, damping c, the force
+    ``T = k s + c ṡ`` while taut and 0 while slack, the grounded load and its events. With
+    ``G = g − Ẅ``, ``a = ẍ_c``, ``b`` the trolley's lateral acceleration (Ÿ, plus V̈ on a
+    laterally flexible girder), ``s_x = sinθx`` etc., ``ρ̇ = l̇ + ṡ``, ``ρ̈ = l̈ + s̈`` and
+    m = m_c + m_p, Lagrange's equations (derived symbolically in the test suite) are::
+
+        P   = m G − m_p (ρ c_x c_y)''                 (= m_c G + T c_x c_y on solutions)
+        r_s = m_p (ρ̈ − ρ (c_y² θ̇x² + θ̇y²) + a s_x c_y + b s_y − G c_x c_y) + T
+        r_x = m_p ρ (ρ c_y² θ̈x − 2ρ c_y s_y θ̇x θ̇y + 2ρ̇ c_y² θ̇x + a c_x c_y + G s_x c_y)
+        r_y = m_p ρ (ρ θ̈y + ρ s_y c_y θ̇x² + 2ρ̇ θ̇y − a s_x s_y + b c_y + G c_x s_y)
+
+    with ``(ρ c_x c_y)'' = ρ̈ c_x c_y − 2ρ̇ (s_x c_y θ̇x + c_x s_y θ̇y) − ρ (s_x c_y θ̈x +
+    c_x s_y θ̈y + c_x c_y (θ̇x² + θ̇y²) − 2 s_x s_y θ̇x θ̇y)``; the angle rows are scaled by
+    m_p ρ. With θy ≡ 0 and b = 0 the rows (s, θx) are the planar block's and r_y holds
+    identically. The horizontal force of the trolley on the girder (+y) is
+    ``H = −m b − m_p (ρ s_y)''`` (= T s_y − m_c b on solutions).
+
+    **A grounded load** does not swing: as the planar block, ``Ẅ + ρ̈ = 0``, ``θ̈x = θ̈y = 0``,
+    ``P = m_c G + T`` and ``H = −m_c b`` (the load starts at θx = θy = 0).
+
+    Parameters
+    ----------
+    trolley_mass, payload_mass, cable_length, gravity, rope_stiffness, rope_damping, rope_EA,
+    grounded, slack
+        As :class:`ElasticRopeBlock`.
+    initial_angle_y, initial_rate_y : float
+        θy (rad) and θ̇y (rad/s) at t = 0.
+    """
+
+    name = "spherical_elastic_pendulum"
+    size = 3
+
+    def __init__(self, *args, initial_angle_y: float = 0.0, initial_rate_y: float = 0.0, **kw):
+        super().__init__(*args, **kw)
+        self.angle_y, self.rate_y = float(initial_angle_y), float(initial_rate_y)
+
+    @staticmethod
+    def scenario_options(scenario) -> dict[str, float]:
+        p = scenario.payload
+        return {
+            **ElasticRopeBlock.scenario_options(scenario),
+            "initial_angle_y": p.initial_angle_y,
+            "initial_rate_y": p.initial_rate_y,
+        }
+
+    def release_stretch(self, angle, rate):
+        """Rope stretch s (m) at the release: −slack for a grounded load; hanging, in radial
+        balance ``k s = m_p (g c_x c_y + (l + s)(c_y² θ̇x² + θ̇y²))``."""
+        if self.grounded:
+            return -self.slack
+        mp, k = self.m_p, self.stiffness(self.l)
+        spin = np.cos(self.angle_y) ** 2 * rate**2 + self.rate_y**2
+        cc = np.cos(angle) * np.cos(self.angle_y)
+        return mp * (self.g * cc + self.l * spin) / (k - mp * spin)
+
+    def initial_state(self, angle, rate):
+        stretch = self.release_stretch(angle, rate)
+        return np.array([stretch, angle, self.angle_y]), np.array([0.0, rate, self.rate_y])
+
+    def _release_tension(self, angle, rate):
+        return self.stiffness(self.l) * max(self.release_stretch(angle, rate), 0.0)
+
+    def release_load(self, angle, rate):
+        """``m_c g + T₀ c_x c_y`` with the rope force T₀ = k s of :meth:`release_stretch`."""
+        cc = np.cos(angle) * np.cos(self.angle_y)
+        return self.m_c * self.g + self._release_tension(angle, rate) * cc
+
+    def release_lateral_force(self, angle, rate):
+        """H (N) at the release, trolley and bridge at rest: the rope's pull ``T₀ sin θy₀``."""
+        return self._release_tension(angle, rate) * np.sin(self.angle_y)
+
+    @staticmethod
+    def _angles(y, yd, ydd):
+        return SphericalPendulumBlock._angles(y[..., 1:], yd[..., 1:], ydd[..., 1:])
+
+    def _air(self, w_dd, y, yd, ydd, p):
+        """The state's pieces in the air: ``(ρ, ρ̇, ρ̈, G, a, b, sines and cosines, rates)``."""
+        l, ld, ldd, mp, k, c, grounded = self._state(y, yd, ydd, p)
+        rho, rhod, rhodd = l + y[..., 0], ld + yd[..., 0], ldd + ydd[..., 0]
+        return (rho, rhod, rhodd, self.g - w_dd, p.a, p.bridge_acceleration, mp, k, c,
+                grounded, self._angles(y, yd, ydd))  # fmt: skip
+
+    def load(self, w_dd, y, yd, ydd, p):
+        rho, rhod, rhodd, grav, _, _, mp, k, c, grounded, ang = self._air(w_dd, y, yd, ydd, p)
+        sx, cx, sy, cy, dx, dy, ax, ay = ang
+        jerk = sx * cy * ax + cx * sy * ay + cx * cy * (dx**2 + dy**2) - 2 * sx * sy * dx * dy
+        depth_acc = rhodd * cx * cy - 2 * rhod * (sx * cy * dx + cx * sy * dy) - rho * jerk
+        air = (self.m_c + mp) * grav - mp * depth_acc
+        ground = self.m_c * grav + k * y[..., 0] + c * yd[..., 0]
+        return np.where(grounded > 0, ground, air)
+
+    def residual(self, w_dd, y, yd, ydd, p):
+        rho, rhod, rhodd, grav, a, b, mp, k, c, grounded, ang = self._air(w_dd, y, yd, ydd, p)
+        sx, cx, sy, cy, dx, dy, ax, ay = ang
+        if grounded > 0:
+            return np.array([mp * (rhodd + w_dd), mp * rho**2 * ax, mp * rho**2 * ay])
+        spin = cy**2 * dx**2 + dy**2
+        return np.array(
+            [
+                mp * (rhodd - rho * spin + a * sx * cy + b * sy - grav * cx * cy)
+                + k * y[0]
+                + c * yd[0],
+                mp * rho * (rho * cy**2 * ax - 2 * rho * cy * sy * dx * dy
+                            + 2 * rhod * cy**2 * dx + a * cx * cy + grav * sx * cy),
+                mp * rho * (rho * ay + rho * sy * cy * dx**2 + 2 * rhod * dy
+                            - a * sx * sy + b * cy + grav * cx * sy),
+            ]
+        )  # fmt: skip
+
+    def partials(self, w_dd, y, yd, ydd, p):
+        rho, rhod, rhodd, grav, a, b, mp, k, c, grounded, ang = self._air(w_dd, y, yd, ydd, p)
+        sx, cx, sy, cy, dx, dy, ax, ay = ang
+        if grounded > 0:
+            return BlockPartials(
+                load_w=-self.m_c,
+                load_y=(np.zeros(3), np.array([c, 0.0, 0.0]), np.array([k, 0.0, 0.0])),
+                res_w=np.array([mp, 0.0, 0.0]),
+                res_y=(
+                    np.diag([mp, mp * rho**2, mp * rho**2]),
+                    np.zeros((3, 3)),
+                    np.array([[0.0] * 3, [2 * mp * rho * ax, 0, 0], [2 * mp * rho * ay, 0, 0]]),
+                ),
+            )
+        spin = dx**2 + dy**2
+        jerk = sx * cy * ax + cx * sy * ay + cx * cy * spin - 2 * sx * sy * dx * dy
+        # ∂/∂θx and ∂/∂θy of (s_x c_y θ̇x + c_x s_y θ̇y) and of ``jerk``
+        h_x, h_y = cx * cy * dx - sx * sy * dy, cx * cy * dy - sx * sy * dx
+        j_x = cx * cy * ax - sx * sy * ay - sx * cy * spin - 2 * cx * sy * dx * dy
+        j_y = -sx * sy * ax + cx * cy * ay - cx * sy * spin - 2 * sx * cy * dx * dy
+        c2y, sc = cy**2 - sy**2, sy * cy
+        f_x = rho * cy**2 * ax - 2 * rho * sc * dx * dy + 2 * rhod * cy**2 * dx
+        f_x += a * cx * cy + grav * sx * cy
+        f_y = rho * ay + rho * sc * dx**2 + 2 * rhod * dy - a * sx * sy + b * cy + grav * cx * sy
+        mr = mp * rho
+        return BlockPartials(
+            load_w=-(self.m_c + mp),
+            load_y=(
+                mp * np.array([-cx * cy, rho * sx * cy, rho * cx * sy]),
+                mp * np.array([2 * (sx * cy * dx + cx * sy * dy),
+                               2 * rhod * sx * cy + 2 * rho * h_x,
+                               2 * rhod * cx * sy + 2 * rho * h_y]),
+                mp * np.array([jerk,
+                               rhodd * sx * cy + 2 * rhod * h_x + rho * j_x,
+                               rhodd * cx * sy + 2 * rhod * h_y + rho * j_y]),
+            ),
+            res_w=np.array([mp * cx * cy, -mr * sx * cy, -mr * cx * sy]),
+            res_y=(
+                np.diag([mp, mr * rho * cy**2, mr * rho]),
+                np.array([
+                    [c, -2 * mr * cy**2 * dx, -2 * mr * dy],
+                    [2 * mr * cy**2 * dx, mr * (2 * rhod * cy**2 - 2 * rho * sc * dy),
+                     -2 * mr * rho * sc * dx],
+                    [2 * mr * dy, 2 * mr * rho * sc * dx, 2 * mr * rhod],
+                ]),
+                np.array([
+                    [k - mp * (cy**2 * dx**2 + dy**2), mp * (a * cx * cy + grav * sx * cy),
+                     mp * (2 * rho * sc * dx**2 - a * sx * sy + b * cy + grav * cx * sy)],
+                    [mp * (f_x + rho * (cy**2 * ax - 2 * sc * dx * dy)),
+                     mr * (-a * sx * cy + grav * cx * cy),
+                     mr * (-2 * rho * sc * ax - 2 * rho * c2y * dx * dy - 4 * rhod * sc * dx
+                           - a * cx * sy - grav * sx * sy)],
+                    [mp * (f_y + rho * (ay + sc * dx**2)),
+                     mr * (-a * cx * sy - grav * sx * sy),
+                     mr * (rho * c2y * dx**2 - a * sx * cy - b * sy + grav * cx * cy)],
+                ]),
+            ),
+        )  # fmt: skip
+
+    def lateral_force(self, y, yd, ydd, p):
+        """``H = −m b − m_p (ρ s_y)''`` (N), the horizontal force of the trolley on the girder
+        (+y) for the trolley's lateral acceleration b (``p``'s drive column Ÿ); ``−m_c b`` for
+        a grounded load. Batched like :meth:`load`."""
+        rho, rhod, rhodd, _, _, b, mp, _, _, grounded, ang = self._air(0.0, y, yd, ydd, p)
+        _, _, sy, cy, _, dy, _, ay = ang
+        swing = rhodd * sy + 2 * rhod * cy * dy + rho * (cy * ay - sy * dy**2)
+        return np.where(grounded > 0, -self.m_c * b, -(self.m_c + mp) * b - mp * swing)
+
+    def lateral_partials(self, y, yd, ydd, p):
+        """``(∂H/∂b, (∂H/∂ÿ, ∂H/∂ẏ, ∂H/∂y), ∂r/∂b)`` at one state (the stretch row holds b as
+        ``m_p b s_y``, θy's as ``m_p ρ b c_y``)."""
+        rho, rhod, rhodd, _, _, _, mp, _, _, grounded, ang = self._air(0.0, y, yd, ydd, p)
+        _, _, sy, cy, _, dy, _, ay = ang
+        if grounded > 0:
+            return -self.m_c, (np.zeros(3),) * 3, np.zeros(3)
+        h_y = (
+            -mp * np.array([sy, 0.0, rho * cy]),
+            -mp * np.array([2 * cy * dy, 0.0, 2 * rhod * cy - 2 * rho * sy * dy]),
+            -mp * np.array([cy * ay - sy * dy**2, 0.0,
+                            rhodd * cy - 2 * rhod * sy * dy - rho * (sy * ay + cy * dy**2)]),
+        )  # fmt: skip
+        return -(self.m_c + mp), h_y, np.array([mp * sy, 0.0, mp * rho * cy])
+
+    def outputs(self, w_dd, y, yd, ydd, p):
+        l, _, _, _, k, c, _ = self._state(y, yd, ydd, p)
+        tx, ty = y[:, 1], y[:, 2]
+        tension = k * y[:, 0] + c * yd[:, 0]
+        return {
+            "swing_angle": tx,
+            "swing_rate": yd[:, 1],
+            "swing_angle_y": ty,
+            "swing_rate_y": yd[:, 2],
+            "wheel_load": self.load(w_dd, y, yd, ydd, p),
+            "rope_tension": tension,
+            # the trolley drive pulls against the rope's x-component T sinθx cosθy
+            "drive_force": self.m_c * p.a - tension * np.sin(tx) * np.cos(ty),
+            "payload_depth": (l + y[:, 0]) * np.cos(tx) * np.cos(ty),
+        }
+
+
 #: model name (``simulation.model``) -> payload block
 BLOCKS: dict[str, type[PayloadBlock]] = {
     cls.name: cls
-    for cls in (ForceBlock, MassBlock, PendulumBlock, ElasticRopeBlock, SphericalPendulumBlock)
+    for cls in (
+        ForceBlock,
+        MassBlock,
+        PendulumBlock,
+        ElasticRopeBlock,
+        SphericalPendulumBlock,
+        SphericalElasticRopeBlock,
+    )
 }

@@ -176,7 +176,9 @@ def _check_payload(s) -> None:
                 "lifting a load off the floor needs an elastic rope (a rigid rope would lift it "
                 "with an infinite force); allowed: elastic_pendulum",
             )
-        for key, unit in (("initial_angle", "rad"), ("initial_rate", "rad/s")):
+        angles = (("initial_angle", "rad"), ("initial_rate", "rad/s"))
+        angles += (("initial_angle_y", "rad"), ("initial_rate_y", "rad/s"))
+        for key, unit in angles:
             if getattr(p, key) != 0:
                 raise _error(
                     f"payload.{key}",

@@ -449,7 +449,7 @@ class Simulation(_Section):
         "planar",
         "-",
         "payload swing: in the girder's plane (theta), or spherical (theta_x, theta_y; needs "
-        "model 'pendulum')",
+        "model 'pendulum' or 'elastic_pendulum')",
     )
     resonance_margin: float = _field(
         0.1,
@@ -924,15 +924,22 @@ def _bridge_problems(s: Scenario) -> list[tuple[str, str]]:
     spherical swing is the rigid rope's."""
     problems: list[tuple[str, str]] = []
     sim, b, p = s.simulation, s.bridge, s.payload
-    if sim.swing == "spherical" and sim.model != "pendulum":
+    if sim.swing == "spherical" and sim.model not in SPHERICAL_MODELS:
         problems.append(
             (
                 "simulation.swing",
                 f"simulation.swing = 'spherical' is not allowed with simulation.model = "
-                f"{sim.model!r}: the spherical swing is the rigid rope's; use model 'pendulum'",
+                f"{sim.model!r}: the spherical swing needs a payload on a rope; allowed models: "
+                f"{', '.join(SPHERICAL_MODELS)}",
             )
         )
-    if sim.swing == "spherical" and (s.hoist.profile != "none" or p.release_mass is not None):
+    # (the elastic rope's spherical block takes the hoist's l(t) and the release)
+    rigid = sim.model != "elastic_pendulum"
+    if (
+        sim.swing == "spherical"
+        and rigid
+        and (s.hoist.profile != "none" or p.release_mass is not None)
+    ):
         if s.hoist.profile != "none":
             key, value = "hoist.profile", s.hoist.profile
         else:
@@ -1194,12 +1201,15 @@ def _check_consistency(s: Scenario) -> None:
 
 #: unknowns beyond the girder's N modal coordinates, per model
 _EXTRA_DOF = {"force": 0, "mass": 0, "pendulum": 1, "elastic_pendulum": 2}
+#: models with a spherical swing (simulation.swing = "spherical") -> its unknowns
+SPHERICAL_MODELS = {"pendulum": 2, "elastic_pendulum": 3}
 
 
 def _bytes_per_row(s: Scenario) -> float:
     """Memory (bytes) per stored row of a run's histories; see :func:`history_bytes`."""
     sim = s.simulation
-    dof = sim.modes + (2 if sim.swing == "spherical" else _EXTRA_DOF[sim.model])
+    spherical = sim.swing == "spherical"
+    dof = sim.modes + (SPHERICAL_MODELS.get(sim.model, 2) if spherical else _EXTRA_DOF[sim.model])
     dof += sim.lateral_modes
     # moment, stress and deflection at each output section (midspan by default)
     sections = 3 * len(s.sections)

@@ -96,6 +96,7 @@ MODEL_IDS: dict[str, int] = {
     "pendulum": 2,
     "elastic_pendulum": 3,
     "spherical_pendulum": 4,
+    "spherical_elastic_pendulum": 5,
 }
 
 #: the largest number of unknowns a payload block may add (the border's size)
@@ -109,7 +110,10 @@ P_X = 7
 N_PAR = P_X + 5
 #: model name -> names of the block's own constants (attributes of the payload block), which
 #: fill ``par[P_X], par[P_X + 1], ...`` in this order
-BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {"elastic_pendulum": ("k", "c", "ea")}
+BLOCK_CONSTANTS: dict[str, tuple[str, ...]] = {
+    "elastic_pendulum": ("k", "c", "ea"),
+    "spherical_elastic_pendulum": ("k", "c", "ea"),
+}
 # elastic rope: axial stiffness k (N/m) at l(0), damping c (N s/m), and n EA (N) when k
 # follows the rope length (k = n EA / l(t); 0 for a fixed k)
 P_K, P_CR, P_EA = P_X, P_X + 1, P_X + 2
@@ -449,6 +453,115 @@ def _spherical_outputs(w_dd, dv, y, yd, ydd, par):
     return y[0], dx, load, rope, par[P_MC] * a - rope * sx * cy, l * cx * cy
 
 
+@njit(**_JIT)
+def _spherical_elastic_state(w_dd, dv, y, yd, ydd, par):
+    """The spherical elastic rope's inputs and state at one step: ``(m_c, m_p, g, a, b, k, c,
+    ρ, ρ̇, ρ̈, (s_x, c_x, s_y, c_y), (θ̇x, θ̇y, θ̈x, θ̈y), P)`` with k, c the rope's in the
+    step (0 while slack) and P the wheel load (payloads.SphericalElasticRopeBlock.load)."""
+    mc, g = par[P_MC], par[P_G]
+    mp = _payload_mass(dv, par)
+    a, b, l, ld, ldd = dv[D_A], dv[D_YDD], par[P_L] + dv[D_DL], dv[D_LD], dv[D_LDD]
+    kr, cr = _rope_spring(dv, par, l)
+    rho, rhod, rhodd = l + y[0], ld + yd[0], ldd + ydd[0]
+    sx, cx, sy, cy = np.sin(y[1]), np.cos(y[1]), np.sin(y[2]), np.cos(y[2])
+    dx, dy, ax, ay = yd[1], yd[2], ydd[1], ydd[2]
+    if dv[D_GROUNDED] > 0.0:
+        load = mc * (g - w_dd) + kr * y[0] + cr * yd[0]
+    else:
+        jerk = sx * cy * ax + cx * sy * ay + cx * cy * (dx * dx + dy * dy) - 2 * sx * sy * dx * dy
+        depth_acc = rhodd * cx * cy - 2 * rhod * (sx * cy * dx + cx * sy * dy) - rho * jerk
+        load = (mc + mp) * (g - w_dd) - mp * depth_acc
+    return mc, mp, g, a, b, kr, cr, rho, rhod, rhodd, (sx, cx, sy, cy), (dx, dy, ax, ay), load
+
+
+@njit(**_JIT)
+def _spherical_elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    # payloads.SphericalElasticRopeBlock for the unknowns (s, θx, θy), with the hoist's l(t),
+    # the slack rope and the grounded load.
+    mc, mp, g, a, b, kr, cr, rho, rhod, rhodd, trig, rates, load = _spherical_elastic_state(
+        w_dd, dv, y, yd, ydd, par
+    )
+    sx, cx, sy, cy = trig
+    dx, dy, ax, ay = rates
+    if dv[D_GROUNDED] > 0.0:
+        # on the floor: Ẅ + ρ̈ = 0, θ̈x = θ̈y = 0, P = m_c (g − Ẅ) + T
+        m2 = mp * rho * rho
+        return (
+            load,
+            mc,
+            (mp * (rhodd + w_dd), m2 * ax, m2 * ay, 0.0),
+            (-(gdt * cr + bdt2 * kr), 0.0, 0.0, 0.0),
+            (mp, 0.0, 0.0, 0.0),
+            (
+                (mp, 0.0, 0.0, 0.0),
+                (bdt2 * (2 * mp * rho * ax), m2, 0.0, 0.0),
+                (bdt2 * (2 * mp * rho * ay), 0.0, m2, 0.0),
+                Z4,
+            ),
+        )
+    grav = g - w_dd
+    spin = dx * dx + dy * dy
+    cy2 = cy * cy
+    sc = sy * cy
+    c2y = cy2 - sy * sy
+    jerk = sx * cy * ax + cx * sy * ay + cx * cy * spin - 2 * sx * sy * dx * dy
+    h_x, h_y = cx * cy * dx - sx * sy * dy, cx * cy * dy - sx * sy * dx
+    j_x = cx * cy * ax - sx * sy * ay - sx * cy * spin - 2 * cx * sy * dx * dy
+    j_y = -sx * sy * ax + cx * cy * ay - cx * sy * spin - 2 * sx * cy * dx * dy
+    e1 = -mp * (-cx * cy + gdt * (2 * (sx * cy * dx + cx * sy * dy)) + bdt2 * jerk)
+    e2 = -mp * (
+        rho * sx * cy
+        + gdt * (2 * rhod * sx * cy + 2 * rho * h_x)
+        + bdt2 * (rhodd * sx * cy + 2 * rhod * h_x + rho * j_x)
+    )
+    e3 = -mp * (
+        rho * cx * sy
+        + gdt * (2 * rhod * cx * sy + 2 * rho * h_y)
+        + bdt2 * (rhodd * cx * sy + 2 * rhod * h_y + rho * j_y)
+    )
+    radial = cy2 * dx * dx + dy * dy
+    r1 = mp * (rhodd - rho * radial + a * sx * cy + b * sy + (w_dd - g) * cx * cy)
+    r1 += kr * y[0] + cr * yd[0]
+    fx = rho * cy2 * ax - 2 * rho * sc * dx * dy + 2 * rhod * cy2 * dx + a * cx * cy
+    fx += grav * sx * cy
+    fy = rho * ay + rho * sc * dx * dx + 2 * rhod * dy - a * sx * sy + b * cy + grav * cx * sy
+    mr = mp * rho
+    d11 = mp + gdt * cr + bdt2 * (kr - mp * radial)
+    d12 = gdt * (-2 * mr * cy2 * dx) + bdt2 * (mp * (a * cx * cy + grav * sx * cy))
+    d13 = gdt * (-2 * mr * dy) + bdt2 * (mp * (2 * rho * sc * dx * dx - a * sx * sy + b * cy
+                                                + grav * cx * sy))  # fmt: skip
+    d21 = gdt * (2 * mr * cy2 * dx) + bdt2 * (mp * (fx + rho * (cy2 * ax - 2 * sc * dx * dy)))
+    d22 = mr * rho * cy2 + gdt * (mr * (2 * rhod * cy2 - 2 * rho * sc * dy))
+    d22 += bdt2 * (mr * (-a * sx * cy + grav * cx * cy))
+    d23 = gdt * (-2 * mr * rho * sc * dx) + bdt2 * (
+        mr * (-2 * rho * sc * ax - 2 * rho * c2y * dx * dy - 4 * rhod * sc * dx - a * cx * sy
+              - grav * sx * sy)
+    )  # fmt: skip
+    d31 = gdt * (2 * mr * dy) + bdt2 * (mp * (fy + rho * (ay + sc * dx * dx)))
+    d32 = gdt * (2 * mr * rho * sc * dx) + bdt2 * (mr * (-a * cx * sy - grav * sx * sy))
+    d33 = mr * rho + gdt * (2 * mr * rhod)
+    d33 += bdt2 * (mr * (rho * c2y * dx * dx - a * sx * cy - b * sy + grav * cx * cy))
+    return (
+        load,
+        mc + mp,
+        (r1, mr * fx, mr * fy, 0.0),
+        (e1, e2, e3, 0.0),
+        (mp * cx * cy, -mr * sx * cy, -mr * cx * sy, 0.0),
+        ((d11, d12, d13, 0.0), (d21, d22, d23, 0.0), (d31, d32, d33, 0.0), Z4),
+    )
+
+
+@njit(**_JIT)
+def _spherical_elastic_outputs(w_dd, dv, y, yd, ydd, par):
+    mc, mp, g, a, b, kr, cr, rho, rhod, rhodd, trig, rates, load = _spherical_elastic_state(
+        w_dd, dv, y, yd, ydd, par
+    )
+    sx, cx, sy, cy = trig
+    tension = kr * y[0] + cr * yd[0]
+    # the trolley drive pulls against the rope's x-component T sinθx cosθy
+    return y[1], yd[1], load, tension, mc * a - tension * sx * cy, rho * cx * cy
+
+
 @njit(**_INLINE)
 def _terms(model, w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     """Dispatch :data:`MODEL_IDS` -> the block's ``(P, α, r, e, f, d)``."""
@@ -460,7 +573,9 @@ def _terms(model, w_dd, dv, y, yd, ydd, gdt, bdt2, par):
         return _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
     if model == 3:
         return _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
-    return _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    if model == 4:
+        return _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
+    return _spherical_elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par)
 
 
 @njit(**_INLINE)
@@ -474,14 +589,16 @@ def _outputs(model, w_dd, dv, y, yd, ydd, par):
         return _pendulum_outputs(w_dd, dv, y, yd, ydd, par)
     if model == 3:
         return _elastic_outputs(w_dd, dv, y, yd, ydd, par)
-    return _spherical_outputs(w_dd, dv, y, yd, ydd, par)
+    if model == 4:
+        return _spherical_outputs(w_dd, dv, y, yd, ydd, par)
+    return _spherical_elastic_outputs(w_dd, dv, y, yd, ydd, par)
 
 
 @njit(**_INLINE)
 def _events(model, w_dd, dv, y, yd, ydd, par):
     """Dispatch :data:`MODEL_IDS` -> the block's largest event function and its index
     (``-inf, -1`` for a block without events)."""
-    if model == 3:
+    if model == 3 or model == 5:  # the stretch is the first unknown of both
         return _elastic_events(w_dd, dv, y, yd, ydd, par)
     return -np.inf, -1
 
@@ -504,11 +621,33 @@ def _spherical_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par):
     return force, par[P_M], (0.0, e2, 0.0, 0.0), (0.0, k * cy, 0.0, 0.0)
 
 
+@njit(**_JIT)
+def _spherical_elastic_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par):
+    # payloads.SphericalElasticRopeBlock.lateral_force and lateral_partials
+    mc, b = par[P_MC], dv[D_YDD]
+    if dv[D_GROUNDED] > 0.0:
+        return -mc * b, mc, Z4, Z4
+    mp = _payload_mass(dv, par)
+    rho, rhod, rhodd = par[P_L] + dv[D_DL] + y[0], dv[D_LD] + yd[0], dv[D_LDD] + ydd[0]
+    sy, cy = np.sin(y[2]), np.cos(y[2])
+    dy, ay = yd[2], ydd[2]
+    force = -(mc + mp) * b - mp * (rhodd * sy + 2 * rhod * cy * dy + rho * (cy * ay - sy * dy * dy))
+    e1 = mp * (sy + gdt * (2 * cy * dy) + bdt2 * (cy * ay - sy * dy * dy))
+    e3 = mp * (
+        rho * cy
+        + gdt * (2 * rhod * cy - 2 * rho * sy * dy)
+        + bdt2 * (rhodd * cy - 2 * rhod * sy * dy - rho * (sy * ay + cy * dy * dy))
+    )
+    return force, mc + mp, (e1, 0.0, e3, 0.0), (mp * sy, 0.0, mp * rho * cy, 0.0)
+
+
 @njit(**_INLINE)
 def _lateral_terms(model, dv, y, yd, ydd, gdt, bdt2, par):
     """Dispatch :data:`MODEL_IDS` -> the block's ``(H, α_l, e_l, f_l)`` (zero: no swing across)."""
     if model == 4:
         return _spherical_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par)
+    if model == 5:
+        return _spherical_elastic_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par)
     return 0.0, 0.0, Z4, Z4
 
 
@@ -676,9 +815,9 @@ def _run(
     spatial = rows_h.shape[1] == 1 + len(HISTORY_COLUMNS)
     # The lateral modes (model/lateral.py): ``lat`` holds per mode 2ζω, ω², the inertia factor
     # c_j, sin(jπ/2) and the wavenumber (rows 0-4); their coordinates follow the block's.
-    # (only the spherical block swings across the girder: for the others nl is the constant 0
+    # (only the spherical blocks swing across the girder: for the others nl is the constant 0
     # and the compiled loop has no lateral work at all)
-    nl = lat.shape[1] if model == 4 else 0
+    nl = lat.shape[1] if model == 4 or model == 5 else 0
     o = n + nb
     nm = max(n, nl)
     # Work arrays: allocated once per chunk, never inside the step loop.
@@ -980,8 +1119,8 @@ def _run(
             # and trolley at Ÿ, the rope's pull)
             angle_y, rate_y, lateral_force = 0.0, 0.0, 0.0
             if spatial:
-                if model == 4:
-                    angle_y, rate_y = u[n + 1], vel[n + 1]
+                if model == 4 or model == 5:  # θy is the block's last unknown
+                    angle_y, rate_y = u[n + nb - 1], vel[n + nb - 1]
                     # the trolley's horizontal force on the girder, T sinθy − m_c b (b = Ÿ + V̈)
                     lateral_force = rope * np.sin(angle_y) - par[P_MC] * dvb[D_YDD]
                 extremes[E_MAX_LATERAL] = max(extremes[E_MAX_LATERAL], abs(lateral_mid))
@@ -1169,7 +1308,10 @@ def block_tag(model_id: int) -> tuple[int, ...]:
 def _spatial(model_id: int, bridge: bool) -> bool:
     """Whether a run keeps the spatial histories and extremes (:data:`HISTORY_COLUMNS` after
     :data:`PLANAR_HISTORY_COLUMNS`): it has a bridge, or the spherical block."""
-    return bridge or model_id == MODEL_IDS["spherical_pendulum"]
+    return bridge or model_id in (
+        MODEL_IDS["spherical_pendulum"],
+        MODEL_IDS["spherical_elastic_pendulum"],
+    )
 
 
 def _history_columns(spatial: bool) -> tuple[str, ...]:
