@@ -8,7 +8,10 @@ public convention of docs/model.md (x along the girder, y along the runway, z up
   moving frame, lateral modes ``v(x, t) = Σ sin(jπx/L) r_j`` (positive toward +y);
 - trolley at ``r_c = (x_c, Y + V, −W)`` with ``W = w(x_c)``, ``V = v(x_c)``; ``x_c(t)`` (trolley
   travel), ``Y(t)`` (bridge travel) and the rope length ``l(t)`` are prescribed;
-- payload at ``r_p = r_c + l (sin θx cos θy, sin θy, −cos θx cos θy)`` on a rigid rope.
+- payload at ``r_p = r_c + l (sin θx cos θy, sin θy, −cos θx cos θy)`` on a rigid rope, or
+  (``elastic=True``) at ``r_c + (l + s)(…)`` on an elastic rope of stretch s, stiffness
+  ``k = EA / l(t)`` (``Crane.EA`` is the reeving's n EA) and damping c, always taut: the rope
+  adds ``½ k s²`` to V and the generalised force ``−c ṡ`` on s.
 
     T = ½ρA ∫ [ẇ² + (Ẏ + v̇)²] dx + ½ m_c |ṙ_c|² + ½ m_p |ṙ_p|²
     V = ½ EI ∫ w''² dx + ½ EI_z ∫ v''² dx + m_c g z_c + m_p g z_p
@@ -16,7 +19,7 @@ public convention of docs/model.md (x along the girder, y along the runway, z up
 with modal damping ``−2 ζ ω m_b`` on each girder mode as a generalised force. The beam integrals
 are done by sympy. The outputs are recovered from Newton's law on the payload and the trolley:
 
-- rope tension ``T_r = m_p (r̈_p + g ẑ) · (r_c − r_p) / l``;
+- rope tension ``T_r = m_p (r̈_p + g ẑ) · (r_c − r_p) / |r_c − r_p|``;
 - wheel load (vertical force of the trolley on the girder, down positive)
   ``P = m_c (g − Ẅ) + T_r cos θx cos θy``;
 - lateral wheel force (horizontal force of the trolley on the girder, +y)
@@ -53,6 +56,8 @@ class Crane:
     g: float = 9.81
     zeta: float = 0.0
     zeta_z: float = 0.0
+    EA: float = 0.0  # N, n EA of an elastic rope (k = EA / l)
+    c_rope: float = 0.0  # N s/m, the elastic rope's damping
 
 
 _t = sp.Symbol("t", real=True)
@@ -60,20 +65,21 @@ _x = sp.Symbol("x", real=True)
 
 
 @functools.cache
-def _equations(n_vertical: int, n_lateral: int):
+def _equations(n_vertical: int, n_lateral: int, elastic: bool = False):
     """Mass matrix, right-hand side and output expressions, lambdified.
 
-    The unknowns are ``u = [q_1..q_Nv, r_1..r_Nl, θx, θy]``; the prescribed inputs are
-    ``(x_c, ẋ_c, ẍ_c, Y, Ẏ, Ÿ, l, l̇, l̈)``.
+    The unknowns are ``u = [q_1..q_Nv, r_1..r_Nl, θx, θy]`` (and the stretch s after them on
+    an elastic rope); the prescribed inputs are ``(x_c, ẋ_c, ẍ_c, Y, Ẏ, Ÿ, l, l̇, l̈)``.
     """
-    L, E, rho, A, I, Iz, mc, mp, g, zeta, zeta_z = sp.symbols(
-        "L E rho A I I_z m_c m_p g zeta zeta_z", positive=True
+    L, E, rho, A, I, Iz, mc, mp, g, zeta, zeta_z, EA, c_rope = sp.symbols(
+        "L E rho A I I_z m_c m_p g zeta zeta_z EA c_rope", positive=True
     )
     q = [sp.Function(f"q{i}")(_t) for i in range(1, n_vertical + 1)]
     r = [sp.Function(f"r{j}")(_t) for j in range(1, n_lateral + 1)]
     thx, thy = sp.Function("thx")(_t), sp.Function("thy")(_t)
     xc, Y, ell = sp.Function("xc")(_t), sp.Function("Y")(_t), sp.Function("ell")(_t)
-    coords = [*q, *r, thx, thy]
+    stretch = sp.Function("s")(_t) if elastic else sp.S.Zero
+    coords = [*q, *r, thx, thy, *([stretch] if elastic else [])]
 
     w = sum((sp.sin(i * sp.pi * _x / L) * q[i - 1] for i in range(1, n_vertical + 1)), sp.S.Zero)
     v = sum((sp.sin(j * sp.pi * _x / L) * r[j - 1] for j in range(1, n_lateral + 1)), sp.S.Zero)
@@ -85,10 +91,10 @@ def _equations(n_vertical: int, n_lateral: int):
     W, V = w.subs(_x, xc), v.subs(_x, xc)
     r_c = sp.Matrix([xc, Y + V, -W])
     unit = sp.Matrix([sp.sin(thx) * sp.cos(thy), sp.sin(thy), -sp.cos(thx) * sp.cos(thy)])
-    r_p = r_c + ell * unit
+    r_p = r_c + (ell + stretch) * unit
     vel_c, vel_p = r_c.diff(_t), r_p.diff(_t)
     T = beam_T + mc / 2 * vel_c.dot(vel_c) + mp / 2 * vel_p.dot(vel_p)
-    Vp = beam_V + mc * g * r_c[2] + mp * g * r_p[2]
+    Vp = beam_V + mc * g * r_c[2] + mp * g * r_p[2] + EA / ell * stretch**2 / 2
     lag = T - Vp
 
     m_b = rho * A * L / 2
@@ -99,7 +105,7 @@ def _equations(n_vertical: int, n_lateral: int):
 
     damping = [modal_damping(zeta, E * I, q[i - 1], i) for i in range(1, n_vertical + 1)]
     damping += [modal_damping(zeta_z, E * Iz, r[j - 1], j) for j in range(1, n_lateral + 1)]
-    damping += [0, 0]
+    damping += [0, 0] + ([-c_rope * sp.diff(stretch, _t)] if elastic else [])
     eoms = [
         sp.diff(sp.diff(lag, sp.diff(c, _t)), _t) - sp.diff(lag, c) - Q
         for c, Q in zip(coords, damping, strict=True)
@@ -128,17 +134,19 @@ def _equations(n_vertical: int, n_lateral: int):
     acc_p = plain(r_p.diff(_t, 2))
     acc_c = plain(r_c.diff(_t, 2))
     pos_c, pos_p = plain(r_c), plain(r_p)
-    tension = mp * (acc_p + sp.Matrix([0, 0, g])).dot(pos_c - pos_p) / drive[6]
-    cx_cy = sp.cos(u[-2]) * sp.cos(u[-1])
+    length = drive[6] + (u[-1] if elastic else 0)
+    tension = mp * (acc_p + sp.Matrix([0, 0, g])).dot(pos_c - pos_p) / length
+    tx, ty = u[n_vertical + n_lateral], u[n_vertical + n_lateral + 1]
+    cx_cy = sp.cos(tx) * sp.cos(ty)
     outputs = sp.Matrix(
         [
             mc * (g + acc_c[2]) + tension * cx_cy,  # wheel load P; z̈_c = −Ẅ
-            tension * sp.sin(u[-1]) - mc * acc_c[1],  # lateral wheel force H
-            mc * drive[2] - tension * sp.sin(u[-2]) * sp.cos(u[-1]),  # drive force F
+            tension * sp.sin(ty) - mc * acc_c[1],  # lateral wheel force H
+            mc * drive[2] - tension * sp.sin(tx) * sp.cos(ty),  # drive force F
             tension,
         ]
     )
-    params = (L, E, rho, A, I, Iz, mc, mp, g, zeta, zeta_z)
+    params = (L, E, rho, A, I, Iz, mc, mp, g, zeta, zeta_z, EA, c_rope)
     args = (params, u, ud, drive)
     return (
         sp.lambdify(args, mass, "numpy", cse=True),
@@ -160,6 +168,8 @@ class Solution:
     r_rate: np.ndarray  # (n, Nl) m/s
     theta_x_rate: np.ndarray  # rad/s
     theta_y_rate: np.ndarray  # rad/s
+    stretch: np.ndarray  # m, the elastic rope's stretch s (zero on a rigid rope)
+    stretch_rate: np.ndarray  # m/s
     midspan_deflection: np.ndarray  # m, down positive
     lateral_midspan_deflection: np.ndarray  # m, +y
     trolley_deflection: np.ndarray  # m, down positive, under the trolley
@@ -184,13 +194,18 @@ def solve(
     rate0=(0.0, 0.0),
     rtol: float = 1e-10,
     atol: float = 1e-12,
+    elastic: bool = False,
+    stretch0: float = 0.0,
 ) -> Solution:
     """Integrate the reference with DOP853, restarting at every breakpoint of the drives
-    (where an acceleration jumps), and return every output at ``t_eval`` (s)."""
-    mass_fn, rest_fn, out_fn = _equations(n_vertical, n_lateral)
+    (where an acceleration jumps), and return every output at ``t_eval`` (s). ``elastic``:
+    the payload hangs on the elastic rope, with the stretch ``stretch0`` (m) at the start."""
+    mass_fn, rest_fn, out_fn = _equations(n_vertical, n_lateral, elastic)
     c = crane
-    params = (c.L, c.E, c.rho, c.A, c.I, c.I_z, c.m_c, c.m_p, c.g, c.zeta, c.zeta_z)
-    n = n_vertical + n_lateral + 2
+    params = (c.L, c.E, c.rho, c.A, c.I, c.I_z, c.m_c, c.m_p, c.g, c.zeta, c.zeta_z, c.EA,
+              c.c_rope)  # fmt: skip
+    na = n_vertical + n_lateral  # the first angle's index
+    n = na + 2 + int(elastic)
 
     def drives(t):
         return (*trolley(t), *bridge(t), *rope(t))
@@ -210,7 +225,9 @@ def solve(
         y[:n_vertical] = q0
     if r0 is not None:
         y[n_vertical : n_vertical + n_lateral] = r0
-    y[n - 2 : n], y[2 * n - 2 :] = theta0, rate0
+    y[na : na + 2], y[n + na : n + na + 2] = theta0, rate0
+    if elastic:
+        y[na + 2] = stretch0
 
     t_eval = np.asarray(t_eval, dtype=float)
     edges = np.unique(np.concatenate([[t_eval[0], t_eval[-1]], np.asarray(breakpoints, float)]))
@@ -240,12 +257,14 @@ def solve(
         t=t_eval,
         q=q,
         r=r,
-        theta_x=states[:, n - 2],
-        theta_y=states[:, n - 1],
+        theta_x=states[:, na],
+        theta_y=states[:, na + 1],
         q_rate=states[:, n : n + n_vertical],
-        r_rate=states[:, n + n_vertical : 2 * n - 2],
-        theta_x_rate=states[:, 2 * n - 2],
-        theta_y_rate=states[:, 2 * n - 1],
+        r_rate=states[:, n + n_vertical : n + na],
+        theta_x_rate=states[:, n + na],
+        theta_y_rate=states[:, n + na + 1],
+        stretch=states[:, na + 2] if elastic else np.zeros(len(t_eval)),
+        stretch_rate=states[:, n + na + 2] if elastic else np.zeros(len(t_eval)),
         midspan_deflection=q @ mid_v,
         lateral_midspan_deflection=r @ mid_l,
         trolley_deflection=trolley_w,
