@@ -5,7 +5,8 @@
 
 The runs are the QD-300t/31m example (examples/qd300t31m.toml: N = 10 vertical modes, dt = 1
 ms, the 69.8 s move) as it is (planar pendulum), and with ``simulation.swing = "spherical"``
-and a bridge travelling 12 m at 0.5 m/s (4 s acceleration) while the trolley traverses. Both
+and a bridge travelling 12 m at 0.5 m/s (4 s acceleration) while the trolley traverses, once
+on the rigid rope and once on an elastic one (``simulation.model = "elastic_pendulum"``). All
 are warm and timed alternately, round after round; each figure is the best over the rounds,
 CPU time (``time.process_time``) beside wall time, with the load average. The target of the
 spatial issue (<= 1.5 us/step) is for spherical + 10 vertical + 10 lateral modes; the lateral
@@ -47,7 +48,16 @@ def main() -> None:
     data["simulation"]["swing"] = "spherical"
     data["bridge"] = BRIDGE
     spherical = cranedyn.load_scenario({k: v for k, v in data.items() if v is not None})
-    cases = {"planar pendulum": planar, "spherical + bridge": spherical}
+    # the same move on an elastic rope (spherical_elastic_pendulum: stretch and two angles),
+    # eight falls of EA = 1.9e8 N: k = 1.5e8 N/m at 10 m, the 300 t load bouncing at 22 rad/s
+    data["simulation"]["model"] = "elastic_pendulum"
+    data["payload"].update(rope_EA=1.9e8, rope_falls=8)
+    elastic = cranedyn.load_scenario({k: v for k, v in data.items() if v is not None})
+    cases = {
+        "planar pendulum": planar,
+        "spherical + bridge": spherical,
+        "spherical elastic + bridge": elastic,
+    }
     parts = {}
     steps = {}
     for name, s in cases.items():
@@ -78,7 +88,7 @@ def main() -> None:
         out["us_per_step"][key] = wall[key] / n * 1e6
         out["cpu_us_per_step"][key] = cpu[key] / n * 1e6
         print(
-            f"  {key:<40} {n:6d} steps  wall {wall[key] / n * 1e6:6.3f} us/step  "
+            f"  {key:<48} {n:6d} steps  wall {wall[key] / n * 1e6:6.3f} us/step  "
             f"CPU {cpu[key] / n * 1e6:6.3f} us/step"
         )
     if args.json:
