@@ -329,7 +329,7 @@ def section_cold(scenario, quick: bool) -> None:
                 main(["run", {str(EXAMPLE)!r}, "--json"])
             except SystemExit:
                 pass
-            s = kernels._run_cases.stats
+            s = kernels._run_case.stats
             print(json.dumps([time.perf_counter() - t0, sum(s.cache_hits.values()),
                               sum(s.cache_misses.values())]))
             """
@@ -373,7 +373,7 @@ def section_cold(scenario, quick: bool) -> None:
             from cranedyn.solve import kernel as kernels
             cranedyn.simulate({str(path)!r}.replace("hour", "short"))  # load the kernel
             loaded = peak_mb()
-            misses = sum(kernels._run_cases.stats.cache_misses.values())
+            misses = sum(kernels._run_case.stats.cache_misses.values())
             reset_peak()
             t0 = time.perf_counter()
             r = cranedyn.simulate({str(path)!r})

@@ -38,7 +38,6 @@ from pathlib import Path
 import numpy as np
 
 import cranedyn
-from cranedyn.solve import kernel
 from cranedyn.sweep.run import local_cluster, run_sweep
 from cranedyn.sweep.spec import default_batch_size, load_sweep
 
@@ -71,26 +70,74 @@ def _warm_up() -> None:
 
 
 def _time_kernel_calls() -> None:
-    """On a worker: from now on, add up the thread time spent inside the compiled calls."""
+    """On a worker: from now on, add up the thread time spent inside the compiled calls
+    (kernel._run_case: the kernel, and the drive sampling of the motions with a compiled
+    twin, which happens inside the call)."""
     from cranedyn.solve import kernel
 
-    inner = kernel._run_cases
+    inner = kernel._run_case
     spent = [0.0]
 
     def timed(*a):
         start = time.thread_time()
-        inner(*a)
+        out = inner(*a)
         spent[0] += time.thread_time() - start
+        return out
 
     timed.spent = spent
-    kernel._run_cases = timed
+    kernel._run_case = timed
 
 
 def _kernel_calls_cpu() -> float:
     """On a worker: the thread time (s) inside the compiled calls since _time_kernel_calls."""
     from cranedyn.solve import kernel
 
-    return kernel._run_cases.spent[0]
+    return kernel._run_case.spent[0]
+
+
+def kernel_alone(scenarios, batch: int) -> dict[str, float]:
+    """The baseline: the compiled kernel alone on ``scenarios``, in batches as the sweep runs
+    them (summary only), every chunk's drive sampled before the compiled call and only the
+    calls timed (thread time and wall time, s): no sampling, no set-up, no Result.
+
+    The sampling is moved out of the compiled call with ``run_many(sample_in_kernel=False)``;
+    the calls integrate the same steps either way."""
+    from cranedyn.solve import kernel
+    from cranedyn.solve.simulate import run_cases
+
+    spent = {"cpu": 0.0, "wall": 0.0}
+    inner, run_many = kernel._run_case, kernel.run_many
+
+    def timed(*a):
+        c0, t0 = time.thread_time(), time.perf_counter()
+        out = inner(*a)
+        spent["cpu"] += time.thread_time() - c0
+        spent["wall"] += time.perf_counter() - t0
+        return out
+
+    kernel._run_case = timed
+    kernel.run_many = lambda jobs, *a, **k: run_many(jobs, sample_in_kernel=False)
+    try:
+        for lo in range(0, len(scenarios), batch):
+            run_cases(scenarios[lo : lo + batch], summary_only=True)
+    finally:
+        kernel._run_case, kernel.run_many = inner, run_many
+    return spent
+
+
+def _workers_kernel_alone(client, scenarios, batch: int) -> float:
+    """Kernel CPU time (s) per case on the workers, all of them at once (as in the sweep, so
+    that they share the cores and caches as they do there), each on its share of
+    ``scenarios``."""
+    workers = sorted(client.scheduler_info()["workers"])
+    futures = [
+        client.submit(
+            kernel_alone, scenarios[w :: len(workers)], batch, workers=[addr], pure=False
+        )  # fmt: skip
+        for w, addr in enumerate(workers)
+    ]
+    spent = [f.result()["cpu"] for f in futures]
+    return sum(spent) / len(scenarios)
 
 
 def main() -> None:
@@ -120,30 +167,16 @@ def main() -> None:
     loop_time = time.perf_counter() - start
     loop_cpu = time.process_time() - cpu
     per_case = loop_time / len(picks)
-    # The compiled kernel alone: the same cases in batches of simulate_many (summary only, as
-    # the sweep runs them), with the time inside the compiled calls summed.
-    compiled = {"wall": 0.0, "cpu": 0.0}
-    inner = kernel._run_cases
-
-    def timed_kernel(*a):
-        t0, c0 = time.perf_counter(), time.process_time()
-        inner(*a)
-        compiled["wall"] += time.perf_counter() - t0
-        compiled["cpu"] += time.process_time() - c0
-
-    kernel._run_cases = timed_kernel
-    try:
-        batch = sweep.batch_size or default_batch_size(n)
-        chosen = [sweep.cases[i].scenario for i in picks]
-        start, cpu = time.perf_counter(), time.process_time()
-        for lo in range(0, len(chosen), batch):
-            cranedyn.simulate_many(chosen[lo : lo + batch], summary_only=True)
-        many_time = time.perf_counter() - start
-        many_cpu = time.process_time() - cpu
-    finally:
-        kernel._run_cases = inner
-    kernel_per_case = compiled["wall"] / len(picks)
-    kernel_cpu_per_case = compiled["cpu"] / len(picks)
+    batch = sweep.batch_size or default_batch_size(n)
+    chosen = [sweep.cases[i].scenario for i in picks]
+    start, cpu = time.perf_counter(), time.process_time()
+    for lo in range(0, len(chosen), batch):
+        cranedyn.simulate_many(chosen[lo : lo + batch], summary_only=True)
+    many_time = time.perf_counter() - start
+    many_cpu = time.process_time() - cpu
+    alone = kernel_alone(chosen, batch)
+    kernel_per_case = alone["wall"] / len(picks)
+    kernel_cpu_per_case = alone["cpu"] / len(picks)
 
     # One-time imports of the store's libraries are start-up, not per-case overhead.
     import xarray  # noqa: F401
@@ -156,8 +189,10 @@ def main() -> None:
         # cranedyn sweep's own cluster set-up (sweep.run.local_cluster)
         with local_cluster(args.workers) as cluster, Client(cluster) as client:
             client.run(_warm_up)
-            client.run(_time_kernel_calls)
             startup = time.perf_counter() - t0
+            # the baseline on the workers, before and after the sweep (the mean of the two)
+            worker_alone = [_workers_kernel_alone(client, chosen, batch)]
+            client.run(_time_kernel_calls)
             workers_cpu = sum(client.run(time.process_time).values())
             client_cpu = time.process_time()
             t1 = time.perf_counter()
@@ -165,7 +200,9 @@ def main() -> None:
             wall = time.perf_counter() - t1
             client_cpu = time.process_time() - client_cpu
             workers_cpu = sum(client.run(time.process_time).values()) - workers_cpu
-            worker_kernel_cpu = sum(client.run(_kernel_calls_cpu).values())
+            worker_compiled_cpu = sum(client.run(_kernel_calls_cpu).values())
+            load_end = os.getloadavg()[0]
+            worker_alone.append(_workers_kernel_alone(client, chosen, batch))
         store_bytes = sum(
             p.stat().st_size for p in (folder / "bench.zarr").rglob("*") if p.is_file()
         )
@@ -173,6 +210,7 @@ def main() -> None:
         shutil.rmtree(folder, ignore_errors=True)
 
     kernel_total = per_case * n
+    worker_kernel = float(np.mean(worker_alone))
     out = {
         "cases": n,
         "workers": args.workers,
@@ -197,10 +235,14 @@ def main() -> None:
         # the target's measure: everything beyond the compiled kernel's own time
         "overhead_vs_kernel": wall * args.workers / (kernel_per_case * n) - 1.0,
         "overhead_vs_kernel_cpu": (client_cpu + workers_cpu) / (kernel_cpu_per_case * n) - 1.0,
-        # the same with the kernel's CPU time measured on the workers themselves, in the
-        # sweep: the same load for both, so the steadiest of the three on a shared machine
-        "worker_kernel_cpu_s_per_case": worker_kernel_cpu / n,
-        "overhead_vs_worker_kernel_cpu": (client_cpu + workers_cpu) / worker_kernel_cpu - 1.0,
+        # the same with the kernel alone timed on the workers themselves, both at once, just
+        # before and just after the sweep: the steadiest of the three on a shared machine
+        "worker_kernel_cpu_s_per_case": worker_kernel,
+        "worker_kernel_cpu_s_per_case_before_after": worker_alone,
+        "overhead_vs_worker_kernel_cpu": (client_cpu + workers_cpu) / (worker_kernel * n) - 1.0,
+        # the compiled calls on the workers during the sweep: the kernel, and the sampling of
+        # the motions sampled inside the call
+        "worker_compiled_cpu_s_per_case": worker_compiled_cpu / n,
         "worker_case_s_per_case": report.case_seconds / n,
         "worker_case_cpu_s_per_case": report.case_cpu_seconds / n,
         "overhead_fraction_in_sweep": wall * args.workers / report.case_seconds - 1.0,
@@ -214,13 +256,14 @@ def main() -> None:
         "store_MB": store_bytes / 1e6,
         # the machine's 1-minute load average at the start and at the end (2 cores)
         "load_average_start": load_start,
-        "load_average_end": os.getloadavg()[0],
+        "load_average_end": load_end,
     }
     if args.json:
         print(json.dumps(out))
         return
     for key, value in out.items():
-        print(f"  {key:<22} {value:.4g}" if isinstance(value, float) else f"  {key:<22} {value}")
+        shown = f"{value:.4g}" if isinstance(value, float) else value
+        print(f"  {key:<32} {shown}")
 
 
 if __name__ == "__main__":

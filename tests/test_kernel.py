@@ -326,8 +326,8 @@ def test_second_run_uses_the_compiled_cache(tmp_path, short_qd300):
     from cranedyn.solve import kernel as kernels
 
     cranedyn.simulate(short_qd300)
-    cache = Path(kernels._run_cases.stats.cache_path)
-    assert os.access(cache, os.W_OK) and list(cache.glob("kernel._run_cases-*.nbi"))
+    cache = Path(kernels._run_case.stats.cache_path)
+    assert os.access(cache, os.W_OK) and list(cache.glob("kernel._run_case-*.nbi"))
     path = tmp_path / "s.toml"
     path.write_text(short_qd300.to_toml())
     out = run_python(
@@ -335,7 +335,7 @@ def test_second_run_uses_the_compiled_cache(tmp_path, short_qd300):
         import json, cranedyn
         from cranedyn.solve import kernel as kernels
         cranedyn.simulate({str(path)!r})
-        stats = kernels._run_cases.stats
+        stats = kernels._run_case.stats
         print(json.dumps([sum(stats.cache_hits.values()), sum(stats.cache_misses.values())]))
         """
     )

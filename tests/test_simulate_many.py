@@ -109,3 +109,54 @@ def test_hoisting_lift_off_and_release_cases_in_a_batch_each_equal_simulate(shor
     lean = cranedyn.simulate_many(mixed, summary_only=True)
     for scenario, result in zip(mixed, lean, strict=True):
         assert result.summary() == cranedyn.simulate(scenario).summary()
+
+
+def test_sampling_inside_the_compiled_call_changes_no_bit(short_qd300):
+    """A motion with a compiled twin is sampled inside the compiled call, chunk after chunk
+    of the whole case; sampled chunk by chunk before each call instead (and with progress
+    reports, every case chunk by chunk) the runs are the same bits. Chunks of 37 steps put
+    breakpoints, the stop and the failure of the third case inside later chunks; the S-curve
+    case has no twin and is sampled outside the call in every mode."""
+    from cranedyn.solve import kernel
+    from cranedyn.solve.simulate import _setup
+
+    scenarios = [
+        short_qd300,
+        short_qd300.replace({"motion.profile": "sine", "payload.mass": 1e5}),
+        short_qd300.replace({"simulation.max_newton_iter": 1, "simulation.newton_tol": 1e-15}),
+        short_qd300.replace(
+            {
+                "motion.profile": "scurve",
+                "motion.accel_time": None,
+                "motion.max_accel": 0.2,
+                "motion.max_jerk": 0.5,
+            }
+        ),  # fmt: skip
+    ]
+
+    def jobs():
+        out = []
+        for s in scenarios:
+            model, motion, grid, u0, v0, settings = _setup(s)
+            out.append(kernel.Job(model, motion, grid, s.girder.length, u0, v0, settings, 3,
+                                  motion.stop_time))  # fmt: skip
+        return out
+
+    inside = kernel.run_many(jobs(), chunk_steps=37)
+    reported = []
+    variants = [
+        kernel.run_many(jobs(), chunk_steps=37, sample_in_kernel=False),
+        kernel.run_many(jobs(), lambda done, total: reported.append(done), chunk_steps=37),
+    ]
+    assert reported and reported[-1] < sum(j.grid.n_steps for j in jobs())  # one case failed
+    assert isinstance(inside[2], cranedyn.SimulationError)
+    for other in variants:
+        assert isinstance(other[2], cranedyn.SimulationError)
+        assert str(other[2]) == str(inside[2])
+        for c in (0, 1, 3):
+            a, b = inside[c], other[c]
+            assert a.extremes == b.extremes
+            assert a.newton_iterations == b.newton_iterations
+            assert (a.u == b.u).all() and (a.time == b.time).all()
+            for name, values in a.histories.items():
+                assert (b.histories[name] == values).all(), name

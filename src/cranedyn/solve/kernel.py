@@ -65,7 +65,6 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 from numba.cpython.unsafe.tuple import tuple_setitem
-from numba.np.unsafe.ndarray import to_fixed_tuple
 
 from ..errors import CranedynError, SimulationError, not_finite
 from ..model.drive import (
@@ -87,7 +86,7 @@ from ..model.drive import (
 from ..result import SPATIAL_EXTREMES, STEP_EXTREMES, STOP_STATE, stop_threshold
 from .events import locate
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
-from .sampling import sample_into
+from .sampling import _fill, _grid_points, compiled_motion, sample_into
 
 #: model name -> integer id used by the compiled dispatchers
 MODEL_IDS: dict[str, int] = {
@@ -1348,37 +1347,53 @@ def _new_extremes() -> np.ndarray:
 
 
 @njit(**_JIT)
-def _run_cases(
-    block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span, lat,
-    t, ds, de, on_span, restart, point_at, step_at, row_at,
-    first_row, last_row, every, stop_row, gamma, beta, tol, max_iter,
-    u, vel, acc, extremes, iterations, rows_h, rows_state, counters, info,
+def _run_case(
+    block, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span, lat,
+    kind, motion, breakpoints, monotone, edges, counts, drive_span,
+    first, stop, chunk, threshold,
+    t, ds, de, on_span, restart, iterations,
+    last_row, every, stop_row, gamma, beta, tol, max_iter,
+    u, vel, acc, extremes, rows_h, rows_state, counters, info,
 ):  # fmt: skip
-    """One chunk of steps of several cases (same N and payload block, ``block`` its
-    :func:`block_tag`) in one call.
+    """Steps ``first`` to ``stop`` of one case (``block`` its :func:`block_tag`), chunk by
+    chunk of at most ``chunk`` steps, in one call.
 
-    Case ``c`` has its scalars and per-mode arrays at index ``c`` (``pars[c]`` is its
-    parameter tuple as an array), its grid points at ``t[point_at[c]:point_at[c + 1]]``, its
-    steps at ``[step_at[c]:step_at[c + 1]]`` of the step arrays and its kept rows at
-    ``[row_at[c]:row_at[c + 1]]``; a case with no step in the chunk is skipped. Each case runs
-    :func:`_run` on its slices (:func:`run_many` calls it for one case at a time, the others
-    with no step, so that the case's freshly sampled drive is still in the cache).
+    With a motion that has a compiled twin (``kind`` >= 0 and ``motion`` its parameters,
+    :func:`cranedyn.solve.sampling.compiled_motion`) each chunk's grid points (from the
+    grid's ``edges`` and ``counts``) and drive rows are sampled here into ``t``, ``ds``,
+    ``de``, ``on_span`` and ``restart`` just before :func:`_run` integrates them, so the rows
+    are still in the cache; with ``kind`` = -1 they hold the drive of the one chunk
+    ``first .. stop``, sampled by the caller. ``stop_row`` is the grid index of the stop
+    (``last_row`` + 1 while not found; the first point at or after ``threshold``).
+
+    Returns ``(newton_iterations, stop_row, lo)``: ``lo`` is the first step of the last
+    chunk run (on failure, ``counters[1] != OK``, the chunk that failed: ``t`` still holds its
+    points).
     """
-    for c in range(nb.size):
-        p0, p1 = point_at[c], point_at[c + 1]
-        s0, s1 = step_at[c], step_at[c + 1]
-        r0, r1 = row_at[c], row_at[c + 1]
-        if p1 - p0 < 2:
-            continue
+    its = 0
+    lo = last = first
+    while lo < stop:
+        last = lo
+        size = min(chunk, stop - lo)
+        tc = t[: size + 1]
+        if kind >= 0:
+            _grid_points(edges, counts, lo, tc)
+            _fill(kind, motion, breakpoints, drive_span, monotone, lo, tc, ds[:size], de[:size],
+                  on_span[:size], restart[:size])  # fmt: skip
+        if stop_row > last_row and tc[size] >= threshold:
+            stop_row = lo + np.searchsorted(tc, threshold)
+        iterations[:size] = 0
         _run(
-            block, nb[c], linear[c], to_fixed_tuple(pars[c], N_PAR),
-            tz[c], w2[c], k[c], s_mid[c], c_mid[c], c_static[c], span[c], lat[c],
-            t[p0:p1], ds[s0:s1], de[s0:s1], on_span[s0:s1], restart[s0:s1],
-            first_row[c], last_row[c], every[c], stop_row[c],
-            gamma[c], beta[c], tol[c], max_iter[c], NO_EVENTS, 0,
-            u[c], vel[c], acc[c], extremes[c], iterations[s0:s1],
-            rows_h[r0:r1], rows_state[r0:r1], counters[c], info[c],
+            block, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span, lat,
+            tc, ds[:size], de[:size], on_span[:size], restart[:size],
+            lo, last_row, every, stop_row, gamma, beta, tol, max_iter, NO_EVENTS, 0,
+            u, vel, acc, extremes, iterations[:size], rows_h, rows_state, counters, info,
         )  # fmt: skip
+        its += iterations[:size].sum()
+        if counters[1] != OK:
+            break
+        lo += size
+    return its, stop_row, last
 
 
 @dataclass
@@ -1637,14 +1652,20 @@ def _run_stepped(job: Job, progress=None, chunk_steps: int = CHUNK_STEPS) -> Ker
 
 
 def run_many(
-    jobs: list[Job], progress=None, chunk_steps: int = CHUNK_STEPS
+    jobs: list[Job],
+    progress=None,
+    chunk_steps: int = CHUNK_STEPS,
+    sample_in_kernel: bool = True,
 ) -> list[KernelRun | SimulationError]:
     """:func:`run` for several cases with the same number of modes and the same payload
-    model: one set of arrays for all, and per chunk of steps each case's drive sampled
-    (:mod:`cranedyn.solve.sampling`) and run by :func:`_run_cases` in turn.
+    model: one set of arrays for all, and each case's drive sampled chunk by chunk
+    (:mod:`cranedyn.solve.sampling`) and run by :func:`_run_case`, case after case.
 
     Returns, in order, each case's :class:`KernelRun`, or the :class:`SimulationError` it
     failed with (the other cases go on). ``progress(done, total)`` counts the steps of all.
+    ``sample_in_kernel`` False samples every chunk in a call of its own before the compiled
+    call integrates it (the same numbers; benchmarks/bench_sweep.py times the kernel alone
+    that way).
     """
     if not jobs:
         return []
@@ -1706,14 +1727,14 @@ def run_many(
     iterations_total = np.zeros(count, dtype=np.int64)
     failed: list[SimulationError | None] = [None] * count
     total, done = int(n_steps.sum()), 0
-    # The chunk's steps of every live case, one case after the other in one set of arrays,
-    # sampled in place (solve.sampling): no per-case arrays to join, and the same memory for
-    # every chunk (fresh arrays of this size are new pages, page-faulted in at every chunk).
-    # One case at a time within each chunk: its drive is sampled (solve.sampling) into one set
-    # of arrays just before the compiled call runs its steps, so the rows (nine columns at
-    # both ends of every step, about 1.2 MB per chunk) are still in the cache when the kernel
-    # reads them. Sampling every case of a 32-case batch first and then running them all in
-    # one call cost three times as much sampling time; a compiled call costs 6 us.
+    # One set of chunk arrays for every case, reused chunk after chunk (fresh arrays of this
+    # size are new pages, page-faulted in at every chunk). A case's chunk is sampled
+    # (solve.sampling) just before the kernel integrates it, so its drive rows (nine columns
+    # at both ends of every step, about 1.2 MB per chunk) are still in the cache when the
+    # kernel reads them: sampling every case of a 32-case batch first and then running them
+    # cost three times as much sampling time. A motion with a compiled twin is sampled inside
+    # the compiled call, which runs all the case's chunks; any other motion one chunk at a
+    # time, sampled here (and with ``progress``, every case goes chunk by chunk).
     longest = int(min(chunk_steps, n_steps.max()))
     t = np.empty(longest + 1)
     # a run without a bridge: rows without its columns (model.drive.PLANAR_WIDTH)
@@ -1722,41 +1743,52 @@ def run_many(
     on_span = np.empty(longest, dtype=bool)
     restart = np.empty_like(on_span)
     iterations = np.empty(longest, dtype=np.int64)
-    for lo in range(0, int(n_steps.max()), chunk_steps):
-        first = np.full(count, lo, dtype=np.int64)
-        for c, job in enumerate(jobs):
-            if failed[c] is not None or lo >= n_steps[c]:
-                continue
-            size = min(chunk_steps, int(n_steps[c]) - lo)
-            tc = t[: size + 1]
-            sample_into(job.motion, job.grid, job.span, lo, tc, ds[:size], de[:size],
-                        on_span[:size], restart[:size])  # fmt: skip
-            if stop_row[c] > n_steps[c] and tc[-1] >= threshold[c]:
-                stop_row[c] = lo + int(np.searchsorted(tc, threshold[c], side="left"))
-            # case c alone: the compiled call skips the cases with no points in the chunk
-            point_at = np.zeros(count + 1, dtype=np.int64)
-            step_at = np.zeros(count + 1, dtype=np.int64)
-            point_at[c + 1 :], step_at[c + 1 :] = size + 1, size
-            iterations[:size] = 0
-            _run_cases(
-                block, nb, linear, pars, tz, w2, k, s_mid, c_mid, c_static, span, lat,
-                tc, ds[:size], de[:size], on_span[:size], restart[:size],
-                point_at, step_at, row_at,
-                first, n_steps, every, stop_row,
-                gamma, beta, tol, max_iter,
-                u, vel, acc, extremes, iterations[:size], rows_h, rows_state, counters, info,
-            )  # fmt: skip
-            iterations_total[c] += int(iterations[:size].sum())
-            if counters[c, 1] != OK:
-                step = int(counters[c, 2])
-                try:
-                    _fail(int(counters[c, 1]), float(tc[step + 1]), float(info[c, 0]),
-                          settings[c])  # fmt: skip
-                except SimulationError as exc:
-                    failed[c] = exc
-            done += size
-        if progress is not None:
-            progress(done, total)
+    no_twin = (-1, (0.0,) * 7)
+    twins = [compiled_motion(job.motion) if sample_in_kernel else None for job in jobs]
+
+    def call(c: int, first: int, stop: int) -> None:
+        """Steps ``first .. stop`` of case ``c`` (its drive sampled here without a twin)."""
+        job, twin = jobs[c], twins[c]
+        kind, motion = twin or no_twin
+        if twin is None:
+            size = stop - first
+            sample_into(job.motion, job.grid, job.span, first, t[: size + 1], ds[:size],
+                        de[:size], on_span[:size], restart[:size])  # fmt: skip
+        r0, r1 = row_at[c], row_at[c + 1]
+        its, stop_row[c], lo = _run_case(
+            block, nb[c], linear[c], params[c][3], tz[c], w2[c], k[c], s_mid[c], c_mid[c],
+            c_static[c], span[c], lat[c],
+            kind, motion, breakpoints[c], monotone[c], job.grid.edges, job.grid.counts,
+            float(job.span), first, stop, chunk_steps, threshold[c],
+            t, ds, de, on_span, restart, iterations,
+            n_steps[c], every[c], stop_row[c], gamma[c], beta[c], tol[c], max_iter[c],
+            u[c], vel[c], acc[c], extremes[c], rows_h[r0:r1], rows_state[r0:r1],
+            counters[c], info[c],
+        )  # fmt: skip
+        iterations_total[c] += its
+        if counters[c, 1] != OK:
+            step = int(counters[c, 2])
+            try:
+                _fail(int(counters[c, 1]), float(t[step + 1]), float(info[c, 0]), settings[c])
+            except SimulationError as exc:
+                failed[c] = exc
+
+    breakpoints = [
+        np.ascontiguousarray(job.motion.breakpoints if twin else (), dtype=float)
+        for job, twin in zip(jobs, twins, strict=True)
+    ]
+    monotone = [bool(getattr(job.motion, "monotone", False)) for job in jobs]
+    if progress is None and all(twins):
+        for c in range(count):
+            call(c, 0, int(n_steps[c]))
+    else:
+        for lo in range(0, int(n_steps.max()), chunk_steps):
+            for c in range(count):
+                if failed[c] is None and lo < n_steps[c]:
+                    call(c, lo, min(lo + chunk_steps, int(n_steps[c])))
+                    done += min(chunk_steps, int(n_steps[c]) - lo)
+            if progress is not None:
+                progress(done, total)
     out: list[KernelRun | SimulationError] = []
     for c in range(count):
         if failed[c] is not None:
