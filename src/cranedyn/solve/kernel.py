@@ -1362,7 +1362,8 @@ def _run_case(
     :func:`cranedyn.solve.sampling.compiled_motion`) each chunk's grid points (from the
     grid's ``edges`` and ``counts``) and drive rows are sampled here into ``t``, ``ds``,
     ``de``, ``on_span`` and ``restart`` just before :func:`_run` integrates them, so the rows
-    are still in the cache; with ``kind`` = -1 they hold the drive of the one chunk
+    are still in the cache (only the trolley's columns are written: the others must be zero);
+    with ``kind`` = -1 they hold the drive of the one chunk
     ``first .. stop``, sampled by the caller. ``stop_row`` is the grid index of the stop
     (``last_row`` + 1 while not found; the first point at or after ``threshold``).
 
@@ -1379,7 +1380,7 @@ def _run_case(
         if kind >= 0:
             _grid_points(edges, counts, lo, tc)
             _fill(kind, motion, breakpoints, drive_span, monotone, lo, tc, ds[:size], de[:size],
-                  on_span[:size], restart[:size])  # fmt: skip
+                  on_span[:size], restart[:size], False)  # fmt: skip
         if stop_row > last_row and tc[size] >= threshold:
             stop_row = lo + np.searchsorted(tc, threshold)
         iterations[:size] = 0
@@ -1738,13 +1739,15 @@ def run_many(
     longest = int(min(chunk_steps, n_steps.max()))
     t = np.empty(longest + 1)
     # a run without a bridge: rows without its columns (model.drive.PLANAR_WIDTH)
-    ds = np.empty((longest, len(DRIVE_COLUMNS) if bridge else PLANAR_WIDTH))
-    de = np.empty_like(ds)
+    # (zeros: the twins write only the trolley's columns, the other inputs stay zero)
+    ds = np.zeros((longest, len(DRIVE_COLUMNS) if bridge else PLANAR_WIDTH))
+    de = np.zeros_like(ds)
     on_span = np.empty(longest, dtype=bool)
     restart = np.empty_like(on_span)
     iterations = np.empty(longest, dtype=np.int64)
     no_twin = (-1, (0.0,) * 7)
     twins = [compiled_motion(job.motion) if sample_in_kernel else None for job in jobs]
+    dirty = [False]  # whether a chunk sampled here may have left other columns non-zero
 
     def call(c: int, first: int, stop: int) -> None:
         """Steps ``first .. stop`` of case ``c`` (its drive sampled here without a twin)."""
@@ -1754,6 +1757,10 @@ def run_many(
             size = stop - first
             sample_into(job.motion, job.grid, job.span, first, t[: size + 1], ds[:size],
                         de[:size], on_span[:size], restart[:size])  # fmt: skip
+            dirty[0] = True
+        elif dirty[0]:
+            ds[:, D_A + 1 :] = de[:, D_A + 1 :] = 0.0
+            dirty[0] = False
         r0, r1 = row_at[c], row_at[c + 1]
         its, stop_row[c], lo = _run_case(
             block, nb[c], linear[c], params[c][3], tz[c], w2[c], k[c], s_mid[c], c_mid[c],

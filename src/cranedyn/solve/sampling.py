@@ -32,8 +32,10 @@ UNIFORM, CONSTANT, RAMP, SINE = range(4)
 _PROFILE_IDS = {"constant": CONSTANT, "ramp": RAMP, "sine": SINE}
 
 #: cached; division by zero gives inf as numpy does; no fast-math, so that the arithmetic is
-#: numpy's, operation by operation
-_JIT = {"cache": True, "error_model": "numpy"}
+#: numpy's, operation by operation. ``fastmath=False`` is said explicitly: numba lets a
+#: function that leaves it unset inherit the fast-math flags of a compiled caller (the kernel's
+#: ``_run_case`` calls these), and its grid points then differed from numpy's in the last bit.
+_JIT = {"cache": True, "error_model": "numpy", "fastmath": False}
 
 
 def compiled_motion(motion) -> tuple[int, tuple[float, ...]] | None:
@@ -109,21 +111,27 @@ def _kinematics(kind, par, t, side):
 def _grid_points(edges, counts, first, t):
     """``TimeGrid.points(first, first + len(t))`` into ``t``, with the same arithmetic."""
     p, before = 0, 0  # interval p, and the steps before it
+    lo, hi = edges[0], edges[1]
+    h = (hi - lo) / counts[0]  # the step of interval p: one division per interval
     for i in range(t.size):
         j = first + i
         while j > before + counts[p]:
             before += counts[p]
             p += 1
+            lo, hi = edges[p], edges[p + 1]
+            h = (hi - lo) / counts[p]
         local = j - before
-        lo, hi = edges[p], edges[p + 1]
-        t[i] = hi if local == counts[p] else local * ((hi - lo) / counts[p]) + lo
+        t[i] = hi if local == counts[p] else local * h + lo
 
 
 @njit(**_JIT)
-def _fill(kind, par, breakpoints, span, monotone, first, t, start, end, on_span, restart):
+def _fill(kind, par, breakpoints, span, monotone, first, t, start, end, on_span, restart,
+          clear=True):  # fmt: skip
     """The drive of the steps between the points ``t`` (already filled) into ``start``,
-    ``end`` (shape (n, C), every column written), ``on_span`` and ``restart`` (shape (n,)),
-    as ``Drive.sample`` makes them; ``first`` is the grid index of ``t[0]``."""
+    ``end`` (shape (n, C)), ``on_span`` and ``restart`` (shape (n,)), as ``Drive.sample``
+    makes them; ``first`` is the grid index of ``t[0]``. With ``clear`` every column is
+    written; without, only the trolley's (x, v, a), the others being zero already (the
+    kernel's reused chunk arrays: a third of the sampling's time is these zeros)."""
     n, columns = t.size - 1, start.shape[1]
     x0, v0, a0 = _kinematics(kind, par, t[0], -1)
     j = 0  # the first breakpoint not before t[k] (t increases)
@@ -133,9 +141,10 @@ def _fill(kind, par, breakpoints, span, monotone, first, t, start, end, on_span,
         while j < breakpoints.size and breakpoints[j] < t[k]:
             j += 1
         restart[k] = (k == 0 and first == 0) or (j < breakpoints.size and breakpoints[j] == t[k])
-        for col in range(columns):  # the inputs other than the trolley's: nothing happens
-            start[k, col] = 0.0
-            end[k, col] = 0.0
+        if clear:
+            for col in range(columns):  # the inputs other than the trolley's: nothing happens
+                start[k, col] = 0.0
+                end[k, col] = 0.0
         start[k, D_X], start[k, D_V] = x0, v0
         start[k, D_A] = _kinematics(kind, par, t[k], 1)[2] if restart[k] else a0
         end[k, D_X], end[k, D_V], end[k, D_A] = x1, v1, a1

@@ -193,6 +193,13 @@ class SweepProgress:
     """
 
     def __init__(self, total: int, done: int, failed: int, enabled: bool = True, console=None):
+        import time
+
+        self.done, self.failed, self.total = done, failed, total
+        self.computed, self.started, self.clock = 0, time.perf_counter(), time.perf_counter
+        self.progress = None
+        if not enabled:
+            return  # rich is not even imported (a third of a second of CPU)
         from rich.console import Console
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
@@ -205,12 +212,8 @@ class SweepProgress:
             TextColumn("{task.fields[rate]}"),
             TextColumn("ETA {task.fields[eta]}"),
             console=console,
-            disable=not (enabled and console.is_terminal),
+            disable=not console.is_terminal,
         )
-        import time
-
-        self.done, self.failed, self.total = done, failed, total
-        self.computed, self.started, self.clock = 0, time.perf_counter(), time.perf_counter
         self.task = self.progress.add_task(
             "sweep",
             total=total,
@@ -222,11 +225,13 @@ class SweepProgress:
         )
 
     def __enter__(self) -> SweepProgress:
-        self.progress.start()
+        if self.progress is not None:
+            self.progress.start()
         return self
 
     def __exit__(self, *exc: object) -> None:
-        self.progress.stop()
+        if self.progress is not None:
+            self.progress.stop()
 
     def advance(self, n_done: int, n_failed: int) -> None:
         """Count newly finished cases."""
@@ -238,6 +243,8 @@ class SweepProgress:
         rate = self.computed / max(self.clock() - self.started, 1e-9)
         left = self.total - self.done - self.failed
         eta = int(round(left / rate)) if rate > 0 else 0
+        if self.progress is None:
+            return
         self.progress.update(
             self.task,
             advance=n_done + n_failed,

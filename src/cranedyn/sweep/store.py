@@ -382,7 +382,6 @@ class SweepStore:
                 compressors=None,
             )
         self.metrics.append(name)
-        self.group.attrs["metrics"] = self.metrics
 
     def write(self, outcomes: Sequence[Mapping[str, Any]]) -> None:
         """Store finished cases: metrics and histories first, then error and status."""
@@ -404,6 +403,9 @@ class SweepStore:
         for name in names:
             self._ensure_metric(name, kinds.get(name))
         if len(self.metrics) > known:
+            # Their order, once for all the new ones (an array made before a crash and not
+            # yet listed is found by _ensure_metric, and listed, at the next write).
+            self.group.attrs["metrics"] = self.metrics
             # New arrays: refresh the consolidated metadata, so that xr.open_zarr sees them
             # (cranedyn's own readers read the arrays' own metadata and never depend on it).
             _consolidate(self.path)
@@ -424,7 +426,10 @@ class SweepStore:
 
     def _array(self, name: str):
         if name not in self._arrays:
-            self._arrays[name] = self.group[name]
+            # A chunk of NaN (a metric no case of the chunk has) is written like any other:
+            # by default zarr deletes such a chunk's file instead, a stat and an unlink
+            # through its thread pool per array, which cost more than the write.
+            self._arrays[name] = self.group[name].with_config({"write_empty_chunks": True})
         return self._arrays[name]
 
     def _put(self, where: Any, data: Mapping[str, np.ndarray]) -> None:
