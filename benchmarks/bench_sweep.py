@@ -178,7 +178,10 @@ def main() -> None:
     kernel_per_case = alone["wall"] / len(picks)
     kernel_cpu_per_case = alone["cpu"] / len(picks)
 
-    # One-time imports of the store's libraries are start-up, not per-case overhead.
+    # One-time imports of the store's libraries are start-up, not per-case overhead: xarray
+    # and zarr, and dask.array, which xarray imports when the store's first Dataset is made
+    # (0.3-0.5 s of CPU, once per process).
+    import dask.array  # noqa: F401
     import xarray  # noqa: F401
     import zarr  # noqa: F401
     from distributed import Client

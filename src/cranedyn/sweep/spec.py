@@ -430,10 +430,12 @@ def case_duration(scenario: Scenario) -> float:
 def default_batch_size(n_cases: int) -> int:
     """Cases per task (and per store chunk) when the sweep file does not say.
 
-    About 32 tasks in all, so scheduling and store writes (one per task) are amortised over
-    many cases while a lost task or an interrupted run costs little; at most 32 cases per
-    task. (With 64 tasks of a 1,000-case sweep the client took 3.8 s of CPU, with 32 tasks
-    2.3 s, against 28 s in the kernel: see docs/performance.md.) The longest tasks run first
-    (:func:`cranedyn.sweep.run.run_sweep`), so the workers still finish together.
+    About 16 tasks in all, so scheduling and store writes (one per task, about 40 ms of the
+    client's CPU each, whatever the number of cases in it: one chunk file per metric) are
+    amortised over many cases while a lost task or an interrupted run costs little; at most
+    64 cases per task. (A 1,000-case sweep: with 64 tasks the client took 3.8 s of CPU, with
+    32 tasks 2.3 s, against 28 s in the kernel: see docs/performance.md.) The longest tasks
+    run first (:func:`cranedyn.sweep.run.run_sweep`), so the workers still finish nearly
+    together: the last task, about 1 s of work, is the most one worker waits for the other.
     """
-    return int(min(32, max(1, math.ceil(n_cases / 32))))
+    return int(min(64, max(1, math.ceil(n_cases / 16))))
