@@ -2,8 +2,9 @@
 
 Target (docs/performance.md): 1,000 QD-300t/31m cases (dt = 1 ms, N = 10) in <= 20 s on a
 2-core machine, with everything beyond the compiled kernel (scenarios, motion sampling, the
-Result, scheduling, the store) <= 10 % of the kernel time (``overhead_vs_kernel``; the kernel
-time is the time inside the compiled calls for the same cases in this process).
+Result, scheduling, the store) <= 10 % of the kernel time. The baseline is the kernel alone
+(:func:`kernel_alone`): a sample of the same cases, every chunk's drive sampled before the
+compiled call and only the compiled calls timed.
 
     python benchmarks/bench_sweep.py                    # 1,000 cases, 2 workers
     python benchmarks/bench_sweep.py --cases 100 --json
@@ -20,9 +21,10 @@ the workers themselves spent in the cases instead of the loop, and ``overhead_fr
 is the CPU time of every sweep process (client + scheduler, workers) beyond the CPU time of
 the cases, over the latter. The 1-minute load average at the start and the end is printed
 too. On a shared machine the in-process kernel sample and the sweep see different loads, so
-``overhead_vs_worker_kernel_cpu`` takes the kernel's CPU time on the workers themselves,
-during the sweep (the thread time inside the compiled calls): (CPU time of the client +
-scheduler process and of the workers) / (workers' kernel CPU time) - 1. Read that one.
+``overhead_vs_worker_kernel_cpu`` takes the kernel alone on the workers themselves, both at
+once (sharing the cores and caches as in the sweep), just before and just after the sweep:
+(CPU time of the client + scheduler process and of the workers during the sweep) / (cases x
+the workers' kernel-alone CPU time per case) - 1. Read that one.
 """
 
 from __future__ import annotations
