@@ -180,7 +180,7 @@ def _both(data: dict) -> tuple[cranedyn.Result, cranedyn.Result]:
 @pytest.mark.parametrize("case", ["hanging", "events"])
 def test_kernel_equals_reference(case):
     """Every history, the events and the summary: to 1e-10 of their scale (round-off over
-    2000-2500 steps and the event location's bisection, measured ~1e-13)."""
+    2000-2500 steps and the event location's bisection, measured 1.4e-14)."""
     data = FLEXIBLE if case == "hanging" else _with(FLEXIBLE, EVENTS)
     if case == "hanging":
         data = _with(data, {"simulation": {"duration": 2.0}, "girder": {"damping_ratio": 0.03},
@@ -209,7 +209,8 @@ def test_kernel_equals_reference(case):
 def test_planar_input_is_the_planar_elastic_rope(integrator):
     """No bridge and θy = 0: the spherical block's rows (s, θx) are the planar block's and the
     θy row holds identically, so lift-off, slack, taut and the release agree with the planar
-    elastic rope to round-off: 1e-12 of each history's scale (measured 0 to 1e-15)."""
+    elastic rope to round-off: 1e-12 of each history's scale (measured 1.2e-14 kernel,
+    2.6e-14 reference)."""
     simulation = {"swing": "planar", "lateral_modes": 0, "integrator": integrator}
     planar = _with(FLEXIBLE, {**EVENTS, "bridge": None})
     planar["simulation"].update(simulation)

@@ -722,7 +722,7 @@ def _unknowns(w, n, nb):
 # -- the girder loop ------------------------------------------------------------------------
 @njit(**_JIT)
 def _border_elimination(nb, s, sigma, rho, r, e, f, d):
-    """:func:`_border_solve` for three and four unknowns: Gaussian elimination with partial
+    """:func:`_border_solve` for four unknowns: Gaussian elimination with partial
     pivoting. A call of its own, with its own work array: only blocks that large pay for it."""
     a = np.zeros((MAX_BLOCK, MAX_BLOCK + 1))
     y = np.zeros(MAX_BLOCK)
@@ -753,8 +753,8 @@ def _border_elimination(nb, s, sigma, rho, r, e, f, d):
 @njit(**_INLINE)
 def _border_solve(nb, s, sigma, rho, r, e, f, d):
     """The block's Newton update from its Schur complement ``(d − f eᵀ σ/s) y = −r − f ρ/s``:
-    ``(eᵀy, y)``, y a tuple of MAX_BLOCK floats (zero past ``nb``). One and two unknowns by
-    closed form, three and four by :func:`_border_elimination`."""
+    ``(eᵀy, y)``, y a tuple of MAX_BLOCK floats (zero past ``nb``). One to three unknowns by
+    closed form, four by :func:`_border_elimination`."""
     if nb == 0:
         return 0.0, Z4
     if nb == 1:
@@ -772,6 +772,32 @@ def _border_solve(nb, s, sigma, rho, r, e, f, d):
         ya = (g1 * a22 - a12 * g2) / det
         yb = (a11 * g2 - a21 * g1) / det
         return e[0] * ya + e[1] * yb, (ya, yb, 0.0, 0.0)
+    if nb == 3:
+        # Cramer's rule on the 3 × 3 Schur complement (the spherical elastic rope): no work
+        # array, no call; its matrices are mass-dominated and well conditioned
+        w = sigma / s
+        a11, a12, a13 = (
+            d[0][0] - f[0] * e[0] * w,
+            d[0][1] - f[0] * e[1] * w,
+            d[0][2] - f[0] * e[2] * w,
+        )
+        a21, a22, a23 = (
+            d[1][0] - f[1] * e[0] * w,
+            d[1][1] - f[1] * e[1] * w,
+            d[1][2] - f[1] * e[2] * w,
+        )
+        a31, a32, a33 = (
+            d[2][0] - f[2] * e[0] * w,
+            d[2][1] - f[2] * e[1] * w,
+            d[2][2] - f[2] * e[2] * w,
+        )
+        g1, g2, g3 = -r[0] - f[0] * rho / s, -r[1] - f[1] * rho / s, -r[2] - f[2] * rho / s
+        c11, c12, c13 = a22 * a33 - a23 * a32, a23 * a31 - a21 * a33, a21 * a32 - a22 * a31
+        inv = 1.0 / (a11 * c11 + a12 * c12 + a13 * c13)
+        y1 = (c11 * g1 + (a13 * a32 - a12 * a33) * g2 + (a12 * a23 - a13 * a22) * g3) * inv
+        y2 = (c12 * g1 + (a11 * a33 - a13 * a31) * g2 + (a13 * a21 - a11 * a23) * g3) * inv
+        y3 = (c13 * g1 + (a12 * a31 - a11 * a32) * g2 + (a11 * a22 - a12 * a21) * g3) * inv
+        return e[0] * y1 + e[1] * y2 + e[2] * y3, (y1, y2, y3, 0.0)
     y = _border_elimination(nb, s, sigma, rho, r, e, f, d)
     ey = 0.0
     for i in range(nb):
