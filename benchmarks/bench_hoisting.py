@@ -9,7 +9,8 @@ taut and lift-off events located inside their steps. Beside it, in the same proc
 crane with the load hanging and no hoist (the same steps, no events, no rope length), so the
 ratio is the cost of hoisting and events; and the representative QD-300t/31m move
 (examples/qd300t31m.toml: pendulum, N = 10, 69 795 steps), the kernel's documented baseline
-(docs/performance.md). Times are the best of several warm rounds, the three cases
+(docs/performance.md); and the lift-off with ``simulation.swing = "spherical"`` (the elastic
+rope in two planes). Times are the best of several warm rounds, the three cases
 interleaved in each round (the machine is shared: the best run measures the code, not the
 neighbours), as wall time and as CPU time of this process (``time.process_time``, steadier
 under load), of the integration, ``kernel.run`` (sampling the drive chunk by chunk, the
@@ -70,6 +71,8 @@ def main() -> None:
     }
     cases = (
         ("lift_off", lift),
+        # the same lift-off with the spherical swing (spherical_elastic_pendulum, 3 unknowns)
+        ("lift_off_spherical", lift.replace({"simulation.swing": "spherical"})),
         ("hanging", hanging),
         ("qd300t31m", cranedyn.load_scenario(BASELINE)),
     )
@@ -100,7 +103,7 @@ def main() -> None:
         }
         r = results[name]
         print(
-            f"{name:>9}: {steps} steps, integration {r['us_per_step']:.3f} us/step wall, "
+            f"{name:>18}: {steps} steps, integration {r['us_per_step']:.3f} us/step wall, "
             f"{r['cpu_us_per_step']:.3f} CPU; simulate {r['simulate_us_per_step']:.3f} wall, "
             f"{r['simulate_cpu_us_per_step']:.3f} CPU; events {r['events']}"
         )
