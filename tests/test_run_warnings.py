@@ -83,6 +83,38 @@ def test_modes_too_fast_for_dt(qd300):
     assert "dt_too_coarse_modes" not in codes(loose)
 
 
+def test_lateral_modes_too_fast_for_dt(short_qd300):
+    """The lateral girder modes get their own warning, beside the vertical one. With
+    I_z = 0.08 m^4 on the 31 m girder ω_z,j = (jπ/L)² √(EI_z/ρA) = 30.4 j² rad/s; at
+    dt = 2 ms the trapezoidal rule's period error (Ω/2)/arctan(Ω/2) − 1 (the closed form,
+    written here) exceeds 1 % from mode 3 (Ω_3 = 0.547: 2.5 %) and stays below it for mode 2
+    (Ω_2 = 0.243: 0.5 %); the one vertical mode (Ω_1 = 0.12) is resolved."""
+    L, rho_a, ei_z = 31.0, 7850.0 * 0.24, 2.06e11 * 0.08
+    dt = 2e-3
+    omega = (np.arange(1, 11) * np.pi / L) ** 2 * math.sqrt(ei_z / rho_a)
+    half = omega * dt / 2
+    errors = half / np.arctan(half) - 1
+    assert list(errors > 0.01) == [False, False] + [True] * 8
+    spatial = short_qd300.replace(
+        {"simulation.swing": "spherical", "simulation.modes": 1, "simulation.dt": dt,
+         "simulation.duration": 0.2, "simulation.lateral_modes": 10,
+         "girder.lateral_second_moment": 0.08}
+    )  # fmt: skip
+    result = cranedyn.simulate(spatial)
+    (warning,) = [w for w in result.warnings if w.code == "dt_too_coarse_lateral_modes"]
+    assert "lateral girder modes 3 to 10 of 10" in warning.message
+    assert "simulation.lateral_modes = 2" in warning.message
+    assert f"is {errors[-1]:.2g}," in warning.message
+    assert "dt_too_coarse_modes" not in result.summary()["warnings"]
+    assert "\n" not in warning.message
+    assert "dt_too_coarse_lateral_modes" not in codes(
+        spatial.replace({"simulation.lateral_modes": 2})
+    )
+    # the vertical warning keeps its own code and wording
+    both = codes(spatial.replace({"simulation.modes": 4}))
+    assert {"dt_too_coarse_modes", "dt_too_coarse_lateral_modes"} <= set(both)
+
+
 def test_swing_too_fast_for_dt(short_qd300):
     # l = 0.05 m: ω = 14 rad/s, Ω = 0.7 at dt = 0.05 s: error 4 %
     short = short_qd300.replace(

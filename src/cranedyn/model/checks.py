@@ -11,9 +11,10 @@ Codes
 ``slack_rope``
     The rope tension went negative: a real rope would go slack (the rigid cable of
     ``pendulum`` pushes; the elastic rope of ``elastic_pendulum`` is compressed).
-``dt_too_coarse_swing``, ``dt_too_coarse_modes``
-    The time step lets Newmark's period error of the swing, or of the highest retained girder
-    mode, exceed ``simulation.accuracy``.
+``dt_too_coarse_swing``, ``dt_too_coarse_modes``, ``dt_too_coarse_lateral_modes``
+    The time step lets Newmark's period error of the swing, of the highest retained girder
+    mode, or of the highest lateral girder mode (``simulation.lateral_modes``), exceed
+    ``simulation.accuracy``.
 ``deflection_limit_exceeded``
     L / δ_max is below ``girder.deflection_limit_ratio``.
 """
@@ -80,8 +81,8 @@ def largest_step(omega: float, accuracy: float, gamma: float, beta: float) -> fl
 
 
 def time_step_warnings(scenario, dt: float | None = None) -> list[RunWarning]:
-    """``dt_too_coarse_swing`` and ``dt_too_coarse_modes`` for a scenario at the step ``dt``
-    (s; default ``simulation.dt``)."""
+    """``dt_too_coarse_swing``, ``dt_too_coarse_modes`` and ``dt_too_coarse_lateral_modes``
+    for a scenario at the step ``dt`` (s; default ``simulation.dt``)."""
     sim = scenario.simulation
     accuracy, dt = sim.accuracy, sim.dt if dt is None else dt
     gamma, beta = sim.newmark_gamma, sim.newmark_beta
@@ -101,23 +102,40 @@ def time_step_warnings(scenario, dt: float | None = None) -> list[RunWarning]:
                 )
             )
     omega = ModalGirder.from_scenario(scenario).omega
-    errors = newmark_period_error(omega * dt, gamma, beta)
-    if errors[-1] > accuracy:
-        good = int(np.sum(errors <= accuracy))  # the error grows with the mode number
-        which = f"mode {len(omega)}" if good == len(omega) - 1 else (
-            f"modes {good + 1} to {len(omega)}")  # fmt: skip
-        advice = f"simulation.modes = {good} keeps only resolved modes, or " if good else ""
-        out.append(
-            RunWarning(
-                "dt_too_coarse_modes",
-                f"simulation.dt = {dt:g} s is too coarse for girder {which} of "
-                f"{len(omega)}: the period error of mode {len(omega)} (period "
-                f"{2 * math.pi / omega[-1]:.3g} s) is {errors[-1]:.2g}, more than "
-                f"simulation.accuracy = {accuracy:g}; {advice}dt <= "
-                f"{largest_step(omega[-1], accuracy, gamma, beta):.2g} s resolves every mode",
+    out.extend(_modes_warning("dt_too_coarse_modes", "", "modes", omega, dt, sim))
+    if getattr(sim, "lateral_modes", 0):
+        from .lateral import lateral_girder
+
+        omega_z = lateral_girder(scenario).omega
+        out.extend(
+            _modes_warning(
+                "dt_too_coarse_lateral_modes", "lateral ", "lateral_modes", omega_z, dt, sim
             )
         )
     return out
+
+
+def _modes_warning(code: str, kind: str, key: str, omega, dt: float, sim) -> list[RunWarning]:
+    """``code`` if the highest of the girder modes ``omega`` (rad/s, ascending) is not resolved
+    at ``dt`` (s): the message names the resolved ones, ``simulation.<key>`` that keeps them and
+    the dt that resolves them all; ``kind`` ("" or "lateral ") names the set."""
+    accuracy, gamma, beta = sim.accuracy, sim.newmark_gamma, sim.newmark_beta
+    errors = newmark_period_error(omega * dt, gamma, beta)
+    if errors[-1] <= accuracy:
+        return []
+    good = int(np.sum(errors <= accuracy))  # the error grows with the mode number
+    which = f"mode {len(omega)}" if good == len(omega) - 1 else f"modes {good + 1} to {len(omega)}"
+    advice = f"simulation.{key} = {good} keeps only resolved modes, or " if good else ""
+    return [
+        RunWarning(
+            code,
+            f"simulation.dt = {dt:g} s is too coarse for {kind}girder {which} of "
+            f"{len(omega)}: the period error of {kind}mode {len(omega)} (period "
+            f"{2 * math.pi / omega[-1]:.3g} s) is {errors[-1]:.2g}, more than "
+            f"simulation.accuracy = {accuracy:g}; {advice}dt <= "
+            f"{largest_step(omega[-1], accuracy, gamma, beta):.2g} s resolves every {kind}mode",
+        )
+    ]
 
 
 def run_warnings(scenario, summary: dict[str, Any]) -> list[RunWarning]:
