@@ -9,6 +9,7 @@ shows the girder where the bridge has carried it.
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -161,3 +162,32 @@ def test_animation_draws_the_hoisted_rope_at_its_length():
         (x0, x1), (z0, z1) = cable.get_xdata(), cable.get_ydata()
         assert math.hypot(x1 - x0, z1 - z0) == pytest.approx(run["rope_length"][i], rel=1e-12)
     assert run["rope_length"][-1] == pytest.approx(16.0, rel=1e-9)
+
+
+def test_run_plot_writes_the_plan_view_of_a_spatial_run(tmp_path, capsys):
+    """``cranedyn run --plot DIR`` writes the figures that ``plot`` writes from the run's
+    file: the plan view too for a spatial run, not for a planar one; with ``--json`` stdout
+    holds the summary alone."""
+    spatial = cranedyn.load_scenario(example_path("spatial_move.toml"))
+    coarse = {"simulation.dt": 0.02, "motion.shaper": "none", "bridge.shaper": "none"}
+    path = tmp_path / "diagonal.toml"
+    path.write_text(spatial.replace(coarse).to_toml())
+    main(["run", str(path), "--plot", str(tmp_path / "figs"), "--quiet"])
+    out = capsys.readouterr().out
+    names = ["diagonal_time_histories.png", "diagonal_phase_plane.png", "diagonal_plan_view.png"]
+    for name in names:
+        assert (tmp_path / "figs" / name).is_file()
+        assert f"figure written to {tmp_path / 'figs' / name}" in out
+    with Image.open(tmp_path / "figs" / "diagonal_plan_view.png") as image:
+        assert image.format == "PNG" and image.size[0] > 1000
+    main(["run", str(path), "--plot", str(tmp_path / "json"), "--json", "--quiet"])
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["max_abs_swing_angle_y_rad"] > 0.01
+    assert "diagonal_plan_view.png" in captured.err
+    planar = cranedyn.load_scenario(example_path("qd300t31m.toml"))
+    flat = tmp_path / "flat.toml"
+    flat.write_text(planar.replace({"simulation.dt": 0.05, "simulation.modes": 2}).to_toml())
+    main(["run", str(flat), "--plot", str(tmp_path / "flat"), "--quiet"])
+    assert sorted(p.name for p in (tmp_path / "flat").iterdir()) == [
+        "flat_phase_plane.png", "flat_time_histories.png"
+    ]  # fmt: skip

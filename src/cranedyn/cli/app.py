@@ -96,6 +96,14 @@ def run(
     csv: Annotated[
         Path | None, typer.Option("--csv", help="Write the time histories to CSV.")
     ] = None,
+    plot: Annotated[
+        Path | None,
+        typer.Option(
+            "--plot",
+            help="Folder for the figures: time histories, phase plane, and the plan view of a "
+            "spatial run.",
+        ),
+    ] = None,
     quiet: Annotated[
         bool, typer.Option("--quiet", "-q", help="No progress bar (it only shows on terminals).")
     ] = False,
@@ -104,13 +112,14 @@ def run(
     from ..scenario import load_scenario
     from ..solve.simulate import simulate
     from .progress import ProgressBar
-    from .study import output_file, print_warnings
+    from .study import output_file, output_folder, print_warnings, write_run_figures
 
     loaded = load_scenario(scenario)
     # --out writes netCDF whatever the name, so a name that says otherwise is a mistake.
     for path, option, suffixes in ((out, "--out", NETCDF_SUFFIXES), (csv, "--csv", ())):
         if path is not None:
             output_file(path, option, suffixes)
+    folder = output_folder(plot, "--plot") if plot is not None else None
     _warn_resonance(loaded)
     with ProgressBar("simulating", enabled=False if quiet else None) as bar:
         result = simulate(loaded, progress=_resuming_collection(bar.steps))
@@ -119,8 +128,12 @@ def run(
         result.to_netcdf(out)
     if csv is not None:
         result.to_csv(csv)
+    # with --json, stdout holds the summary alone: the figures are reported on stderr
+    figures = write_run_figures(result, folder, stem=scenario.stem) if folder else []
     summary = result.summary()
     if json_:
+        for path in figures:
+            typer.echo(f"figure written to {path}", err=True)
         typer.echo(json.dumps(summary))
         return
     typer.echo(f"{scenario}: {result.scenario.title or 'scenario'}")
@@ -128,6 +141,8 @@ def run(
     for path in (out, csv):
         if path is not None:
             typer.echo(f"time histories written to {path}")
+    for path in figures:
+        typer.echo(f"figure written to {path}")
 
 
 @app.command()

@@ -148,15 +148,22 @@ def reproduce_command(out: Path, quick: bool, crane: Path | None, quiet: bool) -
     typer.echo(f"report: {index}")
 
 
-def plot_command(results: Path, out: Path | None) -> None:
-    """Figures of a saved run: time histories and the phase plane."""
-    from ..result import open_result
+def write_run_figures(result, folder: Path, stem: str = "") -> list[Path]:
+    """The figures of one run in ``folder`` (:func:`cranedyn.viz.plots.run_figures`: time
+    histories, phase plane, and the plan view of a spatial run); their paths."""
     from ..viz.plots import run_figures
+
+    with _writing(f"into '{folder}'"):
+        return run_figures(result, folder, stem=stem)
+
+
+def plot_command(results: Path, out: Path | None) -> None:
+    """Figures of a saved run: time histories, the phase plane, the plan view if spatial."""
+    from ..result import open_result
 
     result = open_result(results)
     folder = output_folder(out if out is not None else results.parent)
-    with _writing(f"into '{folder}'"):
-        paths = run_figures(result, folder, stem=results.stem)
+    paths = write_run_figures(result, folder, stem=results.stem)
     for path in paths:
         typer.echo(f"figure written to {path}")
     if len(paths) == 1:
