@@ -24,7 +24,9 @@ are done by sympy. The outputs are recovered from Newton's law on the payload an
   ``P = m_c (g − Ẅ) + T_r cos θx cos θy``;
 - lateral wheel force (horizontal force of the trolley on the girder, +y)
   ``H = T_r sin θy − m_c (Ÿ + V̈)``;
-- drive force (the trolley drive's force along x) ``F = m_c ẍ_c − T_r sin θx cos θy``.
+- drive force (the trolley drive's force along x) ``F = m_c ẍ_c − T_r sin θx cos θy``;
+- bridge drive force (the bridge drive's force along y): the rate of change of the y-momentum
+  of everything the bridge carries, ``d/dt [ρA ∫ (Ẏ + v̇) dx + m_c ẏ_c + m_p ẏ_p]``.
 """
 
 from __future__ import annotations
@@ -136,6 +138,9 @@ def _equations(n_vertical: int, n_lateral: int, elastic: bool = False):
     pos_c, pos_p = plain(r_c), plain(r_p)
     length = drive[6] + (u[-1] if elastic else 0)
     tension = mp * (acc_p + sp.Matrix([0, 0, g])).dot(pos_c - pos_p) / length
+    momentum_y = rho * A * sp.integrate(sp.diff(Y, _t) + sp.diff(v, _t), (_x, 0, L))
+    momentum_y += mc * vel_c[1] + mp * vel_p[1]
+    bridge_force = plain(sp.diff(momentum_y, _t))
     tx, ty = u[n_vertical + n_lateral], u[n_vertical + n_lateral + 1]
     cx_cy = sp.cos(tx) * sp.cos(ty)
     outputs = sp.Matrix(
@@ -144,6 +149,7 @@ def _equations(n_vertical: int, n_lateral: int, elastic: bool = False):
             tension * sp.sin(ty) - mc * acc_c[1],  # lateral wheel force H
             mc * drive[2] - tension * sp.sin(tx) * sp.cos(ty),  # drive force F
             tension,
+            bridge_force,  # the bridge drive's force along y
         ]
     )
     params = (L, E, rho, A, I, Iz, mc, mp, g, zeta, zeta_z, EA, c_rope)
@@ -177,6 +183,7 @@ class Solution:
     lateral_wheel_force: np.ndarray  # N, on the girder, +y
     drive_force: np.ndarray  # N
     rope_tension: np.ndarray  # N
+    bridge_drive_force: np.ndarray  # N, along +y
 
 
 def solve(
@@ -243,7 +250,7 @@ def solve(
         states[inside] = sol.y.T
         y = solve_ivp(rhs, (lo, hi), y, method="DOP853", rtol=rtol, atol=atol).y[:, -1]
 
-    outputs = np.empty((len(t_eval), 4))
+    outputs = np.empty((len(t_eval), 5))
     trolley_w = np.empty(len(t_eval))
     for k, (t, s) in enumerate(zip(t_eval, states, strict=True)):
         acc = accelerations(t, s)
@@ -272,6 +279,7 @@ def solve(
         lateral_wheel_force=outputs[:, 1],
         drive_force=outputs[:, 2],
         rope_tension=outputs[:, 3],
+        bridge_drive_force=outputs[:, 4],
     )
 
 

@@ -48,6 +48,11 @@ SPATIAL_VARIABLES: dict[str, tuple[str, str]] = {
         "horizontal midspan deflection of the girder (+ toward +y; 0 if laterally rigid)",
     ),
     "lateral_wheel_force": ("N", "horizontal force of the trolley on the girder (+ toward +y)"),
+    "bridge_drive_force": (
+        "N",
+        "force of the bridge drive along the runway: girder at Y'' and its lateral vibration, "
+        "trolley, rope pull",
+    ),
 }
 
 
@@ -71,9 +76,12 @@ SPATIAL_EXTREMES = (
 
 
 def bridge_drive_force(scenario, h: dict[str, np.ndarray]) -> np.ndarray:
-    """The force (N) the bridge drive delivers along the runway, shape (n,): the girder (its
-    mass per length times L) and the trolley carried at Ÿ, and the rope's pull ``−T sinθy`` on
-    the trolley."""
+    """The force (N) the bridge drive delivers along the runway, shape (n,): the run's
+    ``bridge_drive_force`` history (:func:`cranedyn.model.lateral.bridge_drive_force`: the
+    girder at Ÿ and its lateral vibration, the trolley, the rope's pull). A file written before
+    that history existed gives the laterally rigid girder's ``(m_girder + m_c) Ÿ − T sin θy``."""
+    if "bridge_drive_force" in h:
+        return h["bridge_drive_force"]
     carried = girder_mass(scenario) + scenario.trolley.mass
     return carried * h["bridge_acceleration"] - h["rope_tension"] * np.sin(h["swing_angle_y"])
 

@@ -108,6 +108,11 @@ def test_static_deflection_under_a_constant_bridge_acceleration(trolley_at):
         assert run.lateral_midspan_deflection[k] == pytest.approx(expected, abs=bound)
     summary = run.summary()
     assert summary["max_lateral_midspan_deflection_m"] >= abs(run.lateral_midspan_deflection[-1])
+    # The bridge drive pushes everything at b once the girder has settled: its rigid-body
+    # limit (m_girder + m_c + m_p) b, within the residual swing's H variation (the girder's
+    # vibration inertia m_b Σ c_j r̈_j is down to e^(−ζω₁t) of its start, below a newton).
+    total = (rho_a * L + M_C + M_P) * b
+    np.testing.assert_allclose(run.bridge_drive_force[-2000:], total, rtol=0, atol=swing)
 
 
 def test_natural_frequencies():
@@ -138,6 +143,30 @@ def test_natural_frequencies():
         omega = (j * np.pi / L) ** 2 * np.sqrt(ei_z / rho_a)
         expected = (2 / dt) * np.arctan(omega * dt / 2)
         assert np.arccos(cos_w) / dt == pytest.approx(expected, rel=1e-9), j
+
+
+def test_bridge_drive_force_carries_the_lateral_vibration():
+    """The trolley stands on the support (ψ = 0: no load on the lateral modes, V̈ = 0) and one
+    lateral mode vibrates freely after a short bridge move. The drive then pushes only the
+    girder's vibrating mass and the rope's pull: F = ∫ρA v̈ dx − T sin θy with
+    ∫ρA ψ₁ dx = 2ρAL/π (the modal participation of mode 1, written here) and the undamped free
+    mode's r̈₁ = −ω₁² r₁, ω₁ = (π/L)²√(EI_z/ρA) — which Newmark's step satisfies at every grid
+    point to the Newton tolerance: measured 4e-12 N of 9.5 kN. A laterally rigid drive force
+    (m_girder + m_c) Ÿ − T sin θy is 0 + the rope's pull there; dropping the vibration term from
+    the kernel's drive force fails this test."""
+    bridge = {"profile": "constant", "max_speed": 0.1, "accel_time": 0.2, "distance": 0.05}
+    run = cranedyn.simulate(
+        _scenario(0.0, bridge, simulation={"lateral_modes": 1, "duration": 2.6, "dt": 1e-3})
+    )
+    L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
+    omega = (np.pi / L) ** 2 * np.sqrt(ei_z / rho_a)
+    free = run.time >= 0.75  # the bridge has stopped at 0.7 s
+    vibration = -(2 * rho_a * L / np.pi) * omega**2 * run.lateral_midspan_deflection[free]
+    assert np.max(np.abs(vibration)) > 5e3
+    pull = run.rope_tension[free] * np.sin(run.swing_angle_y[free])
+    np.testing.assert_allclose(
+        run.bridge_drive_force[free], vibration - pull, rtol=0, atol=1e-9 * 1e4
+    )
 
 
 # The both-axes case of test_spatial_moves.py, on a girder that also bends sideways.
@@ -216,7 +245,10 @@ def test_against_solve_ivp_with_both_axes_accelerating():
     cranedyn's error is Newmark's, O(dt²): measured at dt = 1 and 0.5 ms, every output's
     largest difference falls 4.0x per halving (lateral midspan 9.1e-6, 2.3e-6 m of 0.016 m;
     lateral wheel force 6.5, 1.6 N of 8.8e3 N; θy 1.3e-6, 3.2e-7 rad; midspan 3.3e-5,
-    8.1e-6 m of 0.10 m); the bounds are twice the error measured at 0.5 ms for each output.
+    8.1e-6 m of 0.10 m; the bridge drive force 6.7, 1.7 N of 9.9 kN); the bounds are twice
+    the error measured at 0.5 ms for each output. The reference's bridge drive force is the
+    rate of change of the carried y-momentum, derived by sympy; on this girder the lateral
+    vibration's inertia is 5.8 kN of it (a laterally rigid drive force misses that).
     """
     t = np.linspace(0.0, 6.0, 301)
     trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
@@ -247,22 +279,36 @@ def test_against_solve_ivp_with_both_axes_accelerating():
         ("rope_tension", sol.rope_tension, 86.0),
         ("lateral_midspan_deflection", sol.lateral_midspan_deflection, 4.6e-6),
         ("lateral_wheel_force", sol.lateral_wheel_force, 3.3),
+        ("bridge_drive_force", sol.bridge_drive_force, 3.4),
     ]:
         got = np.interp(t, run.time, getattr(run, name))
         assert np.max(np.abs(got - expected)) < bound, name
     assert run.summary()["max_lateral_midspan_deflection_m"] == pytest.approx(
         np.max(np.abs(sol.lateral_midspan_deflection)), rel=1e-3
     )
+    rigid = (CRANE.rho * CRANE.A * CRANE.L + CRANE.m_c) * run.bridge_acceleration
+    rigid -= run.rope_tension * np.sin(run.swing_angle_y)
+    assert np.max(np.abs(run.bridge_drive_force - rigid)) > 5e3  # the vibration counts
+    peak = np.max(np.abs(sol.bridge_drive_force))
+    assert run.summary()["max_bridge_drive_force_N"] == pytest.approx(peak, rel=1e-3)
+    moving = CRANE.rho * CRANE.A * CRANE.L + CRANE.m_c + CRANE.m_p
+    assert run.summary()["phi5_bridge_simulated"] == pytest.approx(
+        peak / (moving * 0.6 / 1.5), rel=1e-3
+    )
 
 
 def test_laterally_rigid_has_no_lateral_deflection_and_the_rope_force():
-    """Without lateral modes the lateral deflection is 0 and null in the summary, and the
-    lateral wheel force is the trolley's inertia and the rope's pull, T sin θy − m_c Ÿ."""
+    """Without lateral modes the lateral deflection is 0 and null in the summary, the
+    lateral wheel force is the trolley's inertia and the rope's pull, T sin θy − m_c Ÿ, and the
+    bridge drive force is ρAL Ÿ minus it."""
     run = cranedyn.simulate(_with(SPATIAL))
     assert np.all(run.lateral_midspan_deflection == 0.0)
     assert run.summary()["max_lateral_midspan_deflection_m"] is None
     expected = run.rope_tension * np.sin(run.swing_angle_y) - CRANE.m_c * run.bridge_acceleration
     np.testing.assert_allclose(run.lateral_wheel_force, expected, rtol=0, atol=1e-9)
+    # and the bridge drive pushes the girder at Ÿ on top of the trolley's horizontal force
+    carried = CRANE.rho * CRANE.A * CRANE.L * run.bridge_acceleration
+    np.testing.assert_allclose(run.bridge_drive_force, carried - expected, rtol=0, atol=1e-8)
 
 
 def test_bad_input_names_the_key():
@@ -290,7 +336,7 @@ def test_lateral_outputs_survive_the_netcdf_file(tmp_path):
                                          "output_every": 7}}  # fmt: skip
     run = cranedyn.simulate(_with(changes))
     back = cranedyn.open_result(run.to_netcdf(tmp_path / "lateral.nc"))
-    for name in ("lateral_midspan_deflection", "lateral_wheel_force"):
+    for name in ("lateral_midspan_deflection", "lateral_wheel_force", "bridge_drive_force"):
         np.testing.assert_array_equal(back[name], run[name])
     key = "max_lateral_midspan_deflection_m"
     # every step counts, not only the kept rows

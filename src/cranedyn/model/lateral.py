@@ -68,6 +68,19 @@ def lateral_wheel_force(block: SphericalPendulumBlock, y, yd, ydd, b):
     return -block.m * b - block.m_p * block.l * (cy * ydd[..., 1] - sy * yd[..., 1] ** 2)
 
 
+def bridge_drive_force(girder_mass: float, bridge_acceleration, lateral_force, vibration=0.0):
+    """The force (N) the bridge drive delivers along the runway: the rate of change of the
+    y-momentum of everything it carries,
+
+        F = m_girder Ÿ + ∫ρA v̈ dx − H = m_girder Ÿ + m_b Σ_j c_j r̈_j + m_c b − T sin θy
+
+    the girder at Ÿ, its lateral vibration in the bridge's frame (``vibration`` =
+    ``m_b Σ c_j r̈_j`` in N; 0 on a laterally rigid girder), and the trolley's horizontal force on
+    the girder ``H`` (``lateral_force``, N, :func:`lateral_wheel_force`: the trolley at
+    b = Ÿ + V̈ and the rope's pull). Arrays broadcast."""
+    return girder_mass * np.asarray(bridge_acceleration) + vibration - np.asarray(lateral_force)
+
+
 def lateral_partials(block: SphericalPendulumBlock, y, yd, ydd):
     """``(∂H/∂b, (∂H/∂ÿ, ∂H/∂ẏ, ∂H/∂y), ∂r/∂b)`` at one state: H of
     :func:`lateral_wheel_force`, r the block's rows (only θy's row holds b, as ``b cos θy``)."""

@@ -150,6 +150,7 @@ HISTORY_COLUMNS = (
     "swing_rate_y",
     "lateral_midspan_deflection",
     "lateral_wheel_force",
+    "bridge_drive_force",
 )
 #: the history columns of a planar run (no bridge, no spherical swing)
 PLANAR_HISTORY_COLUMNS = HISTORY_COLUMNS[: HISTORY_COLUMNS.index("bridge_position")]
@@ -1107,10 +1108,13 @@ def _run(
                 mid += u[i] * s_mid[i]
                 under += phi[i] * u[i]
                 curvature += u[i] * c_mid[i]
-            lateral_mid, v_dd = 0.0, 0.0
+            # (and ∫ρA v̈ dx = m_b Σ c_j r̈_j, the girder's lateral vibration in the bridge
+            # drive's force below)
+            lateral_mid, v_dd, vibration = 0.0, 0.0, 0.0
             for i in range(nl):
                 lateral_mid += u[o + i] * lat[3, i]
                 v_dd += phi[i] * acc[o + i] + (hq[i] * vel[o + i] + hk[i] * u[o + i])
+                vibration += lat[2, i] * acc[o + i]
             dvb = _with_lateral(dv, v_dd)
             angle, rate, wheel, rope, drive, depth = _outputs(
                 model,
@@ -1140,9 +1144,9 @@ def _run(
                     w_d += phi[i] * vel[i] + vp * dphi[i] * u[i]
                 extremes[E_STOP_WDOT] = w_d
             # the spatial run's: the swing across the girder (the spherical block's second
-            # unknown) and the bridge drive's force (cranedyn.result.bridge_drive_force: girder
-            # and trolley at Ÿ, the rope's pull)
-            angle_y, rate_y, lateral_force = 0.0, 0.0, 0.0
+            # unknown) and the bridge drive's force (model.lateral.bridge_drive_force: the
+            # girder at Ÿ and its lateral vibration, the trolley at b = Ÿ + V̈, the rope's pull)
+            angle_y, rate_y, lateral_force, bridge_force = 0.0, 0.0, 0.0, 0.0
             if spatial:
                 if model == 4 or model == 5:  # θy is the block's last unknown
                     angle_y, rate_y = u[n + nb - 1], vel[n + nb - 1]
@@ -1155,7 +1159,8 @@ def _run(
                 yddp = dv[D_YDD]
                 extremes[E_MAX_THETA_Y] = max(extremes[E_MAX_THETA_Y], abs(angle_y))
                 extremes[E_MAX_BRIDGE_ACC] = max(extremes[E_MAX_BRIDGE_ACC], abs(yddp))
-                bridge_force = (2 * mb + par[P_MC]) * yddp - rope * np.sin(angle_y)
+                bridge_force = 2 * mb * yddp + mb * vibration + par[P_MC] * dvb[D_YDD]
+                bridge_force -= rope * np.sin(angle_y)
                 extremes[E_MAX_BRIDGE_FORCE] = max(extremes[E_MAX_BRIDGE_FORCE], abs(bridge_force))
             extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(ap))
             extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
@@ -1179,7 +1184,7 @@ def _run(
             extremes[E_MAX_DRIVE] = max(extremes[E_MAX_DRIVE], abs(drive))
             # The outputs are checked here, once: a finite acceleration can still give an
             # overflowing load or moment (the sum is not finite if any term is not).
-            lateral = lateral_mid + lateral_force
+            lateral = lateral_mid + lateral_force + bridge_force
             if not np.isfinite(
                 mid + under + angle + rate + wheel + rope + corrected + angle_y + rate_y + lateral
             ):
@@ -1210,6 +1215,7 @@ def _run(
                     rows_h[j_out, 18] = rate_y
                     rows_h[j_out, 19] = lateral_mid
                     rows_h[j_out, 20] = lateral_force
+                    rows_h[j_out, 21] = bridge_force
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
