@@ -53,6 +53,11 @@ SPATIAL_VARIABLES: dict[str, tuple[str, str]] = {
         "force of the bridge drive along the runway: girder at Y'' and its lateral vibration, "
         "trolley, rope pull",
     ),
+    "lateral_midspan_moment": (
+        "N m",
+        "horizontal bending moment at midspan with the static correction of the truncated "
+        "modes (+ bending toward +y; 0 if laterally rigid)",
+    ),
 }
 
 
@@ -72,6 +77,7 @@ SPATIAL_EXTREMES = (
     "max_abs_bridge_acceleration_m_s2",
     "max_bridge_drive_force_N",
     "max_lateral_midspan_deflection_m",
+    "max_lateral_midspan_moment_Nm",
 )
 
 
@@ -108,6 +114,7 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
         "max_lateral_midspan_deflection_m": float(
             np.abs(h.get("lateral_midspan_deflection", 0.0)).max()
         ),
+        "max_lateral_midspan_moment_Nm": float(np.abs(h.get("lateral_midspan_moment", 0.0)).max()),
     }
     if stop_time is not None:
         first = int(np.argmax(t >= stop_threshold(stop_time, float(t[-1]))))
@@ -132,9 +139,8 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
     out["phi5_bridge_simulated"] = (
         found["max_bridge_drive_force_N"] / (moving * accel) if accel > 0 else None
     )
-    out["max_lateral_midspan_deflection_m"] = (
-        found["max_lateral_midspan_deflection_m"] if scenario.simulation.lateral_modes else None
-    )
+    for key in ("max_lateral_midspan_deflection_m", "max_lateral_midspan_moment_Nm"):
+        out[key] = found[key] if scenario.simulation.lateral_modes else None
     return out
 
 
@@ -464,6 +470,10 @@ class Result:
         )
 
         out.update(design_summary(self, out))
+        if is_spatial(self.scenario):
+            from .model.lateral import lateral_design_summary  # W_z (needs the scenario)
+
+            out.update(lateral_design_summary(self, out))
         from .model.fatigue import fatigue_summary
 
         out.update(fatigue_summary(self))

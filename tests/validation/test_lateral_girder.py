@@ -115,6 +115,81 @@ def test_static_deflection_under_a_constant_bridge_acceleration(trolley_at):
     np.testing.assert_allclose(run.bridge_drive_force[-2000:], total, rtol=0, atol=swing)
 
 
+@pytest.mark.parametrize("n_l", [1, 25])
+def test_static_moment_under_a_constant_bridge_acceleration(n_l):
+    """The settled girder of the test above, trolley at midspan: the lateral midspan moment
+    is the closed form wL²/8 + H L/4 (w = −ρA b the girder's inertia, H ≈ −(m_c + m_p) b the
+    trolley's and the payload's, at that instant), for any number of lateral modes: the static
+    correction adds what the modes leave out (the mode-acceleration method, as for the
+    vertical moment). The modes alone converge slowly: one mode's static moment is
+    ``−ρA b 4L²/π³ + H 2L/π²`` (the first terms of the two sine series), 3 % above wL²/8
+    and 19 % short of HL/4 (for N modes the point load's shortfall is about 4/(π² N)); the
+    run's one-mode deflection gives exactly that modal moment, EI_z (π/L)² v_mid. The bound
+    is the deflection test's quasi-static lag, (2ζ ω_p/ω₁ + (ω_p/ω₁)²) of the H variation's
+    moment; measured 0.66 N m of 1.3e5 N m, for 1 and 25 modes alike. Without the uniform
+    load's correction the one-mode moment is 3 % of wL²/8 (1.8 kN m) off and fails."""
+    b, zeta, at = 0.25, 0.2, 15.5
+    bridge = {"profile": "constant", "max_speed": 8 * b, "accel_time": 8.0, "distance": 16.0}
+    run = cranedyn.simulate(
+        _scenario(
+            at,
+            bridge,
+            payload={"initial_angle_y": -np.arctan(b / G)},
+            simulation={"lateral_modes": n_l, "duration": 7.0},
+            girder={"damping_ratio": zeta},
+        )
+    )
+    L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
+    force, moment = run.lateral_wheel_force[-500:], run.lateral_midspan_moment[-500:]
+    expected = -rho_a * b * L**2 / 8 + force * L / 4
+    swing = 2 * M_P * G * np.max(np.abs(run.lateral_midspan_deflection)) / L_CABLE
+    ratio = np.sqrt(G / L_CABLE) / ((np.pi / L) ** 2 * np.sqrt(ei_z / rho_a))
+    bound = (2 * zeta * ratio + ratio**2) * swing * L / 4
+    np.testing.assert_allclose(moment, expected, rtol=0, atol=bound)
+    assert np.max(np.abs(expected)) > 1e5
+    summary = run.summary()
+    assert summary["max_lateral_midspan_moment_Nm"] >= np.max(np.abs(moment))
+    if n_l == 1:
+        modal = ei_z * (np.pi / L) ** 2 * run.lateral_midspan_deflection[-500:]
+        one_mode = -rho_a * b * 4 * L**2 / np.pi**3 + force * 2 * L / np.pi**2
+        np.testing.assert_allclose(modal, one_mode, rtol=0, atol=bound)
+        # 19 % of HL/4 less 3 % of wL²/8: 12.0 of 130 kN m
+        assert np.min(np.abs(modal - expected)) > 0.08 * np.max(np.abs(expected))
+
+
+def test_lateral_and_biaxial_stress_at_midspan():
+    """``max_lateral_midspan_stress_Pa`` is the largest |lateral moment| over W_z, and
+    ``max_midspan_biaxial_stress_Pa`` the largest |M_v|/W + |M_l|/W_z at one instant (the
+    corner of the midspan section where both add), M_v the corrected vertical moment plus the
+    self-weight's wL²/8 (Roark); both null without W_z, the biaxial one without W; and a
+    laterally rigid girder leaves the lateral keys null."""
+    changes = {**LATERAL, "simulation": {**LATERAL["simulation"], "duration": 3.0}}
+    girder = {"lateral_second_moment": CRANE.I_z, "section_modulus": 2e-3,
+              "lateral_section_modulus": 1e-3, "include_self_weight": True}  # fmt: skip
+    run = cranedyn.simulate(_with({**changes, "girder": girder}))
+    s = run.summary()
+    lateral = run.lateral_midspan_moment
+    assert s["max_lateral_midspan_moment_Nm"] == pytest.approx(np.max(np.abs(lateral)), rel=1e-12)
+    assert s["max_lateral_midspan_stress_Pa"] == pytest.approx(
+        s["max_lateral_midspan_moment_Nm"] / 1e-3, rel=1e-12
+    )
+    self_weight = CRANE.rho * CRANE.A * CRANE.g * CRANE.L**2 / 8
+    vertical = run.midspan_moment_corrected() + self_weight
+    biaxial = np.max(np.abs(vertical) / 2e-3 + np.abs(lateral) / 1e-3)
+    assert s["max_midspan_biaxial_stress_Pa"] == pytest.approx(biaxial, rel=1e-12)
+    assert s["max_lateral_midspan_stress_Pa"] < biaxial
+    assert biaxial < s["max_midspan_bending_stress_Pa"] + s["max_lateral_midspan_stress_Pa"]
+    plain = cranedyn.simulate(
+        _with({**changes, "girder": {"lateral_second_moment": CRANE.I_z}})
+    ).summary()
+    assert plain["max_lateral_midspan_stress_Pa"] is None
+    assert plain["max_midspan_biaxial_stress_Pa"] is None
+    short = {"swing": "spherical", "duration": 1.0}
+    rigid = cranedyn.simulate(_with({**SPATIAL, "simulation": short})).summary()
+    assert rigid["max_lateral_midspan_moment_Nm"] is None
+    assert rigid["max_lateral_midspan_stress_Pa"] is None
+
+
 def test_natural_frequencies():
     """The trolley stands on the support (ψ = 0 there: it does not load the lateral modes), a
     short bridge move sets the girder vibrating, and after it each lateral modal coordinate
@@ -317,6 +392,11 @@ def test_bad_input_names_the_key():
     with pytest.raises(ScenarioError, match="girder.lateral_second_moment: missing"):
         cranedyn.load_scenario(_with({**SPATIAL, "simulation": {"swing": "spherical",
                                                                 "lateral_modes": 2}}))  # fmt: skip
+    with pytest.raises(ScenarioError, match="girder.lateral_section_modulus = 0.001 m\\^3"):
+        cranedyn.load_scenario(_with({**SPATIAL, "girder": {"lateral_section_modulus": 1e-3}}))
+    with pytest.raises(ScenarioError, match="girder.lateral_section_modulus"):
+        bad = {"lateral_second_moment": 1e-4, "lateral_section_modulus": -1.0}
+        cranedyn.load_scenario(_with({**LATERAL, "girder": bad}))
     with pytest.raises(ScenarioError, match="simulation.lateral_modes = 2 is not allowed"):
         cranedyn.load_scenario(
             _with({"girder": {"lateral_second_moment": 1e-4}, "simulation": {"lateral_modes": 2}})
@@ -336,12 +416,14 @@ def test_lateral_outputs_survive_the_netcdf_file(tmp_path):
                                          "output_every": 7}}  # fmt: skip
     run = cranedyn.simulate(_with(changes))
     back = cranedyn.open_result(run.to_netcdf(tmp_path / "lateral.nc"))
-    for name in ("lateral_midspan_deflection", "lateral_wheel_force", "bridge_drive_force"):
+    for name in ("lateral_midspan_deflection", "lateral_wheel_force", "bridge_drive_force",
+                 "lateral_midspan_moment"):  # fmt: skip
         np.testing.assert_array_equal(back[name], run[name])
-    key = "max_lateral_midspan_deflection_m"
     # every step counts, not only the kept rows
-    kept = np.max(np.abs(run.lateral_midspan_deflection))
-    assert back.summary()[key] == run.summary()[key] >= kept
+    for key, name in [("max_lateral_midspan_deflection_m", "lateral_midspan_deflection"),
+                      ("max_lateral_midspan_moment_Nm", "lateral_midspan_moment")]:  # fmt: skip
+        kept = np.max(np.abs(run[name]))
+        assert back.summary()[key] == run.summary()[key] >= kept
     header = run.to_csv(tmp_path / "lateral.csv").read_text().splitlines()[0]
     assert "lateral_wheel_force_N" in header and "lateral_midspan_deflection_m" in header
 

@@ -285,7 +285,7 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     # deflections peak, coincides with them.
     total_deflection = max(dynamic, float(summary["max_trolley_deflection_m"])) + sw_deflection
     total_moment = moment + sw_moment
-    midspan_modulus = _midspan_modulus(sc)
+    modulus = midspan_modulus(sc)
     ratio = gd.length / total_deflection if total_deflection > 0 else None
     limit = gd.deflection_limit_ratio
     return {
@@ -298,9 +298,7 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
         "self_weight_midspan_moment_Nm": sw_moment if gd.include_self_weight else None,
         "max_design_deflection_m": total_deflection,
         "max_design_midspan_moment_Nm": total_moment,
-        "max_midspan_bending_stress_Pa": (
-            total_moment / midspan_modulus if midspan_modulus is not None else None
-        ),
+        "max_midspan_bending_stress_Pa": (total_moment / modulus if modulus is not None else None),
         "deflection_ratio": ratio,
         "deflection_limit_ratio": limit,
         "deflection_limit_exceeded": (
@@ -309,7 +307,7 @@ def design_summary(result, summary: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-def _midspan_modulus(scenario) -> float | None:
+def midspan_modulus(scenario) -> float | None:
     """W (m^3) at midspan: the single ``girder.section_modulus``, or the entry of a list for a
     section at midspan (None if no listed section is there, or without a modulus)."""
     moduli = scenario.section_moduli()

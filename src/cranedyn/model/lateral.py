@@ -60,6 +60,72 @@ def inertia_factors(modes: int) -> np.ndarray:
     return 2.0 * (1.0 - (-1.0) ** j) / (j * np.pi)
 
 
+def uniform_load_missing(lateral: ModalGirder) -> float:
+    """``L²/8 − Σ_j c_j sin(jπ/2) / k_j²`` (m²): the midspan moment per N/m of a uniform load
+    that the N_l modes leave out (the exact ``wL²/8`` less the modes' static series
+    ``w Σ c_j sin(k_j L/2)/k_j²``; ``c_j`` of :func:`inertia_factors`, ``k_j = jπ/L``)."""
+    k = lateral.wavenumbers
+    series = inertia_factors(lateral.modes) * np.sin(k * lateral.length / 2) / k**2
+    return lateral.length**2 / 8 - float(np.sum(series))
+
+
+def lateral_midspan_moment(lateral: ModalGirder, r, force, trolley_position, bridge_acceleration):
+    """The girder's horizontal bending moment at midspan (N m, + when it bends the girder
+    toward +y: tension on its +y face), with the static correction of the truncated modes.
+
+    The modal moment ``EI_z Σ k_j² sin(k_j L/2) r_j`` plus the static part the N_l modes miss
+    of each load (the mode-acceleration method, as the vertical moment's
+    :func:`cranedyn.model.design.corrected_moment`): of the lateral wheel force H at the
+    trolley, ``H [M_exact − M_N]``, and of the girder's own inertia, the uniform load
+    ``w = −ρA Ÿ``, ``w`` × :func:`uniform_load_missing`.
+
+    Parameters
+    ----------
+    lateral : ModalGirder
+        The lateral modal basis (EI_z).
+    r : ndarray, shape (n, N_l)
+        Lateral modal coordinates (m).
+    force, trolley_position, bridge_acceleration : ndarray, shape (n,)
+        H (N), x_c (m) and Ÿ (m/s²).
+    """
+    from .design import corrected_moment
+
+    w = -lateral.mass_per_length * np.asarray(bridge_acceleration, dtype=float)
+    point = corrected_moment(lateral, r, lateral.length / 2, force, trolley_position)
+    return point + w * uniform_load_missing(lateral)
+
+
+def lateral_design_summary(result, summary: dict) -> dict:
+    """The horizontal and biaxial bending stress keys of a spatial run's summary (Pa; None on
+    a laterally rigid girder or without the section moduli).
+
+    ``max_lateral_midspan_stress_Pa``: ``summary["max_lateral_midspan_moment_Nm"]`` (over every
+    step) over ``girder.lateral_section_modulus`` W_z. ``max_midspan_biaxial_stress_Pa``: the
+    largest ``|M_v|/W + |M_l|/W_z`` at one instant over the kept rows, the stress at the
+    midspan section's corner where both bending stresses add: M_v the design vertical moment
+    (the corrected midspan moment, plus the self-weight's with ``girder.include_self_weight``;
+    W at midspan, :func:`~cranedyn.model.design.midspan_modulus`), M_l the
+    ``lateral_midspan_moment`` history."""
+    from .design import design_histories, midspan_modulus, self_weight_midspan
+
+    sc = result.scenario
+    out = {"max_lateral_midspan_stress_Pa": None, "max_midspan_biaxial_stress_Pa": None}
+    w_z, lateral = sc.girder.lateral_section_modulus, result.histories.get("lateral_midspan_moment")
+    if not sc.simulation.lateral_modes or w_z is None:
+        return out
+    out["max_lateral_midspan_stress_Pa"] = summary["max_lateral_midspan_moment_Nm"] / w_z
+    w = midspan_modulus(sc)
+    if w is None or lateral is None:
+        return out
+    vertical = design_histories(result)["midspan_moment_corrected"]
+    if sc.girder.include_self_weight:
+        vertical = vertical + self_weight_midspan(sc)[1]
+    out["max_midspan_biaxial_stress_Pa"] = float(
+        np.max(np.abs(vertical) / w + np.abs(lateral) / w_z)
+    )
+    return out
+
+
 def lateral_wheel_force(block: SphericalPendulumBlock, y, yd, ydd, b):
     """``H = −m b − m_p l (cos θy θ̈y − sin θy θ̇y²)`` (N): the horizontal force of the trolley
     on the girder (+y) for the trolley's lateral acceleration ``b`` (m/s²); batched like the

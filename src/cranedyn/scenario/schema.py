@@ -97,6 +97,13 @@ class Girder(_Section):
         "second moment of area I_z for horizontal bending (with simulation.lateral_modes)",
         gt=0,
     )
+    lateral_section_modulus: float | None = _field(
+        None,
+        "m^3",
+        "elastic section modulus W_z = I_z / y_max for the horizontal bending stress at midspan "
+        "(with simulation.lateral_modes)",
+        gt=0,
+    )
     damping_ratio: float = _field(0.0, "1", "modal damping ratio, same for every mode", ge=0, lt=1)
     modal_damping: tuple[_Number, ...] | None = _field(
         None,
@@ -1023,6 +1030,16 @@ def _lateral_problems(s: Scenario) -> list[tuple[str, str]]:
     """Lateral modes and the lateral second moment come together, with the spherical swing
     (the planar payload pulls the girder only in its plane)."""
     modes, inertia = s.simulation.lateral_modes, s.girder.lateral_second_moment
+    modulus = s.girder.lateral_section_modulus
+    if modulus is not None and modes == 0:
+        return [
+            (
+                "girder.lateral_section_modulus",
+                f"girder.lateral_section_modulus = {modulus!r} m^3 is not used with "
+                "simulation.lateral_modes = 0 (a laterally rigid girder has no horizontal "
+                "bending); set simulation.lateral_modes >= 1 or remove it",
+            )
+        ]
     if inertia is not None and modes == 0:
         return [
             (

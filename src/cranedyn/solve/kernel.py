@@ -151,6 +151,7 @@ HISTORY_COLUMNS = (
     "lateral_midspan_deflection",
     "lateral_wheel_force",
     "bridge_drive_force",
+    "lateral_midspan_moment",
 )
 #: the history columns of a planar run (no bridge, no spherical swing)
 PLANAR_HISTORY_COLUMNS = HISTORY_COLUMNS[: HISTORY_COLUMNS.index("bridge_position")]
@@ -163,7 +164,7 @@ E_MAX_MOMENT_CORRECTED, E_MIN_X, E_MAX_X = range(13, 16)  # cranedyn.result.DESI
 E_MIN_ROPE, E_MAX_DRIVE = 16, 17
 # cranedyn.result.SPATIAL_EXTREMES (dropped from the summary of a planar run)
 E_MAX_THETA_Y, E_STOP_ANGLE_Y, E_STOP_RATE_Y, E_MAX_BRIDGE_ACC, E_MAX_BRIDGE_FORCE = range(18, 23)
-E_MAX_LATERAL = 23
+E_MAX_LATERAL, E_MAX_LATERAL_MOMENT = 23, 24
 
 #: summary key of each entry of the running-extremes vector
 EXTREME_KEYS = (*STEP_EXTREMES, *SPATIAL_EXTREMES)
@@ -1110,11 +1111,17 @@ def _run(
                 curvature += u[i] * c_mid[i]
             # (and ∫ρA v̈ dx = m_b Σ c_j r̈_j, the girder's lateral vibration in the bridge
             # drive's force below)
+            # and the lateral midspan moment's modal part and static series (lat rows 5-7,
+            # model.lateral.lateral_midspan_moment)
             lateral_mid, v_dd, vibration = 0.0, 0.0, 0.0
+            lateral_moment, point_series, uniform_series = 0.0, 0.0, 0.0
             for i in range(nl):
                 lateral_mid += u[o + i] * lat[3, i]
                 v_dd += phi[i] * acc[o + i] + (hq[i] * vel[o + i] + hk[i] * u[o + i])
                 vibration += lat[2, i] * acc[o + i]
+                lateral_moment += u[o + i] * lat[5, i]
+                point_series += lat[6, i] * phi[i]
+                uniform_series += lat[7, i]
             dvb = _with_lateral(dv, v_dd)
             angle, rate, wheel, rope, drive, depth = _outputs(
                 model,
@@ -1147,12 +1154,24 @@ def _run(
             # unknown) and the bridge drive's force (model.lateral.bridge_drive_force: the
             # girder at Ÿ and its lateral vibration, the trolley at b = Ÿ + V̈, the rope's pull)
             angle_y, rate_y, lateral_force, bridge_force = 0.0, 0.0, 0.0, 0.0
+            lateral = 0.0  # the spatial outputs' sum, for the finiteness test below
             if spatial:
                 if model == 4 or model == 5:  # θy is the block's last unknown
                     angle_y, rate_y = u[n + nb - 1], vel[n + nb - 1]
                     # the trolley's horizontal force on the girder, T sinθy − m_c b (b = Ÿ + V̈)
                     lateral_force = rope * np.sin(angle_y) - par[P_MC] * dvb[D_YDD]
                 extremes[E_MAX_LATERAL] = max(extremes[E_MAX_LATERAL], abs(lateral_mid))
+                if nl > 0:
+                    # the static correction of the truncated lateral modes: of H at the
+                    # trolley, and of the girder's inertia −ρA Ÿ (ρA = 2 m_b / L)
+                    if loaded:
+                        lateral_moment += lateral_force * (0.5 * min(xp, span - xp) - point_series)
+                    lateral_moment -= (
+                        (2 * mb / span) * dv[D_YDD] * (0.125 * span * span - uniform_series)
+                    )
+                extremes[E_MAX_LATERAL_MOMENT] = max(
+                    extremes[E_MAX_LATERAL_MOMENT], abs(lateral_moment)
+                )
                 if rec == stop_row:
                     extremes[E_STOP_ANGLE_Y] = angle_y
                     extremes[E_STOP_RATE_Y] = rate_y
@@ -1162,6 +1181,7 @@ def _run(
                 bridge_force = 2 * mb * yddp + mb * vibration + par[P_MC] * dvb[D_YDD]
                 bridge_force -= rope * np.sin(angle_y)
                 extremes[E_MAX_BRIDGE_FORCE] = max(extremes[E_MAX_BRIDGE_FORCE], abs(bridge_force))
+                lateral = lateral_mid + lateral_force + bridge_force + lateral_moment
             extremes[E_MAX_ACC] = max(extremes[E_MAX_ACC], abs(ap))
             extremes[E_MAX_WHEEL] = max(extremes[E_MAX_WHEEL], wheel)
             extremes[E_MIN_WHEEL] = min(extremes[E_MIN_WHEEL], wheel)
@@ -1184,7 +1204,6 @@ def _run(
             extremes[E_MAX_DRIVE] = max(extremes[E_MAX_DRIVE], abs(drive))
             # The outputs are checked here, once: a finite acceleration can still give an
             # overflowing load or moment (the sum is not finite if any term is not).
-            lateral = lateral_mid + lateral_force + bridge_force
             if not np.isfinite(
                 mid + under + angle + rate + wheel + rope + corrected + angle_y + rate_y + lateral
             ):
@@ -1216,6 +1235,7 @@ def _run(
                     rows_h[j_out, 19] = lateral_mid
                     rows_h[j_out, 20] = lateral_force
                     rows_h[j_out, 21] = bridge_force
+                    rows_h[j_out, 22] = lateral_moment
                 for i in range(dof):
                     rows_state[j_out, 0, i] = u[i]
                     if keep == 3:
@@ -1266,16 +1286,22 @@ def _parameters(model):
 
 
 def _lateral_parameters(model) -> np.ndarray:
-    """The lateral modes' constants for ``_run``, shape (5, N_l) (N_l = 0: laterally rigid):
-    2ζω, ω², the inertia factor c_j, sin(jπ/2) and the wavenumber jπ/L."""
+    """The lateral modes' constants for ``_run``, shape (8, N_l) (N_l = 0: laterally rigid):
+    2ζω, ω², the inertia factor c_j, sin(jπ/2), the wavenumber jπ/L, and for the midspan
+    moment (model.lateral.lateral_midspan_moment) EI_z k_j² sin(jπ/2), the point load's static
+    series 2 sin(jπ/2)/(L k_j²) and the uniform load's c_j sin(jπ/2)/k_j²."""
     lateral = getattr(model, "lateral", None)
     if lateral is None:
-        return np.zeros((5, 0))
+        return np.zeros((8, 0))
     k = lateral.wavenumbers
     mid = np.sin(np.multiply.outer(lateral.length / 2, k))  # as lateral.deflection does
-    return np.ascontiguousarray(
-        np.stack([2 * model.zeta_z * model.omega_z, model.omega_z**2, model.c_inertia, mid, k])
-    )
+    rows = [2 * model.zeta_z * model.omega_z, model.omega_z**2, model.c_inertia, mid, k]
+    rows += [
+        lateral.flexural_rigidity * k**2 * mid,
+        2.0 * mid / (lateral.length * k**2),
+        model.c_inertia * mid / k**2,
+    ]
+    return np.ascontiguousarray(np.stack(rows))
 
 
 @dataclass

@@ -150,26 +150,31 @@ def lateral_histories(model, rows: np.ndarray, traj: Trajectory, out: dict) -> d
     """``lateral_midspan_deflection`` (m, + toward +y; 0 on a laterally rigid girder),
     ``lateral_wheel_force`` ``H = T sin θy − m_c b`` (N, the trolley's horizontal force on the
     girder, b = Ÿ + V̈ its lateral acceleration; 0 without the swing across the girder) and
-    ``bridge_drive_force`` (N, :func:`cranedyn.model.lateral.bridge_drive_force`)."""
-    from ..model.lateral import bridge_drive_force
+    ``bridge_drive_force`` (N, :func:`cranedyn.model.lateral.bridge_drive_force`) and
+    ``lateral_midspan_moment`` (N m, :func:`cranedyn.model.lateral.lateral_midspan_moment`; 0
+    on a laterally rigid girder)."""
+    from ..model.lateral import bridge_drive_force, lateral_midspan_moment
 
     n = len(rows)
-    lateral = getattr(model, "lateral", None)
-    deflection, vibration = np.zeros(n), np.zeros(n)
-    if lateral is not None:
-        o = model.N + model.block.size
-        deflection = lateral.deflection(traj.u[:, o:], lateral.length / 2)
-        vibration = model.m_b * (traj.acc[:, o:] @ model.c_inertia)
     bridge = rows[:, D_YDD] if rows.shape[1] > D_YDD else np.zeros(n)  # narrow: no bridge
     b = out.get("lateral_acceleration", bridge)
     force = -model.m_c * b
     if "swing_angle_y" in out:
         force = force + out["rope_tension"] * np.sin(out["swing_angle_y"])
+    lateral = getattr(model, "lateral", None)
+    deflection, vibration, moment = np.zeros(n), np.zeros(n), np.zeros(n)
+    if lateral is not None:
+        o = model.N + model.block.size
+        r = traj.u[:, o:]
+        deflection = lateral.deflection(r, lateral.length / 2)
+        vibration = model.m_b * (traj.acc[:, o:] @ model.c_inertia)
+        moment = lateral_midspan_moment(lateral, r, force, rows[:, D_X], bridge)
     return {
         "lateral_midspan_deflection": deflection,
         # 0 without the swing across the girder (as the kernel's rows)
         "lateral_wheel_force": force if "swing_angle_y" in out else np.zeros(n),
         "bridge_drive_force": bridge_drive_force(2 * model.m_b, bridge, force, vibration),
+        "lateral_midspan_moment": moment,
     }
 
 
