@@ -58,6 +58,26 @@ def _series_tail(n_modes: int, power: int) -> float:
     return float(np.sum(j**-power))
 
 
+#: the settled girder's bridge acceleration (m/s²) and lateral damping ratio
+SETTLE_ACCELERATION, SETTLE_DAMPING = 0.25, 0.2
+
+
+def _settled(trolley_at: float, lateral_modes: int):
+    """7 s of a constant bridge acceleration, the payload released at its steady angle, the
+    lateral modes damped: the girder settles in static equilibrium (see below)."""
+    b = SETTLE_ACCELERATION
+    bridge = {"profile": "constant", "max_speed": 8 * b, "accel_time": 8.0, "distance": 16.0}
+    return cranedyn.simulate(
+        _scenario(
+            trolley_at,
+            bridge,
+            payload={"initial_angle_y": -np.arctan(b / G)},
+            simulation={"lateral_modes": lateral_modes, "duration": 7.0},
+            girder={"damping_ratio": SETTLE_DAMPING},
+        )
+    )
+
+
 @pytest.mark.parametrize("trolley_at", [10.0, 15.5])
 def test_static_deflection_under_a_constant_bridge_acceleration(trolley_at):
     """The bridge accelerates at a constant b for 8 s with the payload released at its steady
@@ -81,17 +101,8 @@ def test_static_deflection_under_a_constant_bridge_acceleration(trolley_at):
     of the point load, so the tails are at most those coefficients times Σ_{j>25, odd} j⁻⁵
     and j⁻⁴.
     """
-    b, n_l, zeta = 0.25, 25, 0.2
-    bridge = {"profile": "constant", "max_speed": 8 * b, "accel_time": 8.0, "distance": 16.0}
-    run = cranedyn.simulate(
-        _scenario(
-            trolley_at,
-            bridge,
-            payload={"initial_angle_y": -np.arctan(b / G)},
-            simulation={"lateral_modes": n_l, "duration": 7.0},
-            girder={"damping_ratio": zeta},
-        )
-    )
+    b, n_l, zeta = SETTLE_ACCELERATION, 25, SETTLE_DAMPING
+    run = _settled(trolley_at, n_l)
     L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
     a = min(trolley_at, L - trolley_at)
     force = run.lateral_wheel_force
@@ -128,17 +139,8 @@ def test_static_moment_under_a_constant_bridge_acceleration(n_l):
     is the deflection test's quasi-static lag, (2ζ ω_p/ω₁ + (ω_p/ω₁)²) of the H variation's
     moment; measured 0.66 N m of 1.3e5 N m, for 1 and 25 modes alike. Without the uniform
     load's correction the one-mode moment is 3 % of wL²/8 (1.8 kN m) off and fails."""
-    b, zeta, at = 0.25, 0.2, 15.5
-    bridge = {"profile": "constant", "max_speed": 8 * b, "accel_time": 8.0, "distance": 16.0}
-    run = cranedyn.simulate(
-        _scenario(
-            at,
-            bridge,
-            payload={"initial_angle_y": -np.arctan(b / G)},
-            simulation={"lateral_modes": n_l, "duration": 7.0},
-            girder={"damping_ratio": zeta},
-        )
-    )
+    b, zeta = SETTLE_ACCELERATION, SETTLE_DAMPING
+    run = _settled(15.5, n_l)
     L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
     force, moment = run.lateral_wheel_force[-500:], run.lateral_midspan_moment[-500:]
     expected = -rho_a * b * L**2 / 8 + force * L / 4

@@ -25,7 +25,12 @@ import numpy as np
 import pytest
 
 import cranedyn
-from cranedyn.analysis import lateral_swing_frequency, swing_frequencies, two_axis_options
+from cranedyn.analysis import (
+    lateral_swing_frequency,
+    swing_frequencies,
+    two_axis_options,
+    two_axis_sensitivity,
+)
 from cranedyn.cli import main
 
 G, CABLE = 9.81, 4.0
@@ -51,10 +56,12 @@ SCENARIO = {
 }
 
 
-def planar_closed_form(max_speed: float, accel_time: float, distance: float) -> float:
+def planar_closed_form(
+    max_speed: float, accel_time: float, distance: float, cable: float = CABLE
+) -> float:
     """Residual swing (rad) of a constant-acceleration rest-to-rest move, rigid support, small
     angles (docs/model.md: (2a/g)|sin(ωτ/2)| per phase, the deceleration D/v later)."""
-    omega = math.sqrt(G / CABLE)
+    omega = math.sqrt(G / cable)
     phase = 2 * (max_speed / accel_time) / G * abs(math.sin(omega * accel_time / 2))
     return phase * 2 * abs(math.sin(omega * distance / (2 * max_speed)))
 
@@ -207,3 +214,105 @@ def test_options_are_the_shapers_asked_for():
     scenario = cranedyn.load_scenario(SCENARIO)
     options = two_axis_options(scenario, False, profiles=("constant",), shapers=("zvd",))
     assert [o.shaper for o in options] == ["zvd"]
+
+
+RATIOS = np.array([0.7, 0.85, 1.0, 1.2, 1.4])
+
+
+def test_cable_length_sensitivity_is_the_shaper_residual_closed_form():
+    """Each axis's residual swing when the cable is l' = r l and its shaper is designed for l:
+    the planar closed form of its own move at ω' = √(g/l') times the shaper's residual
+    fraction V(ω'), for the undamped ZV |cos(πω'/(2ω))| = |cos(π/(2√r))| and for ZVD its
+    square (the convolution of two ZVs), both written here; to round-off."""
+    data = two_axis_sensitivity(cranedyn.load_scenario(SCENARIO), RATIOS)
+    np.testing.assert_allclose(data["cable_length_m"], RATIOS * CABLE, rtol=1e-15)
+    np.testing.assert_allclose(data["swing_frequency_rad_s"], np.sqrt(G / (RATIOS * CABLE)))
+    assert (
+        data["design_frequency_rad_s"] == data["design_frequency_y_rad_s"] == math.sqrt(G / CABLE)
+    )
+    zv = np.abs(np.cos(np.pi / (2 * np.sqrt(RATIOS))))
+    for plane, move in (("x", TROLLEY), ("y", BRIDGE)):
+        unshaped = np.array([planar_closed_form(**move, cable=r * CABLE) for r in RATIOS])
+        got = data[plane]
+        np.testing.assert_allclose(got["none"]["residual_rad"], unshaped, rtol=1e-12)
+        np.testing.assert_allclose(got["zv"]["fraction"], zv, rtol=1e-12, atol=1e-15)
+        np.testing.assert_allclose(got["zv"]["residual_rad"], unshaped * zv, rtol=1e-12, atol=1e-17)
+        np.testing.assert_allclose(
+            got["zvd"]["residual_rad"], unshaped * zv**2, rtol=1e-12, atol=1e-17
+        )
+    # the design length: nothing left but cos(π/2) = 6e-17 of round-off
+    assert data["x"]["zv"]["residual_rad"][2] < 1e-15
+
+
+@pytest.mark.parametrize("shaper", ["zv", "zvd"])
+def test_cable_length_sensitivity_against_the_spherical_simulation(shaper):
+    """The cable 20 % longer than the shapers' design (ω = √(g/l) set on both sections): the
+    spherical simulation's residual swing in each plane is the sensitivity table's, within
+    0.1 % of the unshaped swing at that length (the nonlinear and Newmark error, as in
+    test_shaped_moves_leave_no_swing_in_either_plane; measured 3e-7 rad in θx, 5e-7 in θy)."""
+    scenario = cranedyn.load_scenario(SCENARIO)
+    table = two_axis_sensitivity(scenario, [1.2])
+    omega = math.sqrt(G / CABLE)
+    changes = {"payload.cable_length": 1.2 * CABLE, "motion.shaper": shaper,
+               "bridge.shaper": shaper, "motion.shaper_frequency": omega,
+               "bridge.shaper_frequency": omega}  # fmt: skip
+    real = scenario.replace(changes)
+    stop = cranedyn.motion.crane_motion(real).stop_time
+    summary = cranedyn.simulate(real.replace({"simulation.duration": stop})).summary()
+    for plane, key in (
+        ("x", "residual_swing_amplitude_rad"),
+        ("y", "residual_swing_amplitude_y_rad"),
+    ):
+        unshaped = table[plane]["none"]["residual_rad"][0]
+        expected = table[plane][shaper]["residual_rad"][0]
+        assert expected > 1e-2 * unshaped  # off design: the shaper leaves some
+        assert summary[key] == pytest.approx(expected, abs=1e-3 * unshaped), plane
+
+
+def test_cable_length_sensitivity_across_a_laterally_flexible_girder():
+    """With lateral girder modes the bridge's shaper is designed at the coupled swing
+    frequency ω_y(l) with the trolley where it stops, and the real frequency at l' is
+    ω_y(l') of the same two-degree-of-freedom problem (lateral_swing_frequency, checked
+    against its characteristic polynomial above): the ZV fraction across the girder is
+    |cos(π ω_y(l')/(2 ω_y(l)))|, zero at l; along the girder it stays the rigid one."""
+    flexible = cranedyn.load_scenario(
+        {**SCENARIO, "girder": {**SCENARIO["girder"], "lateral_second_moment": 2e-5},
+         "simulation": {**SCENARIO["simulation"], "lateral_modes": 3}}
+    )  # fmt: skip
+    data = two_axis_sensitivity(flexible, RATIOS)
+    g, stop = flexible.girder, 2.0 + TROLLEY["distance"]
+
+    def omega_y(cable):
+        return lateral_swing_frequency(
+            g.length, g.youngs_modulus * 2e-5, g.density * g.area, 3, stop, 2000.0, 8000.0,
+            cable, G,
+        )  # fmt: skip
+
+    design = omega_y(CABLE)
+    assert design < 0.99 * math.sqrt(G / CABLE)
+    assert data["design_frequency_y_rad_s"] == pytest.approx(design, rel=1e-12)
+    real = np.array([omega_y(r * CABLE) for r in RATIOS])
+    np.testing.assert_allclose(data["swing_frequency_y_rad_s"], real, rtol=1e-12)
+    expected = np.abs(np.cos(np.pi * real / (2 * design)))
+    np.testing.assert_allclose(data["y"]["zv"]["fraction"], expected, rtol=1e-9, atol=1e-15)
+    assert data["y"]["zv"]["residual_rad"][2] < 1e-15
+    rigid = np.abs(np.cos(np.pi / (2 * np.sqrt(RATIOS))))
+    np.testing.assert_allclose(data["x"]["zv"]["fraction"], rigid, rtol=1e-12, atol=1e-15)
+
+
+def test_design_motion_reports_and_draws_the_cable_length_sensitivity(tmp_path, capsys):
+    main(["design-motion", str(_example()), "--no-simulate", "--json", "--plot", str(tmp_path)])
+    data = json.loads(capsys.readouterr().out)
+    table = data["cable_sensitivity"]
+    assert len(table["length_ratio"]) == len(table["x"]["zv"]["residual_rad"]) == 101
+    # the shipped example: l = 10 m, both shapers at √(g/l), so the planes agree, and ZV leaves
+    # |cos(π/(2√0.9))| = 8.5 % at −10 % cable length (the closed form)
+    assert data["sensitivity_at_10_percent"]["y"]["zv"]["0.9"] == pytest.approx(
+        abs(math.cos(math.pi / (2 * math.sqrt(0.9)))), rel=1e-9
+    )
+    assert data["sensitivity_at_10_percent"]["x"] == data["sensitivity_at_10_percent"]["y"]
+    figure = tmp_path / "two_axis_sensitivity.png"
+    assert str(figure) in data["plots"] and figure.stat().st_size > 10_000
+    main(["design-motion", str(_example()), "--no-simulate"])
+    out = capsys.readouterr().out
+    assert "cable-length sensitivity" in out and "x zv" in out and "y zvd" in out

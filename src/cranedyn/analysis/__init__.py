@@ -29,6 +29,7 @@ from .two_axis_design import (
     lateral_swing_frequency,
     swing_frequencies,
     two_axis_options,
+    two_axis_sensitivity,
 )
 
 __all__ = [
@@ -54,4 +55,5 @@ __all__ = [
     "swing_length",
     "swing_zero_times",
     "two_axis_options",
+    "two_axis_sensitivity",
 ]

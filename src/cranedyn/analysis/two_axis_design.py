@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..motion import bridge_motion, crane_motion
-from ..motion.shapers import design_frequency
+from ..motion.shapers import design_frequency, shaper_gain
 from .frequencies import (
     pendulum_frequency,
     residual_swing_closed_form,
@@ -182,6 +182,91 @@ def bridge_theory(scenario, omega_y: float) -> float:
             )
         )
     return residual_swing_of_motion(bridge_motion(scenario), omega_y, g)
+
+
+def _bridge_shaper_frequency(scenario, omega_x: float, omega_y: float) -> float:
+    """The frequency (rad/s) :func:`two_axis_options` designs the bridge's shaper for: the
+    bridge section's own ``shaper_frequency`` or ``shaper_cable_range`` if given, else the
+    swing frequency along y (√(g/l) on a laterally rigid girder)."""
+    b = scenario.bridge
+    own = b.shaper_frequency is not None or b.shaper_cable_range is not None
+    if own or math.isclose(omega_y, omega_x, rel_tol=1e-12):
+        return design_frequency(scenario, None, b)
+    return omega_y
+
+
+def two_axis_sensitivity(scenario, length_ratios=None, shapers: tuple[str, ...] = SHAPERS):
+    """The residual swing in each plane when the real cable length is ``ratio`` × the
+    scenario's, each axis's shaper designed for the scenario's length (as
+    :func:`two_axis_options` designs it): the cable-length sensitivity of both shapers.
+
+    Linear theory: the move's unshaped residual at the real swing frequency of its axis (along
+    x √(g/l'), along y :func:`swing_frequencies` of the crane with the cable l', lower with
+    lateral girder modes) times the shaper's residual fraction ``V(ω) = |Σ A_j e^{iωt_j}|`` at
+    that frequency (:func:`cranedyn.motion.shapers.shaper_gain`; ZV undamped:
+    ``|cos(πω/(2ω_d))|``). A bridge table is not shaped: its fraction is 1.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        With a ``[bridge]`` that travels; each axis keeps its own profile.
+    length_ratios : array_like, optional
+        l' / l; default 101 values from 0.5 to 1.5.
+    shapers : tuple of str
+        Default none, zv, zvd.
+
+    Returns
+    -------
+    dict
+        ``length_ratio``, ``cable_length_m`` (l'), ``swing_frequency_rad_s`` and
+        ``swing_frequency_y_rad_s`` (at l'), ``design_frequency_rad_s`` and
+        ``design_frequency_y_rad_s`` (what the shapers cancel), and per plane ``"x"`` (θx, the
+        trolley's move) and ``"y"`` (θy, the bridge's) per shaper ``residual_rad`` and
+        ``fraction`` (V), arrays of the ratios' shape.
+    """
+    ratios = np.linspace(0.5, 1.5, 101) if length_ratios is None else np.asarray(length_ratios)
+    omega_x, omega_y = swing_frequencies(scenario)
+    m, b = scenario.motion, scenario.bridge
+    design_x = design_frequency(scenario)
+    design_y = _bridge_shaper_frequency(scenario, omega_x, omega_y)
+    shape_bridge = b.profile != "table"
+    base = scenario.replace({"motion.shaper": "none", "bridge.shaper": "none"})
+    length = scenario.payload.cable_length
+    out: dict = {
+        "length_ratio": ratios,
+        "cable_length_m": ratios * length,
+        "design_frequency_rad_s": design_x,
+        "design_frequency_y_rad_s": design_y,
+    }
+    along = {"x": [], "y": []}
+    unshaped = {"x": [], "y": []}
+    for ratio in ratios:
+        real = base.replace({"payload.cable_length": float(ratio * length)})
+        wx, wy = swing_frequencies(real)
+        along["x"].append(wx)
+        along["y"].append(wy)
+        unshaped["x"].append(_theory(real, wx))
+        unshaped["y"].append(bridge_theory(real, wy))
+    out["swing_frequency_rad_s"] = np.array(along["x"])
+    out["swing_frequency_y_rad_s"] = np.array(along["y"])
+    sections = {"x": (m, design_x, True), "y": (b, design_y, shape_bridge)}
+    for plane, (section, design, shaped) in sections.items():
+        out[plane] = {}
+        for shaper in shapers:
+            fraction = np.ones(len(ratios))
+            if shaped:
+                fraction = shaper_gain(
+                    shaper,
+                    np.array(along[plane]),
+                    design,
+                    section.shaper_damping,
+                    section.shaper_tolerance,
+                )
+            out[plane][shaper] = {
+                "residual_rad": np.array(unshaped[plane]) * fraction,
+                "fraction": np.asarray(fraction, dtype=float),
+            }
+    return out
 
 
 def two_axis_options(

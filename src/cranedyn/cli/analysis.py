@@ -190,21 +190,42 @@ def _two_axis_design(
 ) -> None:
     """``design-motion`` for a scenario that moves on both axes: each profile × shaper on the
     trolley and the bridge together, with the residual swing in both planes."""
-    from ..analysis.two_axis_design import swing_frequencies, two_axis_options
+    from ..analysis.two_axis_design import (
+        swing_frequencies,
+        two_axis_options,
+        two_axis_sensitivity,
+    )
 
     options = two_axis_options(scenario, simulate=simulate)
     along_x, along_y = swing_frequencies(scenario)
+    curve = two_axis_sensitivity(scenario)
     data = {
         "two_axis": True,
         "swing_frequency_rad_s": along_x,
         "swing_frequency_y_rad_s": along_y,
         "options": [o.to_dict() for o in options],
+        "cable_sensitivity": _listed(curve),
+        "sensitivity_at_10_percent": {
+            plane: {
+                shaper: {
+                    f"{r:g}": float(
+                        np.interp(r, curve["length_ratio"], curve[plane][shaper]["fraction"])
+                    )
+                    for r in (0.9, 1.1)
+                }
+                for shaper in ("zv", "zvd")
+            }
+            for plane in ("x", "y")
+        },
     }
     if plot_dir is not None:
-        from ..viz.analysis import plot_two_axis_options
+        from ..viz.analysis import plot_two_axis_options, plot_two_axis_sensitivity
 
         path = _save_figure(plot_two_axis_options(scenario, options), plot_dir / "two_axis.png")
-        data["plots"] = [str(path)]
+        sensitivity = _save_figure(
+            plot_two_axis_sensitivity(scenario, curve), plot_dir / "two_axis_sensitivity.png"
+        )
+        data["plots"] = [str(path), str(sensitivity)]
     if json_:
         typer.echo(json.dumps(data))
         return
@@ -232,5 +253,39 @@ def _two_axis_design(
     typer.echo("  (theory: small angles on a rigid girder, each axis at its own swing frequency;")
     typer.echo("   simulated: residual_swing_amplitude_rad (x) and residual_swing_amplitude_y_rad")
     typer.echo("   (y) of the spherical model, taken when both axes have stopped; accel in m/s2)")
+    _print_cable_sensitivity(scenario, tuple(curve["x"]))
     for f in data.get("plots", []):
         typer.echo(f"  figure written to {f}")
+
+
+def _listed(value):
+    """``value`` with its arrays as lists (for JSON), recursively through dicts."""
+    if isinstance(value, dict):
+        return {key: _listed(v) for key, v in value.items()}
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    return value
+
+
+#: real / design cable lengths the two-axis report prints (the JSON and the figure hold 101)
+_REPORTED_RATIOS = (0.8, 0.9, 1.0, 1.1, 1.2)
+
+
+def _print_cable_sensitivity(scenario, shapers: tuple[str, ...]) -> None:
+    """The residual swing in each plane at a few real cable lengths, shapers designed for the
+    scenario's (linear theory, :func:`two_axis_sensitivity` at those lengths)."""
+    from ..analysis.two_axis_design import two_axis_sensitivity
+
+    table = two_axis_sensitivity(scenario, np.array(_REPORTED_RATIOS), shapers)
+    typer.echo(
+        f"  cable-length sensitivity ({scenario.motion.profile} trolley, "
+        f"{scenario.bridge.profile} bridge): residual swing (rad) when the cable is l' and "
+        f"both shapers are designed for l = {scenario.payload.cable_length:g} m"
+    )
+    heads = [f"{plane} {s}" for plane in ("x", "y") for s in shapers]
+    typer.echo(f"  {'l (m)':>7} {'l/l0':>5} " + " ".join(f"{h:>9}" for h in heads))
+    for k, ratio in enumerate(_REPORTED_RATIOS):
+        row = " ".join(
+            f"{table[plane][s]['residual_rad'][k]:>9.3g}" for plane in ("x", "y") for s in shapers
+        )
+        typer.echo(f"  {table['cable_length_m'][k]:>7.4g} {ratio:>5.2f} {row}")

@@ -189,3 +189,35 @@ def plot_two_axis_options(scenario, options):
     fig.legend(fontsize=8, loc="outside lower center", ncols=3)  # the bars fill the axes
     ax.grid(True, axis="y", alpha=0.3)
     return fig
+
+
+def plot_two_axis_sensitivity(scenario, curve: dict | None = None):
+    """Residual swing (mrad) in each plane against the real cable length, each axis's shapers
+    designed for the scenario's length (:func:`~cranedyn.analysis.two_axis_sensitivity`): the
+    cable-length sensitivity of the trolley's (θx) and the bridge's (θy) shaper."""
+    from ..analysis.two_axis_design import two_axis_sensitivity
+
+    data = two_axis_sensitivity(scenario) if curve is None else curve
+    length = data["cable_length_m"]
+    design = scenario.payload.cable_length
+    fig, axes = _figure(width=10.0, height=4.2, ncols=2, sharey=True)
+    planes = (("x", "θx, along the girder (the trolley's shaper)"),
+              ("y", "θy, across the girder (the bridge's shaper)"))  # fmt: skip
+    styles = {"none": {"color": "0.45", "ls": "--"}}
+    for ax, (plane, title) in zip(axes, planes, strict=True):
+        for shaper, values in data[plane].items():
+            ax.plot(length, 1e3 * values["residual_rad"], label=shaper, **styles.get(shaper, {}))
+        ax.axvspan(0.9 * design, 1.1 * design, color="0.92", zorder=0, label="±10 % cable length")
+        ax.axvline(design, color="k", lw=0.8, ls=":", label=f"design l = {design:g} m")
+        ax.set_title(title, fontsize=9)
+        ax.set_xlabel("real cable length l' (m)")
+        ax.grid(True, alpha=0.3)
+        ax.set_ylim(bottom=0)
+    axes[0].set_ylabel("residual swing amplitude (mrad)")
+    axes[0].legend(fontsize=8, loc="upper left")
+    fig.suptitle(
+        f"{scenario.title or 'two-axis move'}\nresidual swing when the cable is not the design "
+        "length (small angles)",
+        fontsize=9,
+    )
+    return fig
