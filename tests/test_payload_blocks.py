@@ -53,6 +53,7 @@ CASES = [(name, False, None, (0.0, 0.0)) for name in kernel.MODEL_IDS] + [
     (name, True, options, contact)
     for name, options in (("force", None), ("mass", None), ("pendulum", None),
                           ("elastic_pendulum", None), ("elastic_pendulum", EA_ROPE),
+                          ("spherical_pendulum", None),
                           ("spherical_elastic_pendulum", None),
                           ("spherical_elastic_pendulum", EA_ROPE))
     for contact in (CONTACTS if "elastic" in name else [(0.0, 0.0)])
@@ -104,6 +105,46 @@ def test_compiled_block_matches_reference_block(name, hoist, options, contact):
         res = block.residual(w_dd, y, yd, ydd, p)
         for got, want in ((r[:k], res), (e[:k], e_ref), (f[:k], ref.res_w), (d[:k, :k], d_ref)):
             np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+
+
+@pytest.mark.parametrize("hoist", [False, True])
+def test_compiled_lateral_force_matches_reference(hoist):
+    """The lateral wheel force H and its partials (model.lateral) against the compiled
+    ``_spherical_lateral_terms``, which combines them with the Newmark weights, at random
+    states; with ``hoist`` the rope's l(t), l̇, l̈ and a released mass are random too. The
+    reference partials against central differences of H (h = 1e-6: truncation ~1e-12,
+    round-off ~1e-10 relative; bound 1e-7 of H's scale)."""
+    from cranedyn.model.lateral import lateral_partials, lateral_wheel_force
+
+    model = _model("spherical_pendulum")
+    block = model.block
+    model_id, _, _, par, *_ = kernel._parameters(model)
+    rng = np.random.default_rng(21)
+    h = 1e-6
+    for _ in range(5):
+        state = [rng.normal(scale=0.4, size=2) for _ in range(3)]
+        row = _row(rng, hoist)
+        p = model.point(row, True)
+        gdt, bdt2 = rng.uniform(1e-3, 1e-2), rng.uniform(1e-6, 1e-4)
+        padded = [tuple(np.pad(w, (0, kernel.MAX_BLOCK - 2))) for w in state]
+        force, alpha_l, e_l, f_l = kernel._lateral_terms(model_id, tuple(row), *padded, gdt,
+                                                         bdt2, par)  # fmt: skip
+        h_b, h_y, res_b = lateral_partials(block, *state, p)
+        want = lateral_wheel_force(block, *state, p)
+        scale = abs(want) + block.m * 1.0
+        assert force == pytest.approx(want, rel=1e-12, abs=1e-12 * scale)
+        assert alpha_l == pytest.approx(-h_b, rel=1e-12)
+        e_ref = -(h_y[0] + gdt * h_y[1] + bdt2 * h_y[2])
+        np.testing.assert_allclose(np.array(e_l)[:2], e_ref, rtol=1e-12, atol=1e-12 * scale)
+        np.testing.assert_allclose(np.array(f_l)[:2], res_b, rtol=1e-12, atol=1e-12 * scale)
+        # partials are ordered (∂/∂ÿ, ∂/∂ẏ, ∂/∂y); the state is (y, ẏ, ÿ)
+        for k, which in enumerate((2, 1, 0)):
+            for j in range(2):
+                up, down = [s.copy() for s in state], [s.copy() for s in state]
+                up[which][j] += h
+                down[which][j] -= h
+                diff = lateral_wheel_force(block, *up, p) - lateral_wheel_force(block, *down, p)
+                assert h_y[k][j] == pytest.approx(diff / (2 * h), abs=1e-7 * scale)
 
 
 def test_drive_tuple_has_every_column():

@@ -16,7 +16,8 @@ acceleration ``b = Ÿ + V̈``, ``V̈ = ψᵀr̈ + 2v ψ'ᵀṙ + (aψ' + v²ψ''
 girder gives it Ÿ. Lagrange's equation of lateral mode j is then::
 
     m_b (r̈_j + 2ζ_j ω_zj ṙ_j + ω_zj² r_j) + m_b c_j Ÿ − ψ_j H = 0,
-    H = −m b − m_p l (cos θy θ̈y − sin θy θ̇y²)        (= T sin θy − m_c b on solutions)
+    H = −m b − m_p (l (cos θy θ̈y − sin θy θ̇y²) + 2 l̇ cos θy θ̇y + l̈ sin θy)
+                                                     (= T sin θy − m_c b on solutions)
 
 with ``m = m_c + m_p``; the wheel load P and the swing rows are the spherical block's with
 ``b`` in place of Ÿ (P does not depend on b). The unknowns are ``u = [q; θx, θy; r]``: the
@@ -126,12 +127,16 @@ def lateral_design_summary(result, summary: dict) -> dict:
     return out
 
 
-def lateral_wheel_force(block: SphericalPendulumBlock, y, yd, ydd, b):
-    """``H = −m b − m_p l (cos θy θ̈y − sin θy θ̇y²)`` (N): the horizontal force of the trolley
-    on the girder (+y) for the trolley's lateral acceleration ``b`` (m/s²); batched like the
-    block's ``load``."""
+def lateral_wheel_force(block: SphericalPendulumBlock, y, yd, ydd, p: LoadPoint):
+    """``H = −m b − m_p (l (cos θy θ̈y − sin θy θ̇y²) + 2 l̇ cos θy θ̇y + l̈ sin θy)`` (N): the
+    horizontal force of the trolley on the girder (+y), m_p ÿ of the payload relative to the
+    trolley added to m b, for the trolley's lateral acceleration ``b = p.bridge_acceleration``
+    (m/s²) and the rope's l(t) of ``p``; batched like the block's ``load``."""
+    l, ld, ldd, mp = block.rope(p)
     sy, cy = np.sin(y[..., 1]), np.cos(y[..., 1])
-    return -block.m * b - block.m_p * block.l * (cy * ydd[..., 1] - sy * yd[..., 1] ** 2)
+    dy, ay = yd[..., 1], ydd[..., 1]
+    relative = l * (cy * ay - sy * dy**2) + 2 * ld * cy * dy + ldd * sy
+    return -(block.m_c + mp) * p.bridge_acceleration - mp * relative
 
 
 def bridge_drive_force(girder_mass: float, bridge_acceleration, lateral_force, vibration=0.0):
@@ -147,18 +152,19 @@ def bridge_drive_force(girder_mass: float, bridge_acceleration, lateral_force, v
     return girder_mass * np.asarray(bridge_acceleration) + vibration - np.asarray(lateral_force)
 
 
-def lateral_partials(block: SphericalPendulumBlock, y, yd, ydd):
+def lateral_partials(block: SphericalPendulumBlock, y, yd, ydd, p: LoadPoint):
     """``(∂H/∂b, (∂H/∂ÿ, ∂H/∂ẏ, ∂H/∂y), ∂r/∂b)`` at one state: H of
     :func:`lateral_wheel_force`, r the block's rows (only θy's row holds b, as ``b cos θy``)."""
-    k = block.m_p * block.l
+    l, ld, ldd, mp = block.rope(p)
+    k = mp * l
     sy, cy = np.sin(y[1]), np.cos(y[1])
     dy, ay = yd[1], ydd[1]
     h_y = (
         np.array([0.0, -k * cy]),
-        np.array([0.0, 2 * k * sy * dy]),
-        np.array([0.0, k * (sy * ay + cy * dy**2)]),
+        np.array([0.0, 2 * k * sy * dy - 2 * mp * ld * cy]),
+        np.array([0.0, k * (sy * ay + cy * dy**2) + mp * (2 * ld * sy * dy - ldd * cy)]),
     )
-    return -block.m, h_y, np.array([0.0, k * cy])
+    return -(block.m_c + mp), h_y, np.array([0.0, k * cy])
 
 
 class LateralCraneModel(CraneModel):
@@ -226,13 +232,13 @@ class LateralCraneModel(CraneModel):
         :func:`lateral_wheel_force`; ``pl`` carries the trolley's lateral acceleration."""
         if hasattr(self.block, "lateral_force"):
             return self.block.lateral_force(y, yd, ydd, pl)
-        return lateral_wheel_force(self.block, y, yd, ydd, pl.bridge_acceleration)
+        return lateral_wheel_force(self.block, y, yd, ydd, pl)
 
     def _wheel_force_partials(self, y, yd, ydd, pl: LoadPoint):
         """:func:`lateral_partials` of :meth:`_wheel_force`."""
         if hasattr(self.block, "lateral_partials"):
             return self.block.lateral_partials(y, yd, ydd, pl)
-        return lateral_partials(self.block, y, yd, ydd)
+        return lateral_partials(self.block, y, yd, ydd, pl)
 
     # -- the contract --------------------------------------------------------------------------
     def release_lateral_force(self, angle: float, rate: float) -> float:

@@ -486,26 +486,31 @@ class ElasticRopeBlock(PayloadBlock):
 
 
 class SphericalPendulumBlock(PayloadBlock):
-    """The payload on a rigid cable of length l swinging in two planes: the unknowns θx (in
+    """The payload on a rigid cable of length l(t) swinging in two planes: the unknowns θx (in
     the girder's plane) and θy (across it).
 
     The payload sits at ``r = (x_c + l sinθx cosθy, Y + l sinθy, −W − l cosθx cosθy)`` with x
     along the girder, y along the runway (the bridge at Y(t), drive column ``ydd`` = Ÿ) and z
-    up. With ``G = g − Ẅ``, ``a = ẍ_c``, ``b = Ÿ`` and ``s_x = sinθx`` etc., Lagrange's
-    equations (derived symbolically in the test suite), each row scaled by m_p l::
+    up. The length l, its rates l̇, l̈ and the payload mass m_p left after a release come
+    from the hoist's drive columns (:meth:`PayloadBlock.rope`). With ``G = g − Ẅ``,
+    ``a = ẍ_c``, ``b = Ÿ``, ``s_x = sinθx`` etc. and m = m_c + m_p, Lagrange's equations
+    (derived symbolically in the test suite), each row scaled by m_p l::
 
         P  = m G + m_p l (s_x c_y θ̈x + c_x s_y θ̈y + c_x c_y (θ̇x² + θ̇y²) − 2 s_x s_y θ̇x θ̇y)
-        r_x = m_p l (l c_y² θ̈x − 2 l c_y s_y θ̇x θ̇y + a c_x c_y + G s_x c_y)
-        r_y = m_p l (l θ̈y + l s_y c_y θ̇x² − a s_x s_y + b c_y + G c_x s_y)
+             + m_p (2 l̇ (s_x c_y θ̇x + c_x s_y θ̇y) − l̈ c_x c_y)
+        r_x = m_p l (l c_y² θ̈x − 2 l c_y s_y θ̇x θ̇y + 2 l̇ c_y² θ̇x + a c_x c_y + G s_x c_y)
+        r_y = m_p l (l θ̈y + l s_y c_y θ̇x² + 2 l̇ θ̇y − a s_x s_y + b c_y + G c_x s_y)
 
-    and the rope tension ``T = m_p (G c_x c_y − a s_x c_y − b s_y + l (c_y² θ̇x² + θ̇y²))``.
-    With θy ≡ 0 and b = 0 the first row is the planar pendulum's and the second holds
-    identically. The angles are singular at θy = ±π/2 (the mass matrix's c_y² vanishes).
+    and the rope tension ``T = m_p (G c_x c_y − a s_x c_y − b s_y + l (c_y² θ̇x² + θ̇y²) − l̈)``.
+    The hoist adds the Coriolis terms ``2 l̇ θ̇`` (weighted by c_y² in the θx row, the squared
+    radius of θx's circle) and ``−m_p l̈`` to the tension, as for the planar pendulum. With
+    θy ≡ 0 and b = 0 the first row is the planar pendulum's and the second holds identically.
+    The angles are singular at θy = ±π/2 (the mass matrix's c_y² vanishes).
 
     Parameters
     ----------
     trolley_mass, payload_mass, cable_length, gravity
-        As :class:`PayloadBlock`.
+        As :class:`PayloadBlock`; ``cable_length`` is l(0) (m).
     initial_angle_y, initial_rate_y : float
         θy (rad) and θ̇y (rad/s) at t = 0 (``payload.initial_angle_y`` / ``initial_rate_y``).
     """
@@ -551,52 +556,62 @@ class SphericalPendulumBlock(PayloadBlock):
         )  # fmt: skip
 
     def load(self, w_dd, y, yd, ydd, p):
+        l, ld, ldd, mp = self.rope(p)
         sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
         rel = sx * cy * ax + cx * sy * ay + cx * cy * (dx**2 + dy**2) - 2 * sx * sy * dx * dy
-        return self.m * (self.g - w_dd) + self.m_p * self.l * rel
+        hoist = 2 * ld * (sx * cy * dx + cx * sy * dy) - ldd * cx * cy
+        return (self.m_c + mp) * (self.g - w_dd) + mp * (l * rel + hoist)
 
     def residual(self, w_dd, y, yd, ydd, p):
-        mp, l = self.m_p, self.l
+        l, ld, _, mp = self.rope(p)
         sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
         a, b, grav = p.a, p.bridge_acceleration, self.g - w_dd
+        row_x = l * cy**2 * ax - 2 * l * cy * sy * dx * dy + 2 * ld * cy**2 * dx
+        row_y = l * ay + l * sy * cy * dx**2 + 2 * ld * dy
         return (
             mp
             * l
             * np.array(
                 [
-                    l * cy**2 * ax - 2 * l * cy * sy * dx * dy + a * cx * cy + grav * sx * cy,
-                    l * ay + l * sy * cy * dx**2 - a * sx * sy + b * cy + grav * cx * sy,
+                    row_x + a * cx * cy + grav * sx * cy,
+                    row_y - a * sx * sy + b * cy + grav * cx * sy,
                 ]
             )
         )
 
     def partials(self, w_dd, y, yd, ydd, p):
-        mp, l = self.m_p, self.l
+        l, ld, ldd, mp = self.rope(p)
         k = mp * l
         sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
         a, b, grav = p.a, p.bridge_acceleration, self.g - w_dd
         spin = dx**2 + dy**2
         c2y = cy**2 - sy**2
+        # d/dθ of the rope's direction terms s_x c_y and c_x s_y (the hoist's l̇, l̈ terms in P)
+        along_x, along_y = cx * cy * dx - sx * sy * dy, cx * cy * dy - sx * sy * dx
         return BlockPartials(
-            load_w=-self.m,
+            load_w=-(self.m_c + mp),
             load_y=(
                 k * np.array([sx * cy, cx * sy]),
-                k
-                * np.array([2 * (cx * cy * dx - sx * sy * dy), 2 * (cx * cy * dy - sx * sy * dx)]),
+                2 * k * np.array([along_x, along_y]) + 2 * mp * ld * np.array([sx * cy, cx * sy]),
                 k
                 * np.array(
                     [
                         cx * cy * ax - sx * sy * ay - sx * cy * spin - 2 * cx * sy * dx * dy,
                         -sx * sy * ax + cx * cy * ay - cx * sy * spin - 2 * sx * cy * dx * dy,
                     ]
-                ),
+                )
+                + mp
+                * np.array([2 * ld * along_x + ldd * sx * cy, 2 * ld * along_y + ldd * cx * sy]),
             ),
             res_w=k * np.array([-sx * cy, -cx * sy]),
             res_y=(
                 k * np.array([[l * cy**2, 0.0], [0.0, l]]),
                 k
                 * np.array(
-                    [[-2 * l * cy * sy * dy, -2 * l * cy * sy * dx], [2 * l * sy * cy * dx, 0.0]]
+                    [
+                        [-2 * l * cy * sy * dy + 2 * ld * cy**2, -2 * l * cy * sy * dx],
+                        [2 * l * sy * cy * dx, 2 * ld],
+                    ]
                 ),
                 k
                 * np.array(
@@ -605,6 +620,7 @@ class SphericalPendulumBlock(PayloadBlock):
                             -a * sx * cy + grav * cx * cy,
                             -2 * l * cy * sy * ax
                             - 2 * l * c2y * dx * dy
+                            - 4 * ld * cy * sy * dx
                             - a * cx * sy
                             - grav * sx * sy,
                         ],
@@ -618,11 +634,10 @@ class SphericalPendulumBlock(PayloadBlock):
         )
 
     def outputs(self, w_dd, y, yd, ydd, p):
+        l, _, ldd, mp = self.rope(p)
         sx, cx, sy, cy, dx, dy, ax, ay = self._angles(y, yd, ydd)
         a, b, grav = p.a, p.bridge_acceleration, self.g - w_dd
-        tension = self.m_p * (
-            grav * cx * cy - a * sx * cy - b * sy + self.l * (cy**2 * dx**2 + dy**2)
-        )
+        tension = mp * (grav * cx * cy - a * sx * cy - b * sy + l * (cy**2 * dx**2 + dy**2) - ldd)
         return {
             "swing_angle": y[:, 0],
             "swing_rate": yd[:, 0],
@@ -632,7 +647,7 @@ class SphericalPendulumBlock(PayloadBlock):
             "rope_tension": tension,
             # the trolley drive pulls against the rope's x-component T sinθx cosθy
             "drive_force": self.m_c * a - tension * sx * cy,
-            "payload_depth": self.l * cx * cy,
+            "payload_depth": l * cx * cy,
         }
 
 

@@ -397,40 +397,76 @@ def _elastic_events(w_dd, dv, y, yd, ydd, par):
 
 
 @njit(**_JIT)
-def _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
-    # payloads.SphericalPendulumBlock for the unknowns (θx, θy).
-    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
+def _spherical_state(w_dd, dv, y, yd, ydd, par):
+    """The spherical block's inputs at one step: ``(m_c, m_p, l, l̇, l̈, a, b, G, sinθx,
+    cosθx, sinθy, cosθy, θ̇x, θ̇y, θ̈x, θ̈y, P)`` with ``G = g − Ẅ`` and P the wheel load
+    (payloads.SphericalPendulumBlock.load)."""
+    mc, mp = par[P_MC], _payload_mass(dv, par)
+    l, ld, ldd = par[P_L] + dv[D_DL], dv[D_LD], dv[D_LDD]
     a, b = dv[D_A], dv[D_YDD]
     sx, cx, sy, cy = np.sin(y[0]), np.cos(y[0]), np.sin(y[1]), np.cos(y[1])
     dx, dy, ax, ay = yd[0], yd[1], ydd[0], ydd[1]
+    grav = par[P_G] - w_dd
+    rel = sx * cy * ax + cx * sy * ay + cx * cy * (dx * dx + dy * dy) - 2 * sx * sy * dx * dy
+    hoist = 2 * ld * (sx * cy * dx + cx * sy * dy) - ldd * cx * cy
+    load = (mc + mp) * grav + mp * (l * rel + hoist)
+    return mc, mp, l, ld, ldd, a, b, grav, sx, cx, sy, cy, dx, dy, ax, ay, load
+
+
+@njit(**_JIT)
+def _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
+    # payloads.SphericalPendulumBlock for the unknowns (θx, θy), with the hoist's l(t).
+    mc, mp, l, ld, ldd, a, b, grav, sx, cx, sy, cy, dx, dy, ax, ay, load = _spherical_state(
+        w_dd, dv, y, yd, ydd, par
+    )
     k = mp * l
-    grav = g - w_dd
     spin = dx * dx + dy * dy
     c2y = cy * cy - sy * sy
-    load = m * grav + k * (sx * cy * ax + cx * sy * ay + cx * cy * spin - 2 * sx * sy * dx * dy)
-    r1 = k * (l * cy * cy * ax - 2 * l * cy * sy * dx * dy + a * cx * cy + grav * sx * cy)
-    r2 = k * (l * ay + l * sy * cy * dx * dx - a * sx * sy + b * cy + grav * cx * sy)
-    e1 = -k * (
-        sx * cy
-        + gdt * (2 * (cx * cy * dx - sx * sy * dy))
-        + bdt2 * (cx * cy * ax - sx * sy * ay - sx * cy * spin - 2 * cx * sy * dx * dy)
+    along_x, along_y = cx * cy * dx - sx * sy * dy, cx * cy * dy - sx * sy * dx
+    r1 = k * (
+        l * cy * cy * ax - 2 * l * cy * sy * dx * dy + 2 * ld * cy * cy * dx
+        + a * cx * cy + grav * sx * cy
+    )  # fmt: skip
+    r2 = k * (l * ay + l * sy * cy * dx * dx + 2 * ld * dy - a * sx * sy + b * cy + grav * cx * sy)
+    e1 = -(
+        k * sx * cy
+        + gdt * (2 * k * along_x + 2 * mp * ld * sx * cy)
+        + bdt2
+        * (
+            k * (cx * cy * ax - sx * sy * ay - sx * cy * spin - 2 * cx * sy * dx * dy)
+            + mp * (2 * ld * along_x + ldd * sx * cy)
+        )
     )
-    e2 = -k * (
-        cx * sy
-        + gdt * (2 * (cx * cy * dy - sx * sy * dx))
-        + bdt2 * (-sx * sy * ax + cx * cy * ay - cx * sy * spin - 2 * sx * cy * dx * dy)
+    e2 = -(
+        k * cx * sy
+        + gdt * (2 * k * along_y + 2 * mp * ld * cx * sy)
+        + bdt2
+        * (
+            k * (-sx * sy * ax + cx * cy * ay - cx * sy * spin - 2 * sx * cy * dx * dy)
+            + mp * (2 * ld * along_y + ldd * cx * sy)
+        )
     )
     f1, f2 = -k * sx * cy, -k * cx * sy
-    d11 = k * (l * cy * cy + gdt * (-2 * l * cy * sy * dy) + bdt2 * (-a * sx * cy + grav * cx * cy))
+    d11 = k * (
+        l * cy * cy
+        + gdt * (-2 * l * cy * sy * dy + 2 * ld * cy * cy)
+        + bdt2 * (-a * sx * cy + grav * cx * cy)
+    )
     d12 = k * (
         gdt * (-2 * l * cy * sy * dx)
-        + bdt2 * (-2 * l * cy * sy * ax - 2 * l * c2y * dx * dy - a * cx * sy - grav * sx * sy)
-    )
+        + bdt2
+        * (
+            -2 * l * cy * sy * ax - 2 * l * c2y * dx * dy - 4 * ld * cy * sy * dx
+            - a * cx * sy - grav * sx * sy
+        )
+    )  # fmt: skip
     d21 = k * (gdt * (2 * l * sy * cy * dx) + bdt2 * (-a * cx * sy - grav * sx * sy))
-    d22 = k * (l + bdt2 * (l * c2y * dx * dx - a * sx * cy - b * sy + grav * cx * cy))
+    d22 = k * (
+        l + gdt * (2 * ld) + bdt2 * (l * c2y * dx * dx - a * sx * cy - b * sy + grav * cx * cy)
+    )
     return (
         load,
-        m,
+        mc + mp,
         (r1, r2, 0.0, 0.0),
         (e1, e2, 0.0, 0.0),
         (f1, f2, 0.0, 0.0),
@@ -440,18 +476,12 @@ def _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
 
 @njit(**_JIT)
 def _spherical_outputs(w_dd, dv, y, yd, ydd, par):
-    m, mp, l, g = par[P_M], par[P_MP], par[P_L], par[P_G]
-    a, b = dv[D_A], dv[D_YDD]
-    sx, cx, sy, cy = np.sin(y[0]), np.cos(y[0]), np.sin(y[1]), np.cos(y[1])
-    dx, dy, ax, ay = yd[0], yd[1], ydd[0], ydd[1]
-    grav = g - w_dd
-    spin = dx * dx + dy * dy
-    load = m * grav + mp * l * (
-        sx * cy * ax + cx * sy * ay + cx * cy * spin - 2 * sx * sy * dx * dy
+    mc, mp, l, ld, ldd, a, b, grav, sx, cx, sy, cy, dx, dy, ax, ay, load = _spherical_state(
+        w_dd, dv, y, yd, ydd, par
     )
-    rope = mp * (grav * cx * cy - a * sx * cy - b * sy + l * (cy * cy * dx * dx + dy * dy))
+    rope = mp * (grav * cx * cy - a * sx * cy - b * sy + l * (cy * cy * dx * dx + dy * dy) - ldd)
     # the trolley drive pulls against the rope's x-component T sinθx cosθy
-    return y[0], dx, load, rope, par[P_MC] * a - rope * sx * cy, l * cx * cy
+    return y[0], dx, load, rope, mc * a - rope * sx * cy, l * cx * cy
 
 
 @njit(**_JIT)
@@ -613,13 +643,20 @@ def _events(model, w_dd, dv, y, yd, ydd, par):
 # block swings across the girder (the scenario allows lateral modes with it alone).
 @njit(**_JIT)
 def _spherical_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par):
-    # model.lateral.lateral_wheel_force and lateral_partials
-    k = par[P_MP] * par[P_L]
+    # model.lateral.lateral_wheel_force and lateral_partials, with the hoist's l(t)
+    mp = _payload_mass(dv, par)
+    l, ld, ldd = par[P_L] + dv[D_DL], dv[D_LD], dv[D_LDD]
+    k = mp * l
     sy, cy = np.sin(y[1]), np.cos(y[1])
     dy, ay = yd[1], ydd[1]
-    force = -par[P_M] * dv[D_YDD] - k * (cy * ay - sy * dy * dy)
-    e2 = -(-k * cy + gdt * (2 * k * sy * dy) + bdt2 * (k * (sy * ay + cy * dy * dy)))
-    return force, par[P_M], (0.0, e2, 0.0, 0.0), (0.0, k * cy, 0.0, 0.0)
+    m = par[P_MC] + mp
+    force = -m * dv[D_YDD] - (k * (cy * ay - sy * dy * dy) + mp * (2 * ld * cy * dy + ldd * sy))
+    e2 = -(
+        -k * cy
+        + gdt * (2 * k * sy * dy - 2 * mp * ld * cy)
+        + bdt2 * (k * (sy * ay + cy * dy * dy) + mp * (2 * ld * sy * dy - ldd * cy))
+    )
+    return force, m, (0.0, e2, 0.0, 0.0), (0.0, k * cy, 0.0, 0.0)
 
 
 @njit(**_JIT)
