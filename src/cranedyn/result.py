@@ -105,7 +105,8 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
 
     ``residual_swing_amplitude_y_rad`` is the planar definition
     (:func:`~cranedyn.motion.swing.free_swing_amplitude`) applied to θy at the stop (both axes
-    at rest); ``phi5_bridge_simulated`` is max |bridge drive force| / ((m_girder + m_c + m_p)
+    at rest), with the rope length there (the hoist's l at ``stop_time``);
+    ``phi5_bridge_simulated`` is max |bridge drive force| / ((m_girder + m_c + m_p)
     max |Ÿ|), None while the bridge does not accelerate."""
     found = {
         "max_abs_swing_angle_y_rad": float(np.abs(h["swing_angle_y"]).max()),
@@ -127,7 +128,7 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
         out["residual_swing_amplitude_y_rad"] = free_swing_amplitude(
             found["swing_angle_y_at_stop_rad"],
             found["swing_rate_y_at_stop_rad_s"],
-            swing_length(scenario),
+            swing_length(scenario, stop_time),  # the hoist's l at the stop, as for θx
             scenario.simulation.gravity,
         )
         out["swing_angle_y_at_stop_rad"] = found["swing_angle_y_at_stop_rad"]

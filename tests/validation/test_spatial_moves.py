@@ -167,10 +167,12 @@ def test_bad_input_says_what_to_do():
         )
     with pytest.raises(ScenarioError, match="did you mean"):
         cranedyn.load_scenario(_with({**SPATIAL, "bridge": {**SPATIAL["bridge"], "distanse": 1}}))
-    # a hoist with the spherical swing is refused until the spherical block takes l(t)
+    # a hoist and a release are allowed with the spherical swing, on the rigid rope
+    # (test_spherical_hoist.py) and on the elastic one (test_spherical_elastic.py)
     hoist = {"profile": "constant", "speed": 0.1, "accel_time": 0.5, "distance": 0.5}
-    with pytest.raises(ScenarioError, match=r"hoist.profile = 'constant' is not allowed with"):
-        cranedyn.load_scenario(_with({**SPATIAL, "hoist": hoist}))
     release = {"release_mass": 1000.0, "release_time": 1.0}
-    with pytest.raises(ScenarioError, match=r"payload.release_mass = 1000.0 is not allowed"):
-        cranedyn.load_scenario(_with({**SPATIAL, "payload": release}))
+    for model, rope in (("pendulum", {}), ("elastic_pendulum", {"rope_EA": 1e8})):
+        cranedyn.load_scenario(
+            _with({**SPATIAL, "hoist": hoist, "payload": {**release, **rope},
+                   "simulation": {"swing": "spherical", "model": model}})
+        )  # fmt: skip

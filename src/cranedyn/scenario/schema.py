@@ -928,7 +928,7 @@ def _moves_problems(s: Scenario) -> list[tuple[str, str]]:
 
 def _bridge_problems(s: Scenario) -> list[tuple[str, str]]:
     """The bridge's keys fit its profile, a moving bridge has a spherical swing, and the
-    spherical swing is the rigid rope's."""
+    spherical swing has a payload on a rope."""
     problems: list[tuple[str, str]] = []
     sim, b, p = s.simulation, s.bridge, s.payload
     if sim.swing == "spherical" and sim.model not in SPHERICAL_MODELS:
@@ -938,25 +938,6 @@ def _bridge_problems(s: Scenario) -> list[tuple[str, str]]:
                 f"simulation.swing = 'spherical' is not allowed with simulation.model = "
                 f"{sim.model!r}: the spherical swing needs a payload on a rope; allowed models: "
                 f"{', '.join(SPHERICAL_MODELS)}",
-            )
-        )
-    # (the elastic rope's spherical block takes the hoist's l(t) and the release)
-    rigid = sim.model != "elastic_pendulum"
-    if (
-        sim.swing == "spherical"
-        and rigid
-        and (s.hoist.profile != "none" or p.release_mass is not None)
-    ):
-        if s.hoist.profile != "none":
-            key, value = "hoist.profile", s.hoist.profile
-        else:
-            key, value = "payload.release_mass", p.release_mass
-        problems.append(
-            (
-                key,
-                f"{key} = {value!r} "
-                "is not allowed with simulation.swing = 'spherical' yet (the spherical swing "
-                "holds its rope length and mass); use simulation.swing = 'planar'",
             )
         )
     if sim.swing == "planar":
