@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hoist_work import hoist_work
 
 import cranedyn
 from cranedyn.model.drive import D_LD
@@ -72,22 +73,7 @@ def _energy_balance_error(dt: float) -> tuple[float, float]:
     zd = Wd + ldot * np.cos(th) - lengths * thd * np.sin(th)
     payload = 0.5 * model.m_p * (xd**2 + zd**2) - model.m_p * G * (W + lengths * np.cos(th))
     energy = girder + trolley + payload
-    # The hoist pulls the rope in with the force T: power −T l̇. T jumps with l̈ at the hoist's
-    # breakpoints, so each step's trapezoid takes T at its start from the right limit there
-    # (the acceleration restarted from the equations of motion), at its end from the left.
-    from cranedyn.solve.reference import initial_acceleration
-
-    def power(rows_, acc, u, vel):
-        points = model.points(rows_, np.ones(len(rows_), bool))
-        return -model.outputs(acc, u, vel, points)["rope_tension"] * rows_[:, D_LD]
-
-    acc_start = traj.acc[:-1].copy()
-    for k in np.flatnonzero(drive.restart):
-        point = model.point(drive.start[k], True)
-        acc_start[k] = initial_acceleration(model, traj.u[k], traj.vel[k], point)
-    p_start = power(drive.start, acc_start, traj.u[:-1], traj.vel[:-1])
-    p_end = power(drive.end, traj.acc[1:], traj.u[1:], traj.vel[1:])
-    work = np.concatenate([[0.0], np.cumsum(np.diff(drive.t) * (p_start + p_end) / 2)])
+    work = hoist_work(model, drive, traj)  # ∫ −T l̇ dt
     return float(np.abs(energy - energy[0] - work).max()), float(work[-1])
 
 

@@ -19,10 +19,10 @@ import dataclasses
 import numpy as np
 import pytest
 import spatial_reference as ref
+from hoist_work import hoist_work
 
 import cranedyn
 from cranedyn.model.drive import D_DL, D_LD
-from cranedyn.solve.reference import initial_acceleration
 from cranedyn.solve.simulate import INTEGRATORS, prepare
 
 # The crane of test_spatial_moves.py and test_lateral_girder.py: a flexible 12 m girder under
@@ -226,20 +226,7 @@ def _momentum_and_energy(dt: float):
         + model.m_p * g * (-w - l * cx * cy)
     )
 
-    # The hoist pulls the rope in with the force T: power −T l̇. T jumps with l̈ at the hoist's
-    # breakpoints, so each step's trapezoid takes T at its start from the right limit there
-    # (the acceleration restarted from the equations of motion), at its end from the left.
-    def power(rows_, acc, u, vel):
-        points = model.points(rows_, np.ones(len(rows_), bool))
-        return -model.outputs(acc, u, vel, points)["rope_tension"] * rows_[:, D_LD]
-
-    acc_start = traj.acc[:-1].copy()
-    for k in np.flatnonzero(drive.restart):
-        point = model.point(drive.start[k], True)
-        acc_start[k] = initial_acceleration(model, traj.u[k], traj.vel[k], point)
-    p_start = power(drive.start, acc_start, traj.u[:-1], traj.vel[:-1])
-    p_end = power(drive.end, traj.acc[1:], traj.u[1:], traj.vel[1:])
-    work = np.concatenate([[0.0], np.cumsum(np.diff(drive.t) * (p_start + p_end) / 2)])
+    work = hoist_work(model, drive, traj)  # ∫ −T l̇ dt
     assert np.max(np.abs(ty)) > 0.6 and l[-1] == pytest.approx(8.0)
     return lz, energy - energy[0] - work, work
 
