@@ -6,7 +6,9 @@
 The runs are the QD-300t/31m example (examples/qd300t31m.toml: N = 10 vertical modes, dt = 1
 ms, the 69.8 s move) as it is (planar pendulum), and with ``simulation.swing = "spherical"``
 and a bridge travelling 12 m at 0.5 m/s (4 s acceleration) while the trolley traverses, once
-on the rigid rope and once on an elastic one (``simulation.model = "elastic_pendulum"``). All
+on the rigid rope and once on an elastic one (``simulation.model = "elastic_pendulum"``); and
+the planar and the spherical rigid rope again with the hoist raising the load 2 m at
+0.1333 m/s from t = 5 s (a run with a hoist goes through the kernel's event stepper). All
 are warm and timed alternately, round after round; each figure is the best over the rounds,
 CPU time (``time.process_time``) beside wall time, with the load average. The target of the
 spatial issue (<= 1.5 us/step) is for spherical + 10 vertical + 10 lateral modes; the lateral
@@ -29,6 +31,8 @@ from cranedyn.solve import simulate as runner
 HERE = Path(__file__).resolve().parent
 EXAMPLE = HERE.parent / "src" / "cranedyn" / "examples" / "qd300t31m.toml"
 BRIDGE = {"profile": "constant", "max_speed": 0.5, "accel_time": 4.0, "distance": 12.0}
+HOIST = {"profile": "constant", "speed": 0.1333, "accel_time": 1.0, "distance": 2.0,
+         "start_time": 5.0}  # fmt: skip
 
 
 def once(fn) -> tuple[float, float]:
@@ -53,10 +57,13 @@ def main() -> None:
     data["simulation"]["model"] = "elastic_pendulum"
     data["payload"].update(rope_EA=1.9e8, rope_falls=8)
     elastic = cranedyn.load_scenario({k: v for k, v in data.items() if v is not None})
+    hoist = {f"hoist.{k}": v for k, v in HOIST.items()}
     cases = {
         "planar pendulum": planar,
         "spherical + bridge": spherical,
         "spherical elastic + bridge": elastic,
+        "planar pendulum + hoist": planar.replace(hoist),
+        "spherical + bridge + hoist": spherical.replace(hoist),
     }
     parts = {}
     steps = {}

@@ -336,3 +336,24 @@ def test_factors_command_on_a_spherical_hoisting_scenario(tmp_path, capsys):
     # the rope's least force over the run is at most the least after the release
     assert 0.0 < s["min_rope_force_N"] <= s["phi3_simulated"] * 8000.0 * 9.81
     assert report["phi5"]["simulated"] == s["phi5_simulated"]
+
+
+def test_the_spatial_hoist_example_leaves_little_swing_in_either_plane():
+    """examples/spatial_hoist.toml: the diagonal move hoists 10 m -> 8 m during its cruise and
+    both drives are ZVD-shaped over that band of rope lengths. The axes move alike, so the
+    residual swing is the same in both planes (to 1e-3: the spherical coupling is O(θ²) at
+    θ < 0.01), and it is under 1/20 of the same move's without shapers (measured 1.05e-4
+    against 6.11e-3 rad)."""
+    from cranedyn.scenario.files import example_path
+
+    scenario = cranedyn.load_scenario(example_path("spatial_hoist.toml"))
+    shaped = cranedyn.simulate(scenario)
+    assert shaped["rope_length"][-1] == pytest.approx(8.0)
+    plain = cranedyn.simulate(scenario.replace({"motion.shaper": "none", "bridge.shaper": "none"}))
+    s, u = shaped.summary(), plain.summary()
+    assert s["warnings"] == []
+    for key in ("residual_swing_amplitude_rad", "residual_swing_amplitude_y_rad"):
+        assert s[key] < u[key] / 20, key
+    assert s["residual_swing_amplitude_y_rad"] == pytest.approx(
+        s["residual_swing_amplitude_rad"], rel=1e-3
+    )
