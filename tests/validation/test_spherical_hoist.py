@@ -344,9 +344,9 @@ def test_the_spatial_hoist_example_leaves_little_swing_in_either_plane():
     residual swing is the same in both planes (to 1e-3: the spherical coupling is O(θ²) at
     θ < 0.01), and it is under 1/20 of the same move's without shapers (measured 1.05e-4
     against 6.11e-3 rad)."""
-    from cranedyn.scenario.files import example_path
+    from scenario_keys import EXAMPLES
 
-    scenario = cranedyn.load_scenario(example_path("spatial_hoist.toml"))
+    scenario = cranedyn.load_scenario(EXAMPLES / "spatial_hoist.toml")
     shaped = cranedyn.simulate(scenario)
     assert shaped["rope_length"][-1] == pytest.approx(8.0)
     plain = cranedyn.simulate(scenario.replace({"motion.shaper": "none", "bridge.shaper": "none"}))
