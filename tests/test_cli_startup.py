@@ -95,3 +95,41 @@ def test_resume_leaves_a_collector_off_that_it_did_not_turn_off(collector_on):
         assert not gc.isenabled()
     finally:
         gc.enable()
+
+
+#: a fresh process's last line: OPENBLAS_NUM_THREADS as it sees it
+SHOW_BLAS = "import os; print(os.environ.get('OPENBLAS_NUM_THREADS'))"
+
+
+def _blas_threads_seen(code: str, **env: str) -> str:
+    """The last line ``code`` prints in a fresh process without the user's OpenBLAS setting."""
+    import os
+    import subprocess
+    import sys
+
+    environ = {k: v for k, v in os.environ.items() if k != "OPENBLAS_NUM_THREADS"} | env
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=environ, capture_output=True, text=True, check=True
+    )
+    return out.stdout.strip().splitlines()[-1]
+
+
+def test_the_command_asks_for_one_blas_thread_unless_the_user_chose():
+    set_up = "from cranedyn.cli import startup; startup.one_blas_thread(); " + SHOW_BLAS
+    assert _blas_threads_seen(set_up) == "1"
+    assert _blas_threads_seen(set_up, OPENBLAS_NUM_THREADS="3") == "3"
+    # after numpy's import OpenBLAS has read the variable: changing it would only mislead
+    assert _blas_threads_seen("import numpy; " + set_up) == "None"
+
+
+def test_the_cranedyn_command_sets_it_and_main_from_python_does_not(monkeypatch):
+    command = (
+        "import atexit, sys; sys.argv = ['cranedyn', '--version']; "
+        f"atexit.register(lambda: exec({SHOW_BLAS!r})); "
+        "from cranedyn.cli import main; main()"
+    )
+    assert _blas_threads_seen(command) == "1"
+    calls: list[bool] = []
+    monkeypatch.setattr(startup, "one_blas_thread", lambda: calls.append(True))
+    main(["--version"])
+    assert calls == []

@@ -474,6 +474,8 @@ def main(argv: list[str] | None = None) -> None:
     """Entry point: run the app, turning every cranedyn error into one line and exit code 2."""
     args = sys.argv[1:] if argv is None else list(argv)
     # the process ends with this call when it is the cranedyn command (argv from sys.argv)
+    if argv is None:
+        startup.one_blas_thread()
     with startup.collector_off(freeze_at_exit=argv is None):
         _dispatch(args)
 

@@ -21,6 +21,8 @@ it is.
 from __future__ import annotations
 
 import gc
+import os
+import sys
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -61,3 +63,16 @@ def resume() -> None:
             gc.freeze()
         gc.enable()
         _paused = False
+
+
+def one_blas_thread() -> None:
+    """One OpenBLAS thread for the ``cranedyn`` command, unless the user chose a number.
+
+    The command's numerical work is the compiled kernel (no BLAS) and numpy products of a few
+    modes by the steps, which a second OpenBLAS thread does not speed up: it only spins, about
+    0.25 s of CPU and 0.1 s of wall time in a 0.9 s ``cranedyn run`` (docs/performance.md,
+    "Start-up"). dask gives its workers one thread the same way. OpenBLAS reads the variable
+    once, when numpy is first imported, so this is called before that, and does nothing after.
+    """
+    if "numpy" not in sys.modules:
+        os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
