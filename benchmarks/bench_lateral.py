@@ -32,8 +32,9 @@ import json
 import os
 import subprocess
 import sys
-import time
 from pathlib import Path
+
+from timing import best
 
 import cranedyn
 from cranedyn.solve import kernel
@@ -57,17 +58,6 @@ def cases() -> dict[str, cranedyn.Scenario]:
         "spherical": cranedyn.load_scenario(spatial),
         "spherical + 10 lateral": cranedyn.load_scenario(lateral),
     }
-
-
-def best(fn, repeats: int) -> tuple[float, float]:
-    """Best wall time and best CPU time (s) of ``repeats`` calls."""
-    wall, cpu = float("inf"), float("inf")
-    for _ in range(repeats):
-        t0, c0 = time.perf_counter(), time.process_time()
-        fn()
-        wall = min(wall, time.perf_counter() - t0)
-        cpu = min(cpu, time.process_time() - c0)
-    return wall, cpu
 
 
 def planar_child(repeats: int) -> None:

@@ -22,26 +22,19 @@ import json
 import math
 import os
 import sys
-import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
 from dense_newmark import run_dense  # noqa: E402
+from timing import once  # noqa: E402
 
 import cranedyn  # noqa: E402
 from cranedyn.solve import kernel  # noqa: E402
 from cranedyn.solve import simulate as runner  # noqa: E402
 
 EXAMPLE = HERE.parent / "src" / "cranedyn" / "examples" / "qd300t31m.toml"
-
-
-def once(fn) -> tuple[float, float]:
-    """Wall and CPU time (s) of one call."""
-    t0, c0 = time.perf_counter(), time.process_time()
-    fn()
-    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def main() -> None:

@@ -21,8 +21,9 @@ import argparse
 import json
 import math
 import os
-import time
 from pathlib import Path
+
+from timing import once
 
 import cranedyn
 from cranedyn.solve import kernel
@@ -33,13 +34,6 @@ EXAMPLE = HERE.parent / "src" / "cranedyn" / "examples" / "qd300t31m.toml"
 BRIDGE = {"profile": "constant", "max_speed": 0.5, "accel_time": 4.0, "distance": 12.0}
 HOIST = {"profile": "constant", "speed": 0.1333, "accel_time": 1.0, "distance": 2.0,
          "start_time": 5.0}  # fmt: skip
-
-
-def once(fn) -> tuple[float, float]:
-    """Wall and CPU time (s) of one call."""
-    t0, c0 = time.perf_counter(), time.process_time()
-    fn()
-    return time.perf_counter() - t0, time.process_time() - c0
 
 
 def main() -> None:
