@@ -9,6 +9,7 @@ model), angles in rad.
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -173,7 +174,8 @@ def phase_plane(result: Result, ax=None, title: str | None = None, legend: bool 
     ax.axvline(0, color="0.7", lw=0.5)
     ax.set_xlabel("swing angle θ (rad)")
     ax.set_ylabel("swing rate dθ/dt (rad/s)")
-    ax.set_title(title or f"swing phase plane\n{_title(result)}")
+    # the run's title wrapped: a long one ran past the edge of the 6.5 in wide figure
+    ax.set_title(title or "swing phase plane\n" + textwrap.fill(_title(result), 60))
     from matplotlib.ticker import MaxNLocator
 
     ax.xaxis.set_major_locator(MaxNLocator(5))

@@ -116,11 +116,14 @@ def plan_view(result: Result):
     whole.plot(path.trolley_x[0], path.trolley_y[0], "o", color="k", ms=6, label="start")
     whole.plot(path.trolley_x[-1], path.trolley_y[-1], "s", color="k", ms=6, label="end")
     whole.set_xlim(-0.06 * span, 1.06 * span)
-    # at least as tall as 0.8 of its width, so a short runway move still fills the panel
-    half = max(0.5 * (y_hi - y_lo) + pad, 0.4 * 1.12 * span)
-    middle = 0.5 * (y_lo + y_hi)
-    whole.set_ylim(middle - half, middle + half)
-    whole.set_aspect("equal", adjustable="box")
+    whole.set_ylim(y_lo - pad, y_hi + pad)
+    # True proportions by growing the limits ("datalim"), not by shrinking the axes ("box"):
+    # a box shrunk after the constrained layout moved this panel's title up against the
+    # figure's title and pushed the legend below it off the figure. The limits set above are
+    # the least to show; autoscaling back on lets the aspect grow either of them (no warning
+    # about fixed limits), and nothing drawn afterwards rescales them.
+    whole.set_aspect("equal", adjustable="datalim")
+    whole.set_autoscale_on(True)
     whole.set_xlabel("x along the girder (m)")
     whole.set_ylabel("y along the runway (m)")
     whole.set_title("seen from above")
