@@ -70,7 +70,7 @@ def bridge_motion(scenario: Scenario) -> TrolleyMotion | None:
     if b.profile == "table":
         times, positions = np.array(b.times, float), np.array(b.positions, float)
         where = "bridge.times/positions"
-        # the runway has no ends the model knows: any position is allowed
+        # the runway has no far end the model knows: any position >= 0 is allowed
         check_table(times, positions, math.inf, where)
         return table_motion(times, positions, b.spline, where)
     base = single_move(b, 0.0, b.distance)

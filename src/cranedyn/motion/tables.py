@@ -4,6 +4,7 @@ spline against the span."""
 from __future__ import annotations
 
 import csv
+import math
 import re
 from pathlib import Path
 
@@ -149,9 +150,11 @@ def check_table(
     outside = (positions < 0) | (positions > span)
     if outside.any():
         k = int(np.argmax(outside))
+        # a span without an end (the bridge's runway) bounds the positions from below only
+        allowed = f"lie on the span [0, {span:g}]" if math.isfinite(span) else "be >= 0"
         raise ScenarioError(
-            f"{where}: position {float(positions[k])!r} on {name[k]} is not allowed: must lie "
-            f"on the span [0, {span:g}] (unit: m)"
+            f"{where}: position {float(positions[k])!r} on {name[k]} is not allowed: must "
+            f"{allowed} (unit: m)"
         )
 
 

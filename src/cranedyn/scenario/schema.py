@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
 import reprlib
 import tomllib
 import typing
@@ -626,8 +627,11 @@ def _number_rule(info: Any) -> str:
     args = typing.get_args(info.annotation) if info is not None else ()
     whole = info is not None and (info.annotation is int or int in args)
     kind = "a whole number" if whole else "a finite number"
-    if info is not None and "not 0" in (info.description or ""):
-        bounds.append("not 0 (negative: a move toward x = 0)")
+    description = (info.description or "") if info is not None else ""
+    if "not 0" in description:
+        # the direction a negative value moves, as the field says it (x = 0 or -y)
+        direction = re.search(r"\(negative:[^)]*\)", description)
+        bounds.append("not 0" + (f" {direction.group(0)}" if direction else ""))
     return " ".join([kind, " and ".join(bounds)]).strip()
 
 

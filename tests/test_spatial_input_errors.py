@@ -1,0 +1,106 @@
+"""Bad input for the spatial keys on the command line: ``[bridge]``, ``simulation.swing``,
+the lateral girder's properties and the hoist of a spatial move.
+
+Each mistake in examples/spatial_hoist.toml (a spherical swing hoisting while both axes move,
+here on a girder that also bends sideways) is one line on stderr from ``cranedyn run``, exit
+code 2, no traceback, naming the field, the bad value, what is allowed and the unit; a misspelt
+key or choice gets a did-you-mean.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import tomllib
+
+import pytest
+import tomli_w
+from scenario_keys import EXAMPLES
+
+from cranedyn.cli import main
+
+SPATIAL = tomllib.loads((EXAMPLES / "spatial_hoist.toml").read_text())
+SPATIAL["girder"]["lateral_second_moment"] = 0.08
+SPATIAL["simulation"]["lateral_modes"] = 2
+
+
+def _spoilt(section: str, key: str, value) -> dict:
+    data = copy.deepcopy(SPATIAL)
+    data[section][key] = value
+    return data
+
+
+def _table_bridge(positions) -> dict:
+    data = copy.deepcopy(SPATIAL)
+    data["bridge"] = {"profile": "table", "times": [0.0, 5.0, 10.0], "positions": positions}
+    return data
+
+
+CASES = [
+    # field, value, range, unit
+    (_spoilt("bridge", "max_speed", -0.4), ["bridge.max_speed = -0.4", "> 0", "unit: m/s"]),
+    (_spoilt("bridge", "accel_time", 0.0), ["bridge.accel_time = 0.0", "> 0", "unit: s"]),
+    (_spoilt("bridge", "start_time", -1.0), ["bridge.start_time = -1.0", ">= 0", "unit: s"]),
+    # the bridge's negative direction is -y, not the trolley's x = 0
+    (_spoilt("bridge", "distance", 0.0), ["bridge.distance = 0.0", "not 0 (negative: toward -y)",
+                                          "unit: m"]),
+    (_spoilt("bridge", "shaper_damping", 1.5), ["bridge.shaper_damping = 1.5", "< 1",
+                                                "dimensionless"]),
+    (_spoilt("bridge", "shaper_cable_range", [10.0, 8.0]), ["bridge.shaper_cable_range",
+                                                            "shortest <= longest", "unit: m"]),
+    (_spoilt("bridge", "accel_time", 40.0), ["bridge.distance = 12.0", "too short", "unit: m"]),
+    # the runway has no far end: a table's positions need only be >= 0
+    (_table_bridge([0.0, -2.0, -3.0]), ["bridge.times/positions", "-2.0", "must be >= 0",
+                                        "unit: m"]),
+    (_table_bridge([0.0, 2.0, math.nan]), ["bridge.positions", "nan", "finite", "unit: m"]),
+    (_spoilt("girder", "lateral_second_moment", -0.08), ["girder.lateral_second_moment = -0.08",
+                                                         "> 0", "unit: m^4"]),
+    (_spoilt("girder", "lateral_section_modulus", 0.0), ["girder.lateral_section_modulus = 0.0",
+                                                         "> 0", "unit: m^3"]),
+    (_spoilt("simulation", "lateral_modes", 501), ["simulation.lateral_modes = 501", "<= 500",
+                                                   "dimensionless"]),
+    (_spoilt("simulation", "lateral_modes", 1.5), ["simulation.lateral_modes = 1.5",
+                                                   "whole number"]),
+    (_spoilt("payload", "initial_angle_y", 3.0), ["payload.initial_angle_y = 3.0", "< 1.5708",
+                                                  "unit: rad"]),
+    (_spoilt("payload", "initial_rate_y", math.nan), ["payload.initial_rate_y = nan", "finite",
+                                                      "unit: rad/s"]),
+    (_spoilt("hoist", "distance", 20.0), ["hoist.distance = 20.0", "> 0", "unit: m"]),
+    (_spoilt("hoist", "speed", 0.0), ["hoist.speed = 0.0", "unit: m/s"]),
+    (_spoilt("simulation", "swing", "planar"), ["bridge", "simulation.swing = 'spherical'"]),
+    (_spoilt("simulation", "model", "force"), ["simulation.swing = 'spherical'",
+                                               "allowed models: pendulum, elastic_pendulum"]),
+    # misspellings
+    (_spoilt("simulation", "swing", "sphere"), ["simulation.swing = 'sphere'",
+                                                "did you mean 'spherical'?"]),
+    (_spoilt("bridge", "profile", "constnt"), ["bridge.profile", "did you mean 'constant'?"]),
+    (_spoilt("bridge", "max_sped", 0.4), ["unknown key 'bridge.max_sped'",
+                                          "did you mean 'bridge.max_speed'?"]),
+    (_spoilt("girder", "lateral_secnd_moment", 0.08),
+     ["'girder.lateral_secnd_moment'", "did you mean 'girder.lateral_second_moment'?"]),
+    (_spoilt("simulation", "lateral_mode", 2), ["'simulation.lateral_mode'",
+                                                "did you mean 'simulation.lateral_modes'?"]),
+    (_spoilt("payload", "initial_angle_yy", 0.1), ["'payload.initial_angle_yy'",
+                                                   "did you mean 'payload.initial_angle_y'?"]),
+    (_spoilt("hoist", "sped", 0.1), ["'hoist.sped'", "did you mean 'hoist.speed'?"]),
+    ({**{k: v for k, v in SPATIAL.items() if k != "bridge"}, "brige": SPATIAL["bridge"]},
+     ["unknown key 'brige'", "did you mean 'bridge'?"]),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("data", "parts"), CASES, ids=[parts[0][:40] for _, parts in CASES])
+def test_bad_spatial_input_is_one_line_with_exit_code_2(capsys, tmp_path, data, parts):
+    path = tmp_path / "spatial.toml"
+    path.write_text(tomli_w.dumps(data))
+    capsys.readouterr()
+    with pytest.raises(SystemExit) as info:
+        main(["run", str(path)])
+    out, err = capsys.readouterr()
+    assert info.value.code == 2, err
+    assert out == "" and "Traceback" not in err
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: "), err
+    for part in parts:
+        assert part in lines[0], f"{part!r} missing from: {lines[0]}"
+    if parts[0].startswith("bridge"):  # the runway runs along y and has no span
+        assert "x = 0" not in lines[0] and "span" not in lines[0], lines[0]
