@@ -126,24 +126,28 @@ def test_static_deflection_under_a_constant_bridge_acceleration(trolley_at):
     np.testing.assert_allclose(run.bridge_drive_force[-2000:], total, rtol=0, atol=swing)
 
 
-@pytest.mark.parametrize("n_l", [1, 25])
-def test_static_moment_under_a_constant_bridge_acceleration(n_l):
-    """The settled girder of the test above, trolley at midspan: the lateral midspan moment
-    is the closed form wL²/8 + H L/4 (w = −ρA b the girder's inertia, H ≈ −(m_c + m_p) b the
-    trolley's and the payload's, at that instant), for any number of lateral modes: the static
-    correction adds what the modes leave out (the mode-acceleration method, as for the
-    vertical moment). The modes alone converge slowly: one mode's static moment is
-    ``−ρA b 4L²/π³ + H 2L/π²`` (the first terms of the two sine series), 3 % above wL²/8
-    and 19 % short of HL/4 (for N modes the point load's shortfall is about 4/(π² N)); the
-    run's one-mode deflection gives exactly that modal moment, EI_z (π/L)² v_mid. The bound
-    is the deflection test's quasi-static lag, (2ζ ω_p/ω₁ + (ω_p/ω₁)²) of the H variation's
-    moment; measured 0.66 N m of 1.3e5 N m, for 1 and 25 modes alike. Without the uniform
-    load's correction the one-mode moment is 3 % of wL²/8 (1.8 kN m) off and fails."""
+@pytest.mark.parametrize(("n_l", "trolley_at"), [(1, 15.5), (25, 15.5), (1, 21.0), (25, 21.0)])
+def test_static_moment_under_a_constant_bridge_acceleration(n_l, trolley_at):
+    """The settled girder of the test above, trolley at midspan and past it (a = 21 m): the
+    lateral midspan moment is the closed form wL²/8 + H min(a, L − a)/2 (w = −ρA b the
+    girder's inertia, H ≈ −(m_c + m_p) b the trolley's and the payload's at a, at that
+    instant), for any number of lateral modes: the static correction adds what the modes
+    leave out (the mode-acceleration method, as for the vertical moment). The modes alone
+    converge slowly: one mode's static moment is ``−ρA b 4L²/π³ + H sin(πa/L) 2L/π²`` (the
+    first terms of the two sine series), at midspan 3 % above wL²/8 and 19 % short of HL/4
+    (for N modes the point load's shortfall is about 4/(π² N)); the run's one-mode deflection
+    gives exactly that modal moment, EI_z (π/L)² v_mid. The bound is the deflection test's
+    quasi-static lag, (2ζ ω_p/ω₁ + (ω_p/ω₁)²) of the H variation's moment at midspan (L/4 per
+    newton, the most a point load gives there); measured 0.66 N m of 1.3e5 N m, for 1 and 25
+    modes alike. Without the uniform load's correction the one-mode moment is 3 % of wL²/8
+    (1.8 kN m) off and fails; the point load's correction taken as H a/2 for a past midspan
+    (in place of H (L − a)/2) is 52 kN m off at a = 21 m and fails."""
     b, zeta = SETTLE_ACCELERATION, SETTLE_DAMPING
-    run = _settled(15.5, n_l)
+    run = _settled(trolley_at, n_l)
     L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
+    a = trolley_at
     force, moment = run.lateral_wheel_force[-500:], run.lateral_midspan_moment[-500:]
-    expected = -rho_a * b * L**2 / 8 + force * L / 4
+    expected = -rho_a * b * L**2 / 8 + force * min(a, L - a) / 2
     swing = 2 * M_P * G * np.max(np.abs(run.lateral_midspan_deflection)) / L_CABLE
     ratio = np.sqrt(G / L_CABLE) / ((np.pi / L) ** 2 * np.sqrt(ei_z / rho_a))
     bound = (2 * zeta * ratio + ratio**2) * swing * L / 4
@@ -153,10 +157,11 @@ def test_static_moment_under_a_constant_bridge_acceleration(n_l):
     assert summary["max_lateral_midspan_moment_Nm"] >= np.max(np.abs(moment))
     if n_l == 1:
         modal = ei_z * (np.pi / L) ** 2 * run.lateral_midspan_deflection[-500:]
-        one_mode = -rho_a * b * 4 * L**2 / np.pi**3 + force * 2 * L / np.pi**2
+        point = force * np.sin(np.pi * a / L) * 2 * L / np.pi**2
+        one_mode = -rho_a * b * 4 * L**2 / np.pi**3 + point
         np.testing.assert_allclose(modal, one_mode, rtol=0, atol=bound)
-        # 19 % of HL/4 less 3 % of wL²/8: 12.0 of 130 kN m
-        assert np.min(np.abs(modal - expected)) > 0.08 * np.max(np.abs(expected))
+        if a == L / 2:  # 19 % of HL/4 less 3 % of wL²/8: 12.0 of 130 kN m
+            assert np.min(np.abs(modal - expected)) > 0.08 * np.max(np.abs(expected))
 
 
 def test_lateral_and_biaxial_stress_at_midspan():
