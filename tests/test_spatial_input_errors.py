@@ -36,6 +36,13 @@ def _table_bridge(positions) -> dict:
     return data
 
 
+def _rayleigh(frequencies, ratios) -> dict:
+    data = copy.deepcopy(SPATIAL)
+    del data["girder"]["damping_ratio"]
+    data["girder"].update(rayleigh_frequencies=frequencies, rayleigh_ratios=ratios)
+    return data
+
+
 CASES = [
     # field, value, range, unit
     (_spoilt("bridge", "max_speed", -0.4), ["bridge.max_speed = -0.4", "> 0", "unit: m/s"]),
@@ -70,6 +77,9 @@ CASES = [
     (_spoilt("simulation", "swing", "planar"), ["bridge", "simulation.swing = 'spherical'"]),
     (_spoilt("simulation", "model", "force"), ["simulation.swing = 'spherical'",
                                                "allowed models: pendulum, elastic_pendulum"]),
+    # the lateral modes take the Rayleigh fit at their own (here lower) frequencies
+    (_rayleigh([9.7, 20.0], [0.01, 0.05]), ["girder.rayleigh_ratios = [0.01, 0.05]",
+                                            "lateral mode 1 (4.834 Hz)", "negative damping"]),
     # misspellings
     (_spoilt("simulation", "swing", "sphere"), ["simulation.swing = 'sphere'",
                                                 "did you mean 'spherical'?"]),

@@ -1157,20 +1157,28 @@ def _damping_problems(s: Scenario, problem) -> None:
             return
     if g.rayleigh_frequencies is None:
         return  # ratios >= 0 and alpha, beta >= 0: every mode's ratio is >= 0
-    with np.errstate(all="ignore"):  # absurd magnitudes are the run's to report
-        omega = modal_frequencies(
-            g.length, g.youngs_modulus * g.second_moment, g.density * g.area, s.simulation.modes
-        )
-        zeta = damping_ratios(g, omega)
-    if (zeta < 0).any():
-        k = int(np.argmax(zeta < 0))
-        problem(
-            "girder.rayleigh_ratios",
-            f"girder.rayleigh_ratios = {_show(list(g.rayleigh_ratios))} at "
-            f"girder.rayleigh_frequencies = {_show(list(g.rayleigh_frequencies))} Hz is not "
-            f"allowed: it gives mode {k + 1} ({omega[k] / (2 * np.pi):.4g} Hz) the negative "
-            f"damping ratio {zeta[k]:.3g}; choose ratios that give every mode zeta >= 0",
-        )
+    # the vertical modes, and the lateral ones, which take the same ratios at their own
+    # frequencies (model.lateral.lateral_girder)
+    sets = [("mode", g.second_moment, s.simulation.modes)]
+    if s.simulation.lateral_modes and g.lateral_second_moment is not None:
+        sets.append(("lateral mode", g.lateral_second_moment, s.simulation.lateral_modes))
+    for name, second_moment, modes in sets:
+        with np.errstate(all="ignore"):  # absurd magnitudes are the run's to report
+            omega = modal_frequencies(
+                g.length, g.youngs_modulus * second_moment, g.density * g.area, modes
+            )
+            zeta = damping_ratios(g, omega)
+        if (zeta < 0).any():
+            k = int(np.argmax(zeta < 0))
+            problem(
+                "girder.rayleigh_ratios",
+                f"girder.rayleigh_ratios = {_show(list(g.rayleigh_ratios))} at "
+                f"girder.rayleigh_frequencies = {_show(list(g.rayleigh_frequencies))} Hz is not "
+                f"allowed: it gives {name} {k + 1} ({omega[k] / (2 * np.pi):.4g} Hz) the "
+                f"negative damping ratio {zeta[k]:.3g}; choose ratios that give every mode "
+                "zeta >= 0",
+            )
+            return
 
 
 def _check_consistency(s: Scenario) -> None:
