@@ -227,6 +227,43 @@ def test_natural_frequencies():
         assert np.arccos(cos_w) / dt == pytest.approx(expected, rel=1e-9), j
 
 
+def test_rayleigh_damping_of_the_lateral_modes():
+    """The free vibration of test_natural_frequencies with Rayleigh damping C = αM + βK: each
+    lateral mode takes ζ_j = α/(2ω_zj) + βω_zj/2 at its own frequency ω_zj = (jπ/L)²√(EI_z/ρA)
+    (Chopra, 11.4; α dominates mode 1, β mode 3). Newmark's average acceleration is the
+    trapezoidal rule on (r, ṙ), so a free damped mode steps exactly as
+    x_{k+1} = 2 Re(z) x_k − |z|² x_{k−1} with z = (1 + λΔt/2)/(1 − λΔt/2),
+    λ = ω(−ζ + i√(1 − ζ²)); both coefficients fitted over 1850 steps agree with that to 1e-9
+    (round-off of the fit; measured 7e-16). The vertical I in the lateral modes' damping
+    frequencies (ζ_j at twice ω_zj) fails it."""
+    dt, alpha, beta = 1e-3, 0.5, 5e-5
+    bridge = {"profile": "constant", "max_speed": 0.1, "accel_time": 0.2, "distance": 0.05}
+    scenario = cranedyn.load_scenario(
+        _scenario(
+            0.0,
+            bridge,
+            simulation={"lateral_modes": 3, "duration": 2.6, "dt": dt},
+            girder={"rayleigh_alpha": alpha, "rayleigh_beta": beta},
+        )
+    )
+    model, drive, u0, v0, settings, _ = prepare(scenario)
+    traj = INTEGRATORS["kernel"](model, drive, u0, v0, settings)
+    free = drive.t >= 0.75  # the bridge has stopped at 0.7 s
+    L, ei_z, rho_a = GIRDER["length"], 2.06e11 * 0.08, 7850.0 * 0.24
+    for j in (1, 3):
+        x = traj.u[free, model.N + 2 + j - 1]
+        assert np.max(np.abs(x)) > 1e-8  # the mode does vibrate
+        omega = (j * np.pi / L) ** 2 * np.sqrt(ei_z / rho_a)
+        zeta = alpha / (2 * omega) + beta * omega / 2
+        lam = omega * complex(-zeta, np.sqrt(1 - zeta**2))
+        z = (1 + lam * dt / 2) / (1 - lam * dt / 2)
+        rows = np.stack([x[1:-1], -x[:-2]], axis=1)
+        (c1, c2), *_ = np.linalg.lstsq(rows, x[2:], rcond=None)
+        assert c1 == pytest.approx(2 * z.real, rel=1e-9), j
+        assert c2 == pytest.approx(abs(z) ** 2, rel=1e-9), j
+        assert 1 - abs(z) > 1e-6  # the damping is seen: |z| = 1 undamped
+
+
 def test_bridge_drive_force_carries_the_lateral_vibration():
     """The trolley stands on the support (ψ = 0: no load on the lateral modes, V̈ = 0) and one
     lateral mode vibrates freely after a short bridge move. The drive then pushes only the
