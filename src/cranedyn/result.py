@@ -105,7 +105,9 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
 
     ``residual_swing_amplitude_y_rad`` is the planar definition
     (:func:`~cranedyn.motion.swing.free_swing_amplitude`) applied to θy at the stop (both axes
-    at rest), with the rope length there (the hoist's l at ``stop_time``);
+    at rest), with the rope length there (the hoist's l at ``stop_time``) and the girder's
+    vertical speed Ẇ there (the payload's cross term ``−m_p l Ẇ θ̇y sin θy`` at θx = 0, as
+    in the girder's plane);
     ``phi5_bridge_simulated`` is max |bridge drive force| / ((m_girder + m_c + m_p)
     max |Ÿ|), None while the bridge does not accelerate."""
     found = {
@@ -130,6 +132,7 @@ def spatial_summary(scenario, h, t, stop_time, extremes) -> dict[str, Any]:
             found["swing_rate_y_at_stop_rad_s"],
             swing_length(scenario, stop_time),  # the hoist's l at the stop, as for θx
             scenario.simulation.gravity,
+            extremes.get("trolley_deflection_rate_at_stop_m_s") or 0.0,  # Ẇ, as for θx
         )
         out["swing_angle_y_at_stop_rad"] = found["swing_angle_y_at_stop_rad"]
         out["swing_rate_y_at_stop_rad_s"] = found["swing_rate_y_at_stop_rad_s"]

@@ -100,3 +100,37 @@ def test_a_swing_over_the_top_has_amplitude_pi():
     assert free_swing_amplitude(0.0, 2.0 * np.sqrt(9.8 / 10.0), 10.0, 9.8) == pytest.approx(np.pi)
     assert free_swing_amplitude(0.0, 3.0, 10.0, 9.8) == np.pi
     assert free_swing_amplitude(0.5, 0.0, 10.0, 9.8) == pytest.approx(0.5, rel=1e-15)
+
+
+@pytest.mark.parametrize("cable, trolley_at", [(14.0, 3.0), (22.0, 6.0)])
+def test_amplitude_across_the_girder_keeps_the_girders_speed(qd300, cable, trolley_at):
+    """``residual_swing_amplitude_y_rad`` of a bridge move (the example's profile over 20 m,
+    the trolley standing at ``trolley_at``) on the undamped rest start: the girder still
+    vibrates at the stop (|Ẇ| = 0.18 and 0.27 m/s), and with θx = 0 the swing across it has
+    the planar energy with the cross term −m_p l Ẇ θ̇y sin θy, so the error budget is the
+    module's, O(2 w̃ ω²/g) with w̃ = |Ẇ|/ω₁ (3 and 4 mm): below 1e-3 (measured 4.2e-4 and
+    7.7e-4) against the largest |θy| of the 150 s after the stop. Without the Ẇ term the same
+    cases are 2.9e-3 and 6.0e-3 off."""
+    from cranedyn.motion.swing import free_swing_amplitude
+
+    profile = {key: qd300.motion.model_dump()[key] for key in ("profile", "max_speed",
+                                                                 "accel_time")}  # fmt: skip
+    scenario = move(qd300, cable, "rest").replace(
+        {
+            "motion": {"profile": "none", "start": trolley_at},
+            "bridge": {**profile, "distance": 20.0},
+            "simulation.swing": "spherical",
+        }
+    )
+    summary = cranedyn.simulate(scenario).summary()
+    stop = summary["trolley_stop_time_s"]
+    long_run = cranedyn.simulate(scenario.replace({"simulation.duration": stop + TAIL}))
+    largest = np.max(np.abs(long_run.swing_angle_y[long_run.time >= stop - 1e-9]))
+    assert abs(summary["trolley_deflection_rate_at_stop_m_s"]) > 0.1
+    assert summary["residual_swing_amplitude_y_rad"] == pytest.approx(largest, rel=1e-3)
+    assert summary["residual_swing_amplitude_rad"] == 0.0  # θx stays 0
+    at_rest = free_swing_amplitude(
+        summary["swing_angle_y_at_stop_rad"], summary["swing_rate_y_at_stop_rad_s"], cable,
+        qd300.simulation.gravity,
+    )  # fmt: skip
+    assert abs(at_rest / largest - 1) > 2e-3  # the case needs the term
