@@ -365,7 +365,8 @@ def test_against_solve_ivp_with_both_axes_accelerating():
     largest difference falls 4.0x per halving (lateral midspan 9.1e-6, 2.3e-6 m of 0.016 m;
     lateral wheel force 6.5, 1.6 N of 8.8e3 N; θy 1.3e-6, 3.2e-7 rad; midspan 3.3e-5,
     8.1e-6 m of 0.10 m; the bridge drive force 6.7, 1.7 N of 9.9 kN); the bounds are twice
-    the error measured at 0.5 ms for each output. The reference's bridge drive force is the
+    the error measured at 0.5 ms for each output, and the ratio between 1 and 0.5 ms must be
+    4 ± 0.4 (measured 3.97-4.03). The reference's bridge drive force is the
     rate of change of the carried y-momentum, derived by sympy; on this girder the lateral
     vibration's inertia is 5.8 kN of it (a laterally rigid drive force misses that).
     """
@@ -383,11 +384,8 @@ def test_against_solve_ivp_with_both_axes_accelerating():
         theta0=(0.05, -0.04), rate0=(0.0, 0.02),
     )  # fmt: skip
     girder = {**LATERAL["girder"], "damping_ratio": 0.02}
-    run = cranedyn.simulate(
-        _with({**LATERAL, "girder": girder, "simulation": {**LATERAL["simulation"], "dt": 5e-4}})
-    )
     assert np.max(np.abs(sol.lateral_midspan_deflection)) > 0.015  # the girder bends sideways
-    for name, expected, bound in [
+    expected = [
         ("midspan_deflection", sol.midspan_deflection, 1.7e-5),
         ("trolley_deflection", sol.trolley_deflection, 1.3e-5),
         ("swing_angle", sol.theta_x, 2.7e-7),
@@ -399,9 +397,26 @@ def test_against_solve_ivp_with_both_axes_accelerating():
         ("lateral_midspan_deflection", sol.lateral_midspan_deflection, 4.6e-6),
         ("lateral_wheel_force", sol.lateral_wheel_force, 3.3),
         ("bridge_drive_force", sol.bridge_drive_force, 3.4),
-    ]:
-        got = np.interp(t, run.time, getattr(run, name))
-        assert np.max(np.abs(got - expected)) < bound, name
+    ]
+    # The forces jump with a and Ÿ at the drives' breakpoints (t = 0 among them), where the
+    # two take different one-sided limits (43 N of rope tension at t = 0, whatever dt): the
+    # convergence rate is taken away from them, the bounds everywhere.
+    far = np.min(np.abs(np.subtract.outer(t, breaks)), axis=1) > 1e-3
+    errors, rates = {}, {}
+    for dt in (1e-3, 5e-4):  # the finer run is kept for the summary's checks below
+        simulation = {**LATERAL["simulation"], "dt": dt}
+        run = cranedyn.simulate(_with({**LATERAL, "girder": girder, "simulation": simulation}))
+        for name, want, _ in expected:
+            diff = np.abs(np.interp(t, run.time, getattr(run, name)) - want)
+            errors.setdefault(name, []).append(np.max(diff))
+            rates.setdefault(name, []).append(np.max(diff[far]))
+    for name, _, bound in expected:
+        assert errors[name][1] < bound, name
+        coarse, fine = rates[name]
+        assert coarse / fine == pytest.approx(4.0, abs=0.4), name
+    # both peaks fall at t = 6 s, the run's last row and one of the reference's samples, so
+    # the maxima differ by the histories' difference: the bounds above, 3e-4 and 3.4e-4 of
+    # 0.016 m and 9.9 kN; rel=1e-3 is three times that
     assert run.summary()["max_lateral_midspan_deflection_m"] == pytest.approx(
         np.max(np.abs(sol.lateral_midspan_deflection)), rel=1e-3
     )

@@ -117,7 +117,9 @@ def test_against_solve_ivp_with_both_axes_accelerating():
     cranedyn's error is Newmark's, O(dt²): measured here at dt = 1, 0.5 and 0.25 ms, every
     output's largest difference falls 4.0x per halving (midspan 2.6e-4, 6.7e-5, 1.7e-5 m of
     0.118 m; θy 6.4e-7, 1.6e-7, 4.0e-8 rad); the bounds are twice the error measured at
-    0.5 ms for each output.
+    0.5 ms for each output, and the ratio between 1 and 0.5 ms must be 4 ± 0.4 (measured
+    3.81-4.04; the bridge's prescribed position and acceleration are exact to round-off at
+    both).
     """
     t = np.linspace(0.0, 6.0, 301)
     trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
@@ -131,10 +133,27 @@ def test_against_solve_ivp_with_both_axes_accelerating():
         CRANE, 2, 0, trolley, bridge, ref.constant(CABLE), t, breakpoints=breaks,
         theta0=(0.05, -0.04), rate0=(0.0, 0.02),
     )  # fmt: skip
-    run = cranedyn.simulate(_with({**SPATIAL, "simulation": {"swing": "spherical", "dt": 5e-4}}))
     assert np.max(np.abs(sol.midspan_deflection)) > 0.1  # a strongly coupled case
     assert np.max(np.abs(sol.theta_y)) > 0.07  # the bridge swings the payload across
-    for name, expected, bound in [
+    errors = {}
+    for dt in (1e-3, 5e-4):
+        run = cranedyn.simulate(_with({**SPATIAL, "simulation": {"swing": "spherical", "dt": dt}}))
+        for name, expected, _ in _outputs(sol, t, bridge):
+            got = np.interp(t, run.time, getattr(run, name))
+            if name == "bridge_acceleration":  # a jump: compare away from the breakpoints
+                far = np.min(np.abs(np.subtract.outer(t, breaks)), axis=1) > 1e-3
+                got, expected = got[far], expected[far]
+            errors.setdefault(name, []).append(np.max(np.abs(got - expected)))
+    for name, _, bound in _outputs(sol, t, bridge):
+        coarse, fine = errors[name]
+        assert fine < bound, name
+        if not name.startswith("bridge_"):
+            assert coarse / fine == pytest.approx(4.0, abs=0.4), name
+
+
+def _outputs(sol, t, bridge):
+    """(output, the reference's history, bound at dt = 0.5 ms) of the test above."""
+    return [
         ("midspan_deflection", sol.midspan_deflection, 1.4e-4),
         ("trolley_deflection", sol.trolley_deflection, 3e-5),
         ("swing_angle", sol.theta_x, 6.2e-7),
@@ -145,12 +164,7 @@ def test_against_solve_ivp_with_both_axes_accelerating():
         ("rope_tension", sol.rope_tension, 1.3e3),
         ("bridge_position", np.array([bridge(x)[0] for x in t]), 1e-12),
         ("bridge_acceleration", np.array([bridge(x)[2] for x in t]), 1e-12),
-    ]:
-        got = np.interp(t, run.time, getattr(run, name))
-        if name == "bridge_acceleration":  # a jump: compare away from the breakpoints
-            far = np.min(np.abs(np.subtract.outer(t, breaks)), axis=1) > 1e-3
-            got, expected = got[far], expected[far]
-        assert np.max(np.abs(got - expected)) < bound, name
+    ]
 
 
 def test_bad_input_says_what_to_do():
