@@ -28,7 +28,7 @@ def crane(**changes) -> cranedyn.Scenario:
     """A 20 m crane (trolley 5 t, load 10 t on a 10 m rope of k = 1e7 N/m) standing at
     midspan; ``rigid=True`` (default) makes the girder 1e6 times stiffer than the rope."""
     rigid = changes.pop("rigid", True)
-    # k_girder = 48 E I / L³: I = 8e3 m⁴ gives 1.26e13 N/m, 1.26e6 times the rope's 1e7 N/m
+    # k_girder = 48 E I / L³: I = 8e3 m⁴ gives 1.0e13 N/m, 1.0e6 times the rope's 1e7 N/m
     data = {
         "girder": {"length": 20.0, "youngs_modulus": 2.1e11, "density": 7850.0, "area": 0.02,
                    "second_moment": 8.0e3 if rigid else 0.005},

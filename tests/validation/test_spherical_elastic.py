@@ -121,7 +121,7 @@ def test_against_solve_ivp_flexible_girder_both_axes_and_the_hoist(solve_ivp_ans
     equations of tests/spatial_reference.py.
 
     cranedyn's error is Newmark's, O(dt²): every output's largest difference falls about 4x
-    per halving of dt (asserted: 3.5-4.5x from dt = 1 to 0.5 ms), and at 0.5 ms is below twice
+    per halving of dt (asserted: 3.4-4.6x from dt = 1 to 0.5 ms), and at 0.5 ms is below twice
     the error measured there (the bounds below)."""
     sol = solve_ivp_answer
     t = sol.t
@@ -304,6 +304,8 @@ def test_classical_lift_off_in_a_spherical_run():
                        "dt": 1e-4, "gravity": G, "duration": 0.3},
     }  # fmt: skip
     summary = cranedyn.simulate(data).summary()
+    # the girder's compliance (k / k_girder = 1e-6) delays lift-off by m g / (k_girder v),
+    # 8.2e-7 of the time (measured 8.1e-7); the bound is 2.5 times that
     assert summary["lift_off_time_s"] == pytest.approx(0.02 + (m * G / k - v * 0.01) / v, rel=2e-6)
     expected = std.lift_off_peak_force(m, G, k, v)
     assert summary["phi2_first_peak"] * m * G == pytest.approx(expected, rel=1e-5)
@@ -314,7 +316,7 @@ def test_classical_lift_off_in_a_spherical_run():
 def test_small_swings_are_two_planar_pendulums_of_the_stretched_length():
     """θx0 = 5 mrad, θ̇y0 = ω θy_a: to first order θx = θx0 cos ωt and θy = θy_a sin ωt with
     ω² = g / (l + m g / k), the rope's static stretch included (it moves ω by 0.65 % here).
-    Bound 2 % of the amplitude over 5 periods: the spherical pendulum's precession
+    Bound 2e-3 of θx0 over 5 periods (both planes): the spherical pendulum's precession
     (3/8) θx0 θy_a ω t = 1.5e-4 rad of phase and Newmark's (ω dt)²/12 ω t ~ 1e-5."""
     k = 1.0e6
     omega = np.sqrt(G / (CABLE + CRANE.m_p * G / k))
