@@ -359,9 +359,22 @@ class SweepStore:
         return {s: int(np.sum(self._status == s)) for s in (PENDING, DONE, FAILED)}
 
     # -- writing -------------------------------------------------------------------------
-    def _ensure_metric(self, name: str, kind: str | None = None) -> None:
-        if name in self.metrics:
+    def _ensure_metrics(self, names: Sequence[str], kinds: Mapping[str, str]) -> None:
+        """List the metrics ``names`` not yet in the store, creating their arrays (float64,
+        NaN where not written; ``kinds`` gives the ``value_kind`` of whole numbers and
+        booleans) in one round trip to zarr's I/O loop."""
+        new = [name for name in names if name not in self.metrics]
+        if not new:
             return
+        # An array made before a crash and not yet listed is only listed now.
+        existing = set(self.group.array_keys())
+        specs = {name: self._metric_attrs(name, kinds.get(name)) for name in new}
+        specs = {name: attrs for name, attrs in specs.items() if name not in existing}
+        self._arrays.update(self._create_metric_arrays(specs))
+        self.metrics.extend(new)
+
+    @staticmethod
+    def _metric_attrs(name: str, kind: str | None) -> dict[str, str]:
         unit = metric_unit(name)
         attrs = {"long_name": metric_long_name(name)}
         if unit:
@@ -369,19 +382,43 @@ class SweepStore:
         if kind:
             # stored as float64 (NaN for a failed case); exported as an integer or a boolean
             attrs["value_kind"] = kind
-        if name not in self.group:
-            self.group.create_array(
-                name,
-                shape=(self.n,),
-                chunks=(self.chunk,),
-                dtype="float64",
-                fill_value=np.nan,
-                dimension_names=("case",),
-                attributes=attrs,
-                # A chunk is a few numbers: compressing it costs more than it saves.
-                compressors=None,
-            )
-        self.metrics.append(name)
+        return attrs
+
+    def _create_metric_arrays(self, specs: Mapping[str, dict[str, str]]) -> dict[str, Any]:
+        """Create one metric array per ``name -> attributes``; their handles by name."""
+        settings = {
+            "shape": (self.n,),
+            "chunks": (self.chunk,),
+            "dtype": "float64",
+            "fill_value": np.nan,
+            "dimension_names": ("case",),
+            # A chunk is a few numbers: compressing it costs more than it saves.
+            "compressors": None,
+        }
+        try:
+            import zarr
+            from zarr.core.sync import sync
+
+            # Concurrently: one array's metadata is a file of its own, and a new store gets
+            # about 45 at its first write.
+            async def create_all() -> list[Any]:
+                import asyncio
+
+                group = self.group._async_group
+                return await asyncio.gather(
+                    *(
+                        group.create_array(name, attributes=attrs, **settings)
+                        for name, attrs in specs.items()
+                    )
+                )
+
+            made = [zarr.Array(a) for a in sync(create_all())]
+        except (ImportError, AttributeError):  # pragma: no cover - other zarr versions
+            made = [
+                self.group.create_array(name, attributes=attrs, **settings)
+                for name, attrs in specs.items()
+            ]
+        return {name: _writing(array) for name, array in zip(specs, made, strict=True)}
 
     def write(self, outcomes: Sequence[Mapping[str, Any]]) -> None:
         """Store finished cases: metrics and histories first, then error and status."""
@@ -400,11 +437,10 @@ class SweepStore:
             names.extend(k for k in o["metrics"] if k not in names)
             kinds.update(o.get("kinds", {}))
         known = len(self.metrics)
-        for name in names:
-            self._ensure_metric(name, kinds.get(name))
+        self._ensure_metrics(names, kinds)
         if len(self.metrics) > known:
             # Their order, once for all the new ones (an array made before a crash and not
-            # yet listed is found by _ensure_metric, and listed, at the next write).
+            # yet listed is found by _ensure_metrics, and listed, at the next write).
             self.group.attrs["metrics"] = self.metrics
             # New arrays: refresh the consolidated metadata, so that xr.open_zarr sees them
             # (cranedyn's own readers read the arrays' own metadata and never depend on it).
@@ -426,10 +462,7 @@ class SweepStore:
 
     def _array(self, name: str):
         if name not in self._arrays:
-            # A chunk of NaN (a metric no case of the chunk has) is written like any other:
-            # by default zarr deletes such a chunk's file instead, a stat and an unlink
-            # through its thread pool per array, which cost more than the write.
-            self._arrays[name] = self.group[name].with_config({"write_empty_chunks": True})
+            self._arrays[name] = _writing(self.group[name])
         return self._arrays[name]
 
     def _put(self, where: Any, data: Mapping[str, np.ndarray]) -> None:
@@ -457,6 +490,13 @@ class SweepStore:
                 array[where] = data[name]
             else:
                 array.oindex[where] = data[name]
+
+
+def _writing(array: Any) -> Any:
+    """``array`` set up for the store's writes: a chunk of NaN (a metric no case of the chunk
+    has) is written like any other; by default zarr deletes such a chunk's file instead, a
+    stat and an unlink through its thread pool per array, which cost more than the write."""
+    return array.with_config({"write_empty_chunks": True})
 
 
 def _consolidate(path: Path) -> None:
