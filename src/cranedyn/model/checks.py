@@ -63,6 +63,15 @@ def newmark_period_error(omega_dt, gamma: float = 0.5, beta: float = 0.25) -> np
 
 
 @functools.lru_cache(maxsize=256)
+def _period_errors(omega_dt: tuple[float, ...], gamma: float, beta: float) -> np.ndarray:
+    """:func:`newmark_period_error` at each Ω of ``omega_dt``, made once: the cases of a sweep
+    mostly share their girder modes, often their swing, and their step."""
+    errors = newmark_period_error(np.array(omega_dt), gamma, beta)
+    errors.flags.writeable = False  # shared by every caller
+    return errors
+
+
+@functools.lru_cache(maxsize=256)
 def largest_step(omega: float, accuracy: float, gamma: float, beta: float) -> float:
     """The largest Δt (s) for which the period error at ``omega`` (rad/s) is <= ``accuracy``."""
     # The error grows monotonically with Ω up to the loss of oscillation (below Ω = 2π, where
@@ -90,7 +99,7 @@ def time_step_warnings(scenario, dt: float | None = None) -> list[RunWarning]:
     if sim.model in ("pendulum", "elastic_pendulum"):
         # the swing's linear frequency on a rigid support; the girder barely changes it
         omega = math.sqrt(sim.gravity / scenario.payload.cable_length)
-        error = float(newmark_period_error(omega * dt, gamma, beta))
+        error = float(_period_errors((omega * dt,), gamma, beta)[0])
         if error > accuracy:
             out.append(
                 RunWarning(
@@ -120,7 +129,7 @@ def _modes_warning(code: str, kind: str, key: str, omega, dt: float, sim) -> lis
     at ``dt`` (s): the message names the resolved ones, ``simulation.<key>`` that keeps them and
     the dt that resolves them all; ``kind`` ("" or "lateral ") names the set."""
     accuracy, gamma, beta = sim.accuracy, sim.newmark_gamma, sim.newmark_beta
-    errors = newmark_period_error(omega * dt, gamma, beta)
+    errors = _period_errors(tuple((omega * dt).tolist()), gamma, beta)
     if errors[-1] <= accuracy:
         return []
     good = int(np.sum(errors <= accuracy))  # the error grows with the mode number

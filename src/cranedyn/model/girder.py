@@ -7,6 +7,7 @@ circular frequency ``ω_i = (iπ/L)² √(EI/ρA)``.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,11 +41,21 @@ class ModalGirder:
     def from_scenario(cls, scenario) -> ModalGirder:
         """The girder of a scenario, with the ratio of each mode from whichever damping the
         scenario gives (:mod:`cranedyn.scenario.damping`)."""
+        girder, n = scenario.girder, scenario.simulation.modes
+        if cls is ModalGirder:
+            try:
+                # A run asks for it several times (model, summary, warnings), and the cases
+                # of a sweep mostly share their girder: an immutable value, made once.
+                return _modal_girder(girder, n)
+            except TypeError:  # a girder section that cannot be hashed
+                pass
+        return cls._build(girder, n)
+
+    @classmethod
+    def _build(cls, g, n: int) -> ModalGirder:
         from ..scenario.damping import damping_ratios, modal_frequencies
 
-        g = scenario.girder
         rigidity, mu = g.youngs_modulus * g.second_moment, g.density * g.area
-        n = scenario.simulation.modes
         zeta = damping_ratios(g, modal_frequencies(g.length, rigidity, mu, n))
         return cls(g.length, rigidity, mu, n, tuple(float(z) for z in zeta))
 
@@ -106,3 +117,9 @@ class ModalGirder:
         """Modal coordinates (m) of static equilibrium under a point load ``force`` (N) at ``x``."""
         phi, _, _ = self.shapes(x)
         return phi * force / (self.modal_mass * self.omega**2)
+
+
+@functools.lru_cache(maxsize=64)
+def _modal_girder(girder, modes: int) -> ModalGirder:
+    """:meth:`ModalGirder.from_scenario` of a scenario's (frozen, hashable) girder section."""
+    return ModalGirder._build(girder, modes)
