@@ -432,9 +432,10 @@ class SweepStore:
         else:
             where = idx
 
-        names, kinds = [], {}
+        names: dict[str, None] = {}  # in the order they first appear
+        kinds: dict[str, str] = {}
         for o in outcomes:
-            names.extend(k for k in o["metrics"] if k not in names)
+            names.update(dict.fromkeys(o["metrics"]))
             kinds.update(o.get("kinds", {}))
         known = len(self.metrics)
         self._ensure_metrics(names, kinds)
@@ -445,10 +446,7 @@ class SweepStore:
             # New arrays: refresh the consolidated metadata, so that xr.open_zarr sees them
             # (cranedyn's own readers read the arrays' own metadata and never depend on it).
             _consolidate(self.path)
-        data = {
-            name: np.array([o["metrics"].get(name, np.nan) for o in outcomes], dtype=float)
-            for name in self.metrics
-        }
+        data = dict(zip(self.metrics, self._metric_columns(outcomes), strict=True))
         if self.time is not None:
             blank = np.full(len(self.time), np.nan)
             for name in self.histories:
@@ -459,6 +457,17 @@ class SweepStore:
         self._put(where, data)
         self._put(where, {"status": status})
         self._status[idx] = status
+
+    def _metric_columns(self, outcomes: Sequence[Mapping[str, Any]]) -> np.ndarray:
+        """The cases' metrics, shape (metric, case), in the order of :attr:`metrics`; NaN
+        where a case has none."""
+        order = self.metrics
+        rows = [
+            # A case's summary usually lists every metric, in the store's order.
+            list(m.values()) if list(m) == order else [m.get(name, np.nan) for name in order]
+            for m in (o["metrics"] for o in outcomes)
+        ]
+        return np.array(rows, dtype=float).reshape(len(outcomes), len(order)).T.copy()
 
     def _array(self, name: str):
         if name not in self._arrays:
