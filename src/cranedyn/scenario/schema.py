@@ -35,7 +35,11 @@ from ..motion.grid import MAX_STEPS
 
 PROFILES = ("constant", "ramp", "sine", "scurve", "uniform", "table", "none")
 MODELS = ("force", "mass", "pendulum", "elastic_pendulum")
-SHAPERS = ("none", "zv", "zvd", "zvdd", "ei")
+#: the anti-sway input shapers of a drive ([motion] and [bridge])
+ShaperName = Literal["none", "zv", "zvd", "zvdd", "ei"]
+SHAPERS = typing.get_args(ShaperName)
+#: the end conditions of a time table's cubic spline
+SplineEnds = Literal["clamped", "natural", "not-a-knot"]
 #: the profiles a single move of ``[[motion.moves]]`` may use
 MOVE_PROFILES = ("constant", "ramp", "sine", "scurve")
 #: EN 1993-1-9 detail categories: the stress range (MPa) a detail survives 2e6 times
@@ -236,7 +240,65 @@ def _not_zero(value: float | None) -> float | None:
     return value
 
 
-class Move(_Section):
+class _Travel(_Section):
+    """A section that describes a drive's travel (a move, the trolley's ``[motion]``, the
+    ``[bridge]``): its ``distance`` may be negative but never 0."""
+
+    # check_fields=False: the field is declared by each subclass, in that section's key order
+    @field_validator("distance", check_fields=False)
+    @classmethod
+    def _distance_is_not_zero(cls, value: float | None) -> float | None:
+        return _not_zero(value)
+
+
+# -- keys of a drive's profile that [motion] (the trolley) and [bridge] share ------------------
+# One definition each (default, unit, rule, description); a factory rather than a shared base
+# class because a base's fields would come first, and the order of a section's keys is part of
+# its error messages ("allowed here: ...") and of the JSON schema.
+
+
+def _accel_time() -> Any:
+    return _field(None, "s", "duration of the acceleration phase", gt=0)
+
+
+def _times() -> Any:
+    return _field(None, "s", "inline time table: times")
+
+
+def _spline() -> Any:
+    return _field(
+        "clamped", "-", "end conditions of the table's cubic spline (clamped: at rest at both ends)"
+    )
+
+
+def _shaper(profile: str) -> Any:
+    """``profile``: whose profile the shaper shapes, for the description."""
+    return _field("none", "-", f"anti-sway input shaper convolved with {profile}")
+
+
+def _shaper_damping() -> Any:
+    return _field(0.0, "1", "damping ratio the shaper is designed for", ge=0, lt=1)
+
+
+def _shaper_frequency() -> Any:
+    return _field(
+        None, "rad/s", "swing frequency the shaper cancels (default sqrt(g / cable_length))", gt=0
+    )
+
+
+def _shaper_tolerance() -> Any:
+    return _field(
+        0.05, "1", "EI shaper: residual fraction tolerated at the design frequency", gt=0, lt=1
+    )
+
+
+def _shaper_cable_range() -> Any:
+    return _field(
+        None, "m", "design the shaper for this range of cable lengths [shortest, longest]"
+    )
+
+
+class Move(_Travel):
     """One move of a ``[[motion.moves]]`` sequence: from rest to rest, then a rest."""
 
     profile: Literal["constant", "ramp", "sine", "scurve"] = _field(
@@ -244,18 +306,13 @@ class Move(_Section):
     )
     distance: float = _field(..., "m", "travel of this move (negative: toward x = 0), not 0")
     max_speed: float = _field(..., "m/s", "cruise speed", gt=0)
-    accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
+    accel_time: float | None = _accel_time()
     max_accel: float | None = _field(None, "m/s^2", "acceleration limit (scurve)", gt=0)
     max_jerk: float | None = _field(None, "m/s^3", "jerk limit (scurve)", gt=0)
     dwell: float = _field(0.0, "s", "rest after this move, before the next one starts", ge=0)
 
-    @field_validator("distance")
-    @classmethod
-    def _distance_is_not_zero(cls, value: float) -> float:
-        return _not_zero(value)
 
-
-class Motion(_Section):
+class Motion(_Travel):
     """The prescribed trolley motion."""
 
     profile: Literal["constant", "ramp", "sine", "scurve", "uniform", "table", "none"] = _field(
@@ -263,7 +320,7 @@ class Motion(_Section):
     )
     start: float | None = _field(None, "m", "trolley position at t = 0 (default 0)", ge=0)
     max_speed: float | None = _field(None, "m/s", "cruise speed (the speed, for uniform)", gt=0)
-    accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
+    accel_time: float | None = _accel_time()
     max_accel: float | None = _field(
         None, "m/s^2", "acceleration limit of the scurve profile", gt=0
     )
@@ -275,32 +332,17 @@ class Motion(_Section):
         None, "-", "a sequence of moves ([[motion.moves]]) instead of one profile"
     )
     file: str | None = _field(None, "-", "CSV time table with columns time (s), position (m)")
-    times: tuple[_Number, ...] | None = _field(None, "s", "inline time table: times")
+    times: tuple[_Number, ...] | None = _times()
     positions: tuple[_Number, ...] | None = _field(None, "m", "inline time table: positions")
-    spline: Literal["clamped", "natural", "not-a-knot"] = _field(
-        "clamped", "-", "end conditions of the table's cubic spline (clamped: at rest at both ends)"
-    )
-    shaper: Literal["none", "zv", "zvd", "zvdd", "ei"] = _field(
-        "none", "-", "anti-sway input shaper convolved with the profile"
-    )
-    shaper_damping: float = _field(0.0, "1", "damping ratio the shaper is designed for", ge=0, lt=1)
-    shaper_frequency: float | None = _field(
-        None, "rad/s", "swing frequency the shaper cancels (default sqrt(g / cable_length))", gt=0
-    )
-    shaper_tolerance: float = _field(
-        0.05, "1", "EI shaper: residual fraction tolerated at the design frequency", gt=0, lt=1
-    )
-    shaper_cable_range: tuple[_Number, _Number] | None = _field(
-        None, "m", "design the shaper for this range of cable lengths [shortest, longest]"
-    )
-
-    @field_validator("distance")
-    @classmethod
-    def _distance_is_not_zero(cls, value: float | None) -> float | None:
-        return _not_zero(value)
+    spline: SplineEnds = _spline()
+    shaper: ShaperName = _shaper("the profile")
+    shaper_damping: float = _shaper_damping()
+    shaper_frequency: float | None = _shaper_frequency()
+    shaper_tolerance: float = _shaper_tolerance()
+    shaper_cable_range: tuple[_Number, _Number] | None = _shaper_cable_range()
 
 
-class Bridge(_Section):
+class Bridge(_Travel):
     """The bridge's travel along the runway (y), carrying the girder: the profiles and shapers
     of ``[motion]``, or a time table."""
 
@@ -308,38 +350,23 @@ class Bridge(_Section):
         "constant", "-", "acceleration profile of the bridge"
     )
     max_speed: float | None = _field(None, "m/s", "bridge cruise speed", gt=0)
-    accel_time: float | None = _field(None, "s", "duration of the acceleration phase", gt=0)
+    accel_time: float | None = _accel_time()
     max_accel: float | None = _field(None, "m/s^2", "acceleration limit (scurve)", gt=0)
     max_jerk: float | None = _field(None, "m/s^3", "jerk limit (scurve)", gt=0)
     distance: float | None = _field(
         None, "m", "bridge travel along the runway (negative: toward -y), not 0"
     )
     start_time: float = _field(0.0, "s", "time the bridge starts to move", ge=0)
-    times: tuple[_Number, ...] | None = _field(None, "s", "inline time table: times")
+    times: tuple[_Number, ...] | None = _times()
     positions: tuple[_Number, ...] | None = _field(
         None, "m", "inline time table: bridge positions along the runway (>= 0)"
     )
-    spline: Literal["clamped", "natural", "not-a-knot"] = _field(
-        "clamped", "-", "end conditions of the table's cubic spline (clamped: at rest at both ends)"
-    )
-    shaper: Literal["none", "zv", "zvd", "zvdd", "ei"] = _field(
-        "none", "-", "anti-sway input shaper convolved with the bridge's profile"
-    )
-    shaper_damping: float = _field(0.0, "1", "damping ratio the shaper is designed for", ge=0, lt=1)
-    shaper_frequency: float | None = _field(
-        None, "rad/s", "swing frequency the shaper cancels (default sqrt(g / cable_length))", gt=0
-    )
-    shaper_tolerance: float = _field(
-        0.05, "1", "EI shaper: residual fraction tolerated at the design frequency", gt=0, lt=1
-    )
-    shaper_cable_range: tuple[_Number, _Number] | None = _field(
-        None, "m", "design the shaper for this range of cable lengths [shortest, longest]"
-    )
-
-    @field_validator("distance")
-    @classmethod
-    def _distance_is_not_zero(cls, value: float | None) -> float | None:
-        return _not_zero(value)
+    spline: SplineEnds = _spline()
+    shaper: ShaperName = _shaper("the bridge's profile")
+    shaper_damping: float = _shaper_damping()
+    shaper_frequency: float | None = _shaper_frequency()
+    shaper_tolerance: float = _shaper_tolerance()
+    shaper_cable_range: tuple[_Number, _Number] | None = _shaper_cable_range()
 
     @property
     def travels(self) -> bool:
