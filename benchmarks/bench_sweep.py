@@ -50,7 +50,8 @@ sample of 40 cases), wall-time overheads, and the cases' CPU as ``run_sweep`` re
 
 ``--inject-overhead-ms X`` burns X ms of CPU per case (a busy loop, no sleep) inside the
 sweep's task function on the workers, by wrapping it there: the breakdown should put X ms more
-a case into the cases' Python, and the total should rise by X / (kernel ms a case).
+a case into the cases' Python, and the total should rise by X / (kernel ms a case). (The
+burn is outside ``run_batch``'s own clock: the older ``cpu_workers_other_s`` counts it.)
 """
 
 from __future__ import annotations
@@ -373,6 +374,8 @@ def main() -> None:
         with local_cluster(args.workers) as cluster, Client(cluster) as client:
             client.run(_warm_up_worker)
             startup = time.perf_counter() - t0
+            if len(client.scheduler_info()["workers"]) != args.workers:
+                raise SystemExit(f"bench_sweep: the cluster has not {args.workers} workers")
             before = _rounds(client, round_cases, batch, args.rounds, 0)
             client.run(_install_probes, args.inject_overhead_ms * 1e-3)
             modules = {"client": _modules(), "workers": client.run(_modules)}
