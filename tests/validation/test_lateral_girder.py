@@ -503,3 +503,28 @@ def test_simulate_many_mixes_rigid_and_lateral_cases():
             got.lateral_midspan_deflection, alone.lateral_midspan_deflection
         )
         assert got.summary() == alone.summary()
+
+
+def test_a_trolley_off_the_span_loads_no_lateral_mode():
+    """A ``uniform`` trolley move leaves the 12 m span at 2.5 s, before the bridge starts at
+    3 s (θy = 0 until then: nothing pushes the girder sideways while the trolley is on it):
+    from then on only the girder's own inertia −ρA Ÿ loads it, which has no even
+    component (∫ψ₂ dx = 0), so the second lateral mode stays exactly 0 on both integrators,
+    while the trolley's horizontal force (T sin θy − m_c Ÿ, not zeroed off the span) is
+    kilonewtons; H applied there through sin(2πx/L), x > L, would move the mode."""
+    data = _with(
+        {
+            **LATERAL,
+            "motion": {"profile": "uniform", "start": 10.0, "max_speed": 0.8, "distance": 20.0},
+            "bridge": {**SPATIAL["bridge"], "start_time": 3.0},
+            "payload": {"initial_angle_y": 0.0, "initial_rate_y": 0.0},  # θy = 0 until 3 s
+        }
+    )
+    for integrator in ("kernel", "reference"):
+        data["simulation"]["integrator"] = integrator
+        model, drive, u0, v0, settings, _ = prepare(cranedyn.load_scenario(data))
+        traj = INTEGRATORS[integrator](model, drive, u0, v0, settings)
+        assert np.all(traj.u[:, model.N + 3] == 0.0), integrator  # r₂
+        assert np.max(np.abs(traj.u[drive.t > 3.0, model.N + 2])) > 1e-3  # r₁ does move
+    run = cranedyn.simulate(data)
+    assert np.max(np.abs(run.lateral_wheel_force[run.time > 3.0])) > 1e3
