@@ -30,9 +30,9 @@ def _spoilt(section: str, key: str, value) -> dict:
     return data
 
 
-def _table_bridge(positions) -> dict:
+def _table_bridge(positions, times=(0.0, 5.0, 10.0), **keys) -> dict:
     data = copy.deepcopy(SPATIAL)
-    data["bridge"] = {"profile": "table", "times": [0.0, 5.0, 10.0], "positions": positions}
+    data["bridge"] = {"profile": "table", "times": list(times), "positions": positions, **keys}
     return data
 
 
@@ -60,6 +60,12 @@ CASES = [
     (_table_bridge([0.0, -2.0, -3.0]), ["bridge.times/positions", "-2.0", "must be >= 0",
                                         "unit: m"]),
     (_table_bridge([0.0, 2.0, math.nan]), ["bridge.positions", "nan", "finite", "unit: m"]),
+    # a natural spline that arrives at rest with speed would stop the bridge dead (the trolley
+    # moves on past the table's last row), or start it with a jump at 1 s
+    (_table_bridge([0.0, 2.0, 3.0], spline="natural"), ["bridge.spline = 'natural'", "t = 10 s",
+                                                        "0.15 m/s", "'clamped'"]),
+    (_table_bridge([0.0, 2.0, 3.0], (1.0, 5.0, 10.0), spline="natural"),
+     ["bridge.spline = 'natural'", "t = 1 s", "the bridge rests", "(unit: m/s)"]),
     (_spoilt("girder", "lateral_second_moment", -0.08), ["girder.lateral_second_moment = -0.08",
                                                          "> 0", "unit: m^4"]),
     (_spoilt("girder", "lateral_section_modulus", 0.0), ["girder.lateral_section_modulus = 0.0",

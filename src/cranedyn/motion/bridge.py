@@ -19,10 +19,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .build import single_move, trolley_motion
+from .build import run_duration, single_move, trolley_motion
 from .profiles import Kinematics, TrolleyMotion
 from .shapers import ShapedMotion, design_frequency, shaped_motion
-from .tables import check_table, table_motion
+from .tables import check_rest_edges, check_table, table_motion
 
 if TYPE_CHECKING:
     from ..scenario import Scenario
@@ -87,4 +87,13 @@ def crane_motion(scenario: Scenario) -> TrolleyMotion:
     or, with a ``[bridge]`` section, a :class:`CraneMotion` of both axes."""
     trolley = trolley_motion(scenario)
     bridge = bridge_motion(scenario)
-    return trolley if bridge is None else CraneMotion(trolley, bridge)
+    if bridge is None:
+        return trolley
+    motion = CraneMotion(trolley, bridge)
+    if scenario.bridge.profile == "table":
+        # as the trolley's table: the bridge may not arrive at rest with speed, when the run
+        # goes on past its last row (a duration, or the trolley or the hoist moving longer)
+        end = run_duration(scenario, motion)
+        ends_later = end is not None and end > float(bridge.times[-1])
+        check_rest_edges(bridge, "bridge.spline", "the bridge", ends_later)
+    return motion

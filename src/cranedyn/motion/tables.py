@@ -191,18 +191,26 @@ def _check_table_path(motion: TableMotion, span: float, where: str, duration: fl
             f"which is not allowed: the path must stay on the span [0, {span:g}] (unit: m); add "
             "rows where it overshoots"
         )
-    # The trolley rests before the first and after the last row; arriving there with speed
-    # would stop it dead (an unbounded acceleration).
+    ends_later = duration is not None and duration > float(motion.times[-1])
+    check_rest_edges(motion, "motion.spline", "the trolley", ends_later)
+
+
+def check_rest_edges(motion: TableMotion, key: str, mover: str, ends_later: bool) -> None:
+    """A table's mover rests before the first and after the last row: arriving there with
+    speed would stop it dead (a jump in speed, an unbounded acceleration that no step sees).
+    The start at t = 0 may have speed (nothing comes before it); the end is checked when the
+    run may go on past the last row (``ends_later``: a duration is given, or another axis
+    may move longer); a run that ends at or before it never sees the stop."""
     t0, t1 = float(motion.times[0]), float(motion.times[-1])
     edges = [t0] if t0 > 0 else []
-    if duration is not None and duration > t1:
+    if ends_later:
         edges.append(t1)
     scale = max(float(np.ptp(motion.positions)) / (t1 - t0), 1e-300)
     for edge in edges:
         speed = float(motion._v(edge))
         if abs(speed) > 1e-9 * scale:
             raise ScenarioError(
-                f"motion.spline = '{motion.spline}' is not allowed for this table: the spline's "
-                f"speed at t = {edge:.6g} s is {speed:.3g} m/s, but the trolley rests before the "
+                f"{key} = '{motion.spline}' is not allowed for this table: the spline's "
+                f"speed at t = {edge:.6g} s is {speed:.3g} m/s, but {mover} rests before the "
                 "first and after the last row; use spline = 'clamped' (unit: m/s)"
             )
