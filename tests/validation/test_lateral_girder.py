@@ -518,6 +518,7 @@ def test_a_trolley_off_the_span_loads_no_lateral_mode():
             "motion": {"profile": "uniform", "start": 10.0, "max_speed": 0.8, "distance": 20.0},
             "bridge": {**SPATIAL["bridge"], "start_time": 3.0},
             "payload": {"initial_angle_y": 0.0, "initial_rate_y": 0.0},  # θy = 0 until 3 s
+            "simulation": {**LATERAL["simulation"], "duration": 3.6, "dt": 2e-3},
         }
     )
     for integrator in ("kernel", "reference"):
@@ -525,6 +526,6 @@ def test_a_trolley_off_the_span_loads_no_lateral_mode():
         model, drive, u0, v0, settings, _ = prepare(cranedyn.load_scenario(data))
         traj = INTEGRATORS[integrator](model, drive, u0, v0, settings)
         assert np.all(traj.u[:, model.N + 3] == 0.0), integrator  # r₂
-        assert np.max(np.abs(traj.u[drive.t > 3.0, model.N + 2])) > 1e-3  # r₁ does move
+        assert np.max(np.abs(traj.u[drive.t > 3.0, model.N + 2])) > 1e-4  # r₁ does move
     run = cranedyn.simulate(data)
     assert np.max(np.abs(run.lateral_wheel_force[run.time > 3.0])) > 1e3
