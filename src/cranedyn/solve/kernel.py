@@ -173,13 +173,26 @@ EXTREME_KEYS = (*STEP_EXTREMES, *SPATIAL_EXTREMES)
 #: test) instead of raising; and only the fast-math flags that let LLVM reorder and vectorise
 #: the O(N) sums and fuse multiply-adds (~25 % faster, round-off level changes). The others
 #: ("nnan", "ninf", "nsz", "arcp") are left out: with them an overflowing run was no longer
-#: reported as diverged at the same step as the reference.
+#: reported as diverged at the same step as the reference. Every option numba would otherwise
+#: inherit from a compiled caller (fastmath, error_model, forceinline) is said explicitly.
 _JIT = {
     "cache": True,
     "error_model": "numpy",
     "fastmath": {"reassoc", "contract"},
+    "forceinline": False,
 }
-#: the blocks and the loop's helpers: copied into ``_run`` (no call, no reference counting)
+#: the blocks and the loop's helpers, inlined by LLVM into every compiled caller, so that no
+#: call to them is left. numba compiles each function into a library of its own and gives
+#: every caller a copy of each callee, optimised again with the caller; with "reassoc" and
+#: "contract" the copy may sum or fuse in another order than the callee's own library. A call
+#: left in the caller ran the callee's own library in a process that had compiled it, but the
+#: caller's copy in one that loaded the caller from numba's cache: the elastic rope's runs
+#: differed in the last bits between a fresh compile and the cache
+#: (benchmarks/fresh_vs_cached.py; tests/test_jit_options.py keeps every fast-math callee
+#: inlined).
+_HELPER = {**_JIT, "forceinline": True}
+#: the blocks' dispatchers and the loop's array helpers: numba copies their code into the
+#: caller's before compiling it (no call, no reference counting)
 _INLINE = {**_JIT, "inline": "always"}
 
 #: clears a double's sign bit in its int64 bit pattern (|x| for the Newton test's maxima)
@@ -226,38 +239,38 @@ Z4 = (0.0,) * MAX_BLOCK
 Z44 = (Z4,) * MAX_BLOCK
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _payload_mass(dv, par):
     """The payload mass left after any release (kg): ``m_p − released``."""
     return par[P_MP] - dv[D_RELEASED]
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _force_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     return (par[P_MC] + _payload_mass(dv, par)) * par[P_G], 0.0, Z4, Z4, Z4, Z44
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _force_outputs(w_dd, dv, y, yd, ydd, par):
     mp = _payload_mass(dv, par)
     m, g = par[P_MC] + mp, par[P_G]
     return 0.0, 0.0, m * g, mp * g, m * dv[D_A], par[P_L] + dv[D_DL]
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _mass_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     m = par[P_MC] + _payload_mass(dv, par)
     return m * (par[P_G] - w_dd), m, Z4, Z4, Z4, Z44
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _mass_outputs(w_dd, dv, y, yd, ydd, par):
     mp = _payload_mass(dv, par)
     m, g = par[P_MC] + mp, par[P_G]
     return 0.0, 0.0, m * (g - w_dd), mp * (g - w_dd), m * dv[D_A], par[P_L] + dv[D_DL]
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _pendulum_state(w_dd, dv, y, yd, ydd, par):
     """The pendulum's inputs and state at one step: ``(m_c, g, m_p, a, l, l̇, l̈, θ, θ̇, θ̈,
     sinθ, cosθ, P)`` with P the wheel load (payloads.PendulumBlock.load)."""
@@ -270,7 +283,7 @@ def _pendulum_state(w_dd, dv, y, yd, ydd, par):
     return mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.PendulumBlock, written for the single unknown θ, with the hoist's l(t).
     mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(w_dd, dv, y, yd, ydd, par)
@@ -292,14 +305,14 @@ def _pendulum_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     )
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _pendulum_outputs(w_dd, dv, y, yd, ydd, par):
     mc, g, mp, a, l, ld, ldd, th, thd, thdd, s, c, load = _pendulum_state(w_dd, dv, y, yd, ydd, par)
     tension = mp * (g * c - a * s - w_dd * c + l * thd**2 - ldd)
     return th, thd, load, tension, mc * a - tension * s, l * c
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _rope_spring(dv, par, l):
     """The rope's effective stiffness k (N/m) and damping c (N s/m) in the step: n EA / l (or
     the fixed k) and c while taut, both 0 while slack."""
@@ -308,7 +321,7 @@ def _rope_spring(dv, par, l):
     return taut * k, taut * par[P_CR]
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _elastic_state(w_dd, dv, y, yd, ydd, par):
     """The elastic rope's inputs and state at one step: ``(m_c, g, m_p, a, k, c, s, θ, ṡ, θ̇,
     θ̈, ρ, ρ̇, ρ̈, sinθ, cosθ, P)`` with k, c the rope's in the step (0 while slack) and P the
@@ -329,7 +342,7 @@ def _elastic_state(w_dd, dv, y, yd, ydd, par):
     return mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.ElasticRopeBlock for the unknowns (s, θ), with the hoist's l(t), the slack
     # rope and the grounded load.
@@ -371,7 +384,7 @@ def _elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     )
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _elastic_outputs(w_dd, dv, y, yd, ydd, par):
     mc, g, mp, a, kr, cr, st, th, std, thd, thdd, rho, rhod, rhodd, s, c, load = _elastic_state(
         w_dd, dv, y, yd, ydd, par
@@ -380,7 +393,7 @@ def _elastic_outputs(w_dd, dv, y, yd, ydd, par):
     return th, thd, load, tension, mc * a - tension * s, rho * c
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _elastic_events(w_dd, dv, y, yd, ydd, par):
     """payloads.ElasticRopeBlock.events: (largest event function, its index)."""
     mp = _payload_mass(dv, par)
@@ -396,7 +409,7 @@ def _elastic_events(w_dd, dv, y, yd, ydd, par):
     return best, which
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_state(w_dd, dv, y, yd, ydd, par):
     """The spherical block's inputs at one step: ``(m_c, m_p, l, l̇, l̈, a, b, G, sinθx,
     cosθx, sinθy, cosθy, θ̇x, θ̇y, θ̈x, θ̈y, P)`` with ``G = g − Ẅ`` and P the wheel load
@@ -413,7 +426,7 @@ def _spherical_state(w_dd, dv, y, yd, ydd, par):
     return mc, mp, l, ld, ldd, a, b, grav, sx, cx, sy, cy, dx, dy, ax, ay, load
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.SphericalPendulumBlock for the unknowns (θx, θy), with the hoist's l(t).
     mc, mp, l, ld, ldd, a, b, grav, sx, cx, sy, cy, dx, dy, ax, ay, load = _spherical_state(
@@ -474,7 +487,7 @@ def _spherical_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     )
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_outputs(w_dd, dv, y, yd, ydd, par):
     mc, mp, l, ld, ldd, a, b, grav, sx, cx, sy, cy, dx, dy, ax, ay, load = _spherical_state(
         w_dd, dv, y, yd, ydd, par
@@ -484,7 +497,7 @@ def _spherical_outputs(w_dd, dv, y, yd, ydd, par):
     return y[0], dx, load, rope, mc * a - rope * sx * cy, l * cx * cy
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_elastic_state(w_dd, dv, y, yd, ydd, par):
     """The spherical elastic rope's inputs and state at one step: ``(m_c, m_p, g, a, b, k, c,
     ρ, ρ̇, ρ̈, (s_x, c_x, s_y, c_y), (θ̇x, θ̇y, θ̈x, θ̈y), P)`` with k, c the rope's in the
@@ -505,7 +518,7 @@ def _spherical_elastic_state(w_dd, dv, y, yd, ydd, par):
     return mc, mp, g, a, b, kr, cr, rho, rhod, rhodd, (sx, cx, sy, cy), (dx, dy, ax, ay), load
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.SphericalElasticRopeBlock for the unknowns (s, θx, θy), with the hoist's l(t),
     # the slack rope and the grounded load.
@@ -582,7 +595,7 @@ def _spherical_elastic_terms(w_dd, dv, y, yd, ydd, gdt, bdt2, par):
     )
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_elastic_outputs(w_dd, dv, y, yd, ydd, par):
     mc, mp, g, a, b, kr, cr, rho, rhod, rhodd, trig, rates, load = _spherical_elastic_state(
         w_dd, dv, y, yd, ydd, par
@@ -641,7 +654,7 @@ def _events(model, w_dd, dv, y, yd, ydd, par):
 # (_with_lateral). ``_lateral_terms`` returns ``(H, α_l, e_l, f_l)``: α_l = −∂H/∂b,
 # e_l[j] = −dH/dy_j (the Newmark weights as in ``_terms``), f_l[i] = ∂r_i/∂b. Only the spherical
 # block swings across the girder (the scenario allows lateral modes with it alone).
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par):
     # model.lateral.lateral_wheel_force and lateral_partials, with the hoist's l(t)
     mp = _payload_mass(dv, par)
@@ -659,7 +672,7 @@ def _spherical_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par):
     return force, m, (0.0, e2, 0.0, 0.0), (0.0, k * cy, 0.0, 0.0)
 
 
-@njit(**_JIT)
+@njit(**_HELPER)
 def _spherical_elastic_lateral_terms(dv, y, yd, ydd, gdt, bdt2, par):
     # payloads.SphericalElasticRopeBlock.lateral_force and lateral_partials
     mc, b = par[P_MC], dv[D_YDD]
@@ -759,7 +772,7 @@ def _unknowns(w, n, nb):
 
 
 # -- the girder loop ------------------------------------------------------------------------
-@njit(**_JIT)
+@njit(**_HELPER)
 def _border_elimination(nb, s, sigma, rho, r, e, f, d):
     """:func:`_border_solve` for four unknowns: Gaussian elimination with partial
     pivoting. A call of its own, with its own work array: only blocks that large pay for it."""
@@ -1441,6 +1454,15 @@ def _new_extremes() -> np.ndarray:
     return e
 
 
+#: ``_run`` as ``_run_case`` calls it: inlined (see ``_HELPER``; numba cannot inline a call of
+#: more than 30 arguments itself), with no Python entry of its own, and not cached on its own:
+#: its entries would share ``_run``'s cache file and signatures but not its options, which
+#: numba's cache key leaves out. ``_run_case``'s cache entry holds it.
+_run_inline = njit(
+    **{**_HELPER, "cache": False, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+)(_run.py_func)
+
+
 @njit(**_JIT)
 def _run_case(
     block, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span, lat,
@@ -1479,7 +1501,7 @@ def _run_case(
         if stop_row > last_row and tc[size] >= threshold:
             stop_row = lo + np.searchsorted(tc, threshold)
         iterations[:size] = 0
-        _run(
+        _run_inline(
             block, nb, linear, par, tz, w2, k, s_mid, c_mid, c_static, span, lat,
             tc, ds[:size], de[:size], on_span[:size], restart[:size],
             lo, last_row, every, stop_row, gamma, beta, tol, max_iter, NO_EVENTS, 0,
