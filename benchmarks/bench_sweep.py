@@ -494,6 +494,9 @@ def main() -> None:
         # the total against the compiled calls as the sweep makes them (kernel + in-call
         # sampling, timed during the sweep): no baseline from another moment in it
         "overhead_vs_worker_compiled_call_cpu": sweep_cpu / compiled_cpu - 1.0,
+        # what an injected cost adds to one for one: every sweep process's CPU beyond the
+        # compiled calls, a case
+        "cpu_outside_compiled_calls_s_per_case": (sweep_cpu - compiled_cpu) / n,
         "inject_overhead_ms": args.inject_overhead_ms,
         "modules_imported_during_sweep": new_modules,
         "load_averages_start": list(load_start),
