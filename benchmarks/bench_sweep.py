@@ -43,10 +43,12 @@ Excluded and reported apart: the cluster's start-up (``cluster_startup_s``: the 
 processes, loading the compiled kernel, one short warm-up case through the task function, so
 that the workers import ``cranedyn.sweep.run`` then); and one-time imports in this process of
 the store's libraries (xarray, zarr, and dask.array, which xarray imports when the store's
-first Dataset is made: 0.3-0.5 s of CPU once per process). The modules first imported during
-the sweep are listed (``modules_imported_during_sweep``), to show that no other one-time
-import is counted. The older measures stay: the kernel and ``simulate`` in this process (a
-sample of 40 cases), wall-time overheads, and the cases' CPU as ``run_sweep`` reports it.
+first Dataset is made: 0.3-0.5 s of CPU once per process) and of ``cranedyn.sweep.store``.
+The modules first imported during the sweep are listed (``modules_imported_during_sweep``):
+what one-time import is still counted (on 2026-12-15 only pandas' lazy
+``pyarrow.pandas_compat`` in the client, about 1 ms). The older measures stay: the kernel
+and ``simulate`` in this process (a sample of 40 cases), wall-time overheads, and the cases'
+CPU as ``run_sweep`` reports it.
 
 ``--inject-overhead-ms X`` burns X ms of CPU per case (a busy loop, no sleep) inside the
 sweep's task function on the workers, by wrapping it there: the breakdown should put X ms more
