@@ -15,6 +15,7 @@ import math
 import numpy as np
 import pytest
 from PIL import Image
+from spatial_cranes import HOISTING_PENDULUM, merged
 
 import cranedyn
 from cranedyn.cli import main
@@ -145,15 +146,10 @@ def test_animation_draws_the_hoisted_rope_at_its_length():
     """A hoist reels in 4 m of a 20 m rope: each frame's cable, trolley to payload, is the
     run's own ``rope_length`` at that row (the swing scale turns the rope, it does not
     stretch it)."""
-    data = {
-        "girder": {"length": 20.0, "youngs_modulus": 2.1e11, "density": 7850.0, "area": 0.02,
-                   "second_moment": 8.0e3},
-        "trolley": {"mass": 5000.0},
-        "payload": {"mass": 10000.0, "cable_length": 20.0, "initial_angle": 0.05},
-        "motion": {"profile": "none", "start": 10.0},
+    data = merged(HOISTING_PENDULUM, {
         "hoist": {"profile": "constant", "speed": 0.5, "accel_time": 1.0, "distance": 4.0},
         "simulation": {"modes": 1, "dt": 0.02, "duration": 12.0, "integrator": "reference"},
-    }  # fmt: skip
+    })  # fmt: skip
     run = cranedyn.simulate(data)
     fig, draw, count, _ = build_scene(run, frames=4)
     (cable,) = [ln for ln in fig.axes[0].lines if ln.get_color() == "0.3"]

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from hoist_work import hoist_work
+from spatial_cranes import HOISTING_PENDULUM, merged
 
 import cranedyn
 from cranedyn.model.drive import D_LD
@@ -22,18 +23,13 @@ G = 9.81
 
 def hoisting_pendulum(**changes) -> cranedyn.Scenario:
     """A 5 t trolley at midspan with a 10 t pendulum swinging at 0.05 rad on a 20 m rope; a
-    rigid girder (k_girder / (m g / l) > 1e8) with one mode."""
-    data = {
-        "girder": {"length": 20.0, "youngs_modulus": 2.1e11, "density": 7850.0, "area": 0.02,
-                   "second_moment": 8.0e3},
-        "trolley": {"mass": 5000.0},
-        "payload": {"mass": 10000.0, "cable_length": 20.0, "initial_angle": 0.05},
-        "motion": {"profile": "none", "start": 10.0},
+    rigid girder (k_girder / (m g / l) > 1e8) with one mode (tests/spatial_cranes.py)."""
+    data = merged(HOISTING_PENDULUM, {
         "hoist": {"profile": "constant", "speed": 0.005, "accel_time": 1.0, "distance": 10.0,
                   "start_time": 30.0},
         "simulation": {"model": "pendulum", "modes": 1, "dt": 0.01, "gravity": G,
                        "duration": 2080.0},
-    }  # fmt: skip
+    })  # fmt: skip
     scenario = cranedyn.load_scenario(data)
     return scenario.replace(changes) if changes else scenario
 

@@ -9,27 +9,22 @@ kernel against the reference integrator.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
+import functools
 
 import numpy as np
 import pytest
 import spatial_reference as ref
+from spatial_cranes import BASE, CABLE, CRANE, GIRDER_31M, LATERAL, SPATIAL, merged
 
 import cranedyn
 from cranedyn.errors import ScenarioError
 from cranedyn.solve.simulate import INTEGRATORS, prepare
 
 G = 9.81
-# a 31 m girder (docs/model.md's example section), laterally a quarter as stiff as vertically
-GIRDER = {
-    "length": 31.0,
-    "youngs_modulus": 2.06e11,
-    "density": 7850.0,
-    "area": 0.24,
-    "second_moment": 0.3238,
-    "lateral_second_moment": 0.08,
-}
+# the 31 m girder of tests/spatial_cranes.py (docs/model.md's example section), laterally a
+# quarter as stiff as vertically
+GIRDER = {**GIRDER_31M, "lateral_second_moment": 0.08}
 M_C, M_P, L_CABLE = 8.0e3, 3.0e4, 10.0
 
 
@@ -288,38 +283,9 @@ def test_bridge_drive_force_carries_the_lateral_vibration():
     )
 
 
-# The both-axes case of test_spatial_moves.py, on a girder that also bends sideways.
-CRANE = ref.Crane(
-    L=12.0, E=2.1e11, rho=7850.0, A=0.02, I=2e-4, I_z=1e-4, m_c=2000.0, m_p=8000.0, g=9.81
-)
-CABLE = 6.0
-BASE = {
-    "girder": {"length": CRANE.L, "youngs_modulus": CRANE.E, "density": CRANE.rho,
-               "area": CRANE.A, "second_moment": CRANE.I},
-    "trolley": {"mass": CRANE.m_c},
-    "payload": {"mass": CRANE.m_p, "cable_length": CABLE, "initial_angle": 0.05},
-    "motion": {"profile": "constant", "start": 2.0, "max_speed": 0.8, "accel_time": 2.0,
-               "distance": 8.0},
-    "simulation": {"modes": 2, "dt": 1e-3, "duration": 6.0, "initial_girder": "rest"},
-}  # fmt: skip
-SPATIAL = {
-    "simulation": {"swing": "spherical"},
-    "payload": {"initial_angle_y": -0.04, "initial_rate_y": 0.02},
-    "bridge": {"profile": "constant", "max_speed": 0.6, "accel_time": 1.5, "distance": 2.4,
-               "start_time": 0.5},
-}  # fmt: skip
-LATERAL = {
-    **SPATIAL,
-    "girder": {"lateral_second_moment": CRANE.I_z},
-    "simulation": {"swing": "spherical", "lateral_modes": 2},
-}
-
-
-def _with(changes: dict) -> dict:
-    out = copy.deepcopy(BASE)
-    for section, keys in changes.items():
-        out.setdefault(section, {}).update(keys)
-    return out
+# The both-axes case of test_spatial_moves.py, on a girder that also bends sideways: the 12 m
+# crane of tests/spatial_cranes.py, changed section by section.
+_with = functools.partial(merged, BASE)
 
 
 def test_kernel_equals_reference():

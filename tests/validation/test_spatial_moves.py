@@ -8,57 +8,18 @@ flexible girder, and the compiled kernel against the reference integrator.
 
 from __future__ import annotations
 
-import copy
+import functools
 
 import numpy as np
 import pytest
 import spatial_reference as ref
+from spatial_cranes import BASE, CABLE, CRANE, SPATIAL, merged
 
 import cranedyn
 from cranedyn.errors import ScenarioError
 
-CRANE = ref.Crane(
-    L=12.0, E=2.1e11, rho=7850.0, A=0.02, I=2e-4, I_z=1e-4, m_c=2000.0, m_p=8000.0, g=9.81
-)
-CABLE = 6.0
-
-BASE = {
-    "girder": {
-        "length": CRANE.L,
-        "youngs_modulus": CRANE.E,
-        "density": CRANE.rho,
-        "area": CRANE.A,
-        "second_moment": CRANE.I,
-    },
-    "trolley": {"mass": CRANE.m_c},
-    "payload": {"mass": CRANE.m_p, "cable_length": CABLE, "initial_angle": 0.05},
-    "motion": {
-        "profile": "constant",
-        "start": 2.0,
-        "max_speed": 0.8,
-        "accel_time": 2.0,
-        "distance": 8.0,
-    },
-    "simulation": {"modes": 2, "dt": 1e-3, "duration": 6.0, "initial_girder": "rest"},
-}
-
-
-def _with(changes: dict) -> dict:
-    out = copy.deepcopy(BASE)
-    for section, keys in changes.items():
-        if keys is None:
-            out.pop(section, None)
-        else:
-            out.setdefault(section, {}).update(keys)
-    return out
-
-
-SPATIAL = {
-    "simulation": {"swing": "spherical"},
-    "payload": {"initial_angle_y": -0.04, "initial_rate_y": 0.02},
-    "bridge": {"profile": "constant", "max_speed": 0.6, "accel_time": 1.5, "distance": 2.4,
-               "start_time": 0.5},
-}  # fmt: skip
+# the 12 m crane of tests/spatial_cranes.py, changed section by section
+_with = functools.partial(merged, BASE)
 
 
 @pytest.mark.parametrize("integrator", ["reference", "kernel"])

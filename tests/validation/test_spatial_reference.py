@@ -11,13 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import spatial_reference as ref
+from spatial_cranes import BASE, CABLE, CRANE, merged
 
 import cranedyn
-
-CRANE = ref.Crane(
-    L=12.0, E=2.1e11, rho=7850.0, A=0.02, I=2e-4, I_z=1e-4, m_c=2000.0, m_p=8000.0, g=9.81
-)
-CABLE = 6.0
 
 
 def _static_q(crane: ref.Crane, modes: int, x: float, load: float) -> np.ndarray:
@@ -42,25 +38,7 @@ def test_in_the_plane_it_is_the_planar_coupled_model():
         breakpoints=move.breakpoints, theta0=(0.05, 0.0),
     )  # fmt: skip
     scenario = cranedyn.load_scenario(
-        {
-            "girder": {
-                "length": CRANE.L,
-                "youngs_modulus": CRANE.E,
-                "density": CRANE.rho,
-                "area": CRANE.A,
-                "second_moment": CRANE.I,
-            },
-            "trolley": {"mass": CRANE.m_c},
-            "payload": {"mass": CRANE.m_p, "cable_length": CABLE, "initial_angle": 0.05},
-            "motion": {
-                "profile": "constant",
-                "start": 2.0,
-                "max_speed": 0.8,
-                "accel_time": 2.0,
-                "distance": 8.0,
-            },
-            "simulation": {"modes": 2, "dt": 2e-4, "duration": 8.0, "initial_girder": "rest"},
-        }
+        merged(BASE, {"simulation": {"dt": 2e-4, "duration": 8.0}})  # the 12 m crane's move
     )
     run = cranedyn.simulate(scenario)
     assert np.max(np.abs(sol.midspan_deflection)) > 0.1  # a strongly coupled case

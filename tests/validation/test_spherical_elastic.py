@@ -14,11 +14,13 @@ r"""The spherical swing on an elastic rope (``simulation.model = "elastic_pendul
 
 from __future__ import annotations
 
-import copy
+import dataclasses
 
 import numpy as np
 import pytest
+import spatial_cranes
 import spatial_reference as ref
+from spatial_cranes import BASE, CABLE, LATERAL, merged
 
 import cranedyn
 from cranedyn.analysis import factors as std
@@ -26,44 +28,24 @@ from cranedyn.solve.kernel import integrate as kernel_integrate
 from cranedyn.solve.simulate import prepare
 
 G = 9.81
-# the crane of tests/validation/test_lateral_girder.py, on an elastic rope: k = EA / l =
-# 1e7 N/m at l = 6 m, the load bouncing at √(k/m_p) = 35 rad/s, about the girder's first
-# vertical frequency (35.4 rad/s): strongly coupled
-CRANE = ref.Crane(
-    L=12.0, E=2.1e11, rho=7850.0, A=0.02, I=2e-4, I_z=1e-4, m_c=2000.0, m_p=8000.0, g=G,
-    zeta=0.02, zeta_z=0.02, EA=6.0e7, c_rope=2.0e3,
-)  # fmt: skip
-CABLE = 6.0
+# the 12 m crane of tests/spatial_cranes.py (that of test_lateral_girder.py), damped, on an
+# elastic rope: k = EA / l = 1e7 N/m at l = 6 m, the load bouncing at √(k/m_p) = 35 rad/s,
+# about the girder's first vertical frequency (35.4 rad/s): strongly coupled
+CRANE = dataclasses.replace(
+    spatial_cranes.CRANE, g=G, zeta=0.02, zeta_z=0.02, EA=6.0e7, c_rope=2.0e3
+)
 THETA0, RATE0 = (0.05, -0.04), (0.0, 0.02)
 
-FLEXIBLE = {
-    "girder": {"length": CRANE.L, "youngs_modulus": CRANE.E, "density": CRANE.rho,
-               "area": CRANE.A, "second_moment": CRANE.I, "lateral_second_moment": CRANE.I_z,
-               "damping_ratio": 0.02},
-    "trolley": {"mass": CRANE.m_c},
-    "payload": {"mass": CRANE.m_p, "cable_length": CABLE, "rope_EA": CRANE.EA,
-                "rope_damping": CRANE.c_rope, "initial_angle": THETA0[0],
+# both drives, the lateral girder modes and a hoist
+FLEXIBLE = merged(BASE, LATERAL, {
+    "girder": {"damping_ratio": CRANE.zeta},
+    "payload": {"rope_EA": CRANE.EA, "rope_damping": CRANE.c_rope, "initial_angle": THETA0[0],
                 "initial_angle_y": THETA0[1], "initial_rate_y": RATE0[1]},
-    "motion": {"profile": "constant", "start": 2.0, "max_speed": 0.8, "accel_time": 2.0,
-               "distance": 8.0},
-    "bridge": {"profile": "constant", "max_speed": 0.6, "accel_time": 1.5, "distance": 2.4,
-               "start_time": 0.5},
     "hoist": {"profile": "constant", "speed": 0.2, "accel_time": 0.5, "distance": 1.0,
               "start_time": 1.0},
-    "simulation": {"model": "elastic_pendulum", "swing": "spherical", "modes": 2,
-                   "lateral_modes": 2, "dt": 1e-3, "duration": 6.0, "initial_girder": "rest",
-                   "gravity": G},
-}  # fmt: skip
-
-
-def _with(base: dict, changes: dict) -> dict:
-    out = copy.deepcopy(base)
-    for section, keys in changes.items():
-        if keys is None:
-            out.pop(section, None)
-            continue
-        out.setdefault(section, {}).update(keys)
-    return out
+    "simulation": {"model": "elastic_pendulum", "gravity": G},
+})  # fmt: skip
+_with = merged
 
 
 def _release_stretch(k, angle, angle_y, rate_y):

@@ -13,54 +13,30 @@ in test_spatial_symbolic.py.
 
 from __future__ import annotations
 
-import copy
 import dataclasses
+import functools
 
 import numpy as np
 import pytest
+import spatial_cranes
 import spatial_reference as ref
 from hoist_work import hoist_work
+from spatial_cranes import CABLE, CRANE, LATERAL, merged
 
 import cranedyn
 from cranedyn.model.drive import D_DL, D_LD
 from cranedyn.solve.simulate import INTEGRATORS, prepare
 
-# The crane of test_spatial_moves.py and test_lateral_girder.py: a flexible 12 m girder under
-# a heavy payload, bending in both planes (f₁ = 4 Hz sideways).
-CRANE = ref.Crane(
-    L=12.0, E=2.1e11, rho=7850.0, A=0.02, I=2e-4, I_z=1e-4, m_c=2000.0, m_p=8000.0, g=9.81
-)
-CABLE = 6.0
-#: raise 2 m (6 m -> 4 m of rope) at 0.5 m/s, from 0.3 s to 5.3 s
+# The 12 m crane of tests/spatial_cranes.py (that of test_spatial_moves.py and
+# test_lateral_girder.py), hoisting: raise 2 m (6 m -> 4 m of rope) at 0.5 m/s, from 0.3 s to
+# 5.3 s. SPATIAL: the bridge's travel, the spherical swing and the lateral girder modes.
 HOIST = {"profile": "constant", "speed": 0.5, "accel_time": 1.0, "distance": 2.0,
          "start_time": 0.3}  # fmt: skip
-BASE = {
-    "girder": {"length": CRANE.L, "youngs_modulus": CRANE.E, "density": CRANE.rho,
-               "area": CRANE.A, "second_moment": CRANE.I},
-    "trolley": {"mass": CRANE.m_c},
-    "payload": {"mass": CRANE.m_p, "cable_length": CABLE, "initial_angle": 0.05},
-    "motion": {"profile": "constant", "start": 2.0, "max_speed": 0.8, "accel_time": 2.0,
-               "distance": 8.0},
-    "hoist": HOIST,
-    "simulation": {"modes": 2, "dt": 1e-3, "duration": 6.0, "initial_girder": "rest"},
-}  # fmt: skip
-SPATIAL = {
-    "payload": {"initial_angle_y": -0.04, "initial_rate_y": 0.02},
-    "bridge": {"profile": "constant", "max_speed": 0.6, "accel_time": 1.5, "distance": 2.4,
-               "start_time": 0.5},
-    "girder": {"lateral_second_moment": CRANE.I_z},
-    "simulation": {"swing": "spherical", "lateral_modes": 2},
-}  # fmt: skip
+BASE = merged(spatial_cranes.BASE, {"hoist": HOIST})
+SPATIAL = LATERAL
 #: a grab drops a quarter of the load at 3.2 s, while hoisting
 RELEASE = {"release_mass": 2000.0, "release_time": 3.2}
-
-
-def _with(*changes: dict) -> dict:
-    out = copy.deepcopy(BASE)
-    for change in changes:
-        for section, keys in change.items():
-            out.setdefault(section, {}).update(keys)
-    return out
+_with = functools.partial(merged, BASE)
 
 
 @pytest.mark.parametrize("integrator", ["reference", "kernel"])

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from spatial_cranes import GIRDER_31M
 
 import cranedyn
 
@@ -29,13 +30,7 @@ OMEGA = np.sqrt(G / CABLE)
 
 def run(duration, dt, payload=None, bridge=None, integrator="kernel"):
     scenario = {
-        "girder": {
-            "length": 31.0,
-            "youngs_modulus": 2.06e11,
-            "density": 7850.0,
-            "area": 0.24,
-            "second_moment": 0.3238,
-        },
+        "girder": dict(GIRDER_31M),
         "trolley": {"mass": 8.0e3},
         "payload": {"mass": M_P, "cable_length": CABLE, **(payload or {})},
         # the trolley stands on the support: the payload hangs from a rigid point
@@ -150,8 +145,7 @@ def test_a_diagonal_move_is_the_planar_move_rotated():
     stiff = {"youngs_modulus": 2.06e17}
     planar = cranedyn.simulate(
         {
-            "girder": {"length": 31.0, "density": 7850.0, "area": 0.24, "second_moment": 0.3238,
-                       **stiff},
+            "girder": {**GIRDER_31M, **stiff},
             "trolley": {"mass": 8.0e3},
             "payload": {"mass": M_P, "cable_length": CABLE},
             "motion": {"profile": "constant", "start": 2.0, "max_speed": v_max,
@@ -161,8 +155,7 @@ def test_a_diagonal_move_is_the_planar_move_rotated():
     )  # fmt: skip
     diagonal = cranedyn.simulate(
         {
-            "girder": {"length": 31.0, "density": 7850.0, "area": 0.24, "second_moment": 0.3238,
-                       **stiff},
+            "girder": {**GIRDER_31M, **stiff},
             "trolley": {"mass": 8.0e3},
             "payload": {"mass": M_P, "cable_length": CABLE},
             "motion": {"profile": "constant", "start": 2.0, "max_speed": v_max * np.cos(phi),
