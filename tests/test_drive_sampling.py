@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import cranedyn
 from cranedyn.motion import TimeGrid, trolley_motion
@@ -143,3 +145,63 @@ def test_restarts_take_the_right_limit_of_a_jump(qd300):
     assert restart[k] and not restart[k - 1]
     assert end[k - 1, 2] == pytest.approx(a0, rel=1e-12) and start[k, 2] == 0.0
     assert start[0, 2] == pytest.approx(a0, rel=1e-12)
+
+
+# the motions with a compiled twin (no S-curve, no shaper)
+TWINS = [c for c in CHUNKS if "motion.max_jerk" not in c and "motion.shaper" not in c]
+
+
+@pytest.mark.parametrize("changes", TWINS)
+def test_the_kernel_rows_of_a_chunk_equal_the_full_ones(qd300, changes):
+    """Without ``full`` (inside the kernel call) the fill writes the end rows, the flags and
+    the start rows of the restarts (the only start rows the kernel reads) exactly as with it,
+    and leaves the other start rows as they were."""
+    from cranedyn.model.drive import D_A, D_X, PLANAR_WIDTH
+    from cranedyn.solve.sampling import _fill, _grid_points, compiled_motion
+
+    scenario = qd300.replace({"simulation.dt": 0.01, **changes})
+    motion = trolley_motion(scenario)
+    duration = scenario.simulation.duration or motion.end_time
+    grid = TimeGrid.build(motion.breakpoints, duration, scenario.simulation.dt)
+    kind, par = compiled_motion(motion)
+    breakpoints = np.asarray(motion.breakpoints, dtype=float)
+    span, offsets = scenario.girder.length, np.concatenate([[0], np.cumsum(grid.counts)])
+    for first, stop in ((0, grid.n_steps), (offsets[1], grid.n_steps), (offsets[1] + 3, None)):
+        stop = min(grid.n_steps, first + 700) if stop is None else stop
+        n = stop - first
+        t = np.empty(n + 1)
+        _grid_points(grid.edges, grid.counts, first, t)
+        rows = []
+        for full in (True, False):
+            start, end = np.zeros((n, PLANAR_WIDTH)), np.zeros((n, PLANAR_WIDTH))
+            start[:, : D_A + 1] = end[:, : D_A + 1] = np.nan  # what a chunk before left there
+            on_span, restart = np.zeros(n, dtype=bool), np.zeros(n, dtype=bool)
+            _fill(kind, par, breakpoints, span, motion.monotone, first, t, start, end, on_span,
+                  restart, full)  # fmt: skip
+            rows.append((start, end, on_span, restart))
+        (start, end, on_span, restart), (k_start, k_end, k_on, k_restart) = rows
+        np.testing.assert_array_equal(k_end, end)
+        np.testing.assert_array_equal(k_on, on_span)
+        np.testing.assert_array_equal(k_restart, restart)
+        np.testing.assert_array_equal(k_start[restart], start[restart])
+        assert np.isnan(k_start[~restart, D_X]).all()
+
+
+@settings(max_examples=60)
+@given(
+    steps=st.lists(st.floats(0.05, 3.0), min_size=1, max_size=5),
+    dt=st.floats(0.004, 0.3),
+    window=st.tuples(st.floats(0.0, 1.0), st.integers(1, 400)),
+)
+def test_grid_points_in_place_equal_the_grid(steps, dt, window):
+    """The compiled grid points of any window of a grid are the bits of TimeGrid.points,
+    whichever interval ends it starts and ends on."""
+    from cranedyn.solve.sampling import _grid_points
+
+    breakpoints = np.cumsum(steps)
+    grid = TimeGrid.build(breakpoints, float(breakpoints[-1]), dt)
+    first = int(window[0] * grid.n_steps)
+    stop = min(grid.n_steps + 1, first + window[1])
+    t = np.full(stop - first, np.nan)
+    _grid_points(grid.edges, grid.counts, first, t)
+    np.testing.assert_array_equal(t, grid.points(first, stop))

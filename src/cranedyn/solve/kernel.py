@@ -1479,7 +1479,8 @@ def _run_case(
     :func:`cranedyn.solve.sampling.compiled_motion`) each chunk's grid points (from the
     grid's ``edges`` and ``counts``) and drive rows are sampled here into ``t``, ``ds``,
     ``de``, ``on_span`` and ``restart`` just before :func:`_run` integrates them, so the rows
-    are still in the cache (only the trolley's columns are written: the others must be zero);
+    are still in the cache (only what :func:`_run` reads is written: the trolley's columns,
+    and of ``ds`` only the rows of the restarts; the other columns must be zero);
     with ``kind`` = -1 they hold the drive of the one chunk
     ``first .. stop``, sampled by the caller. ``stop_row`` is the grid index of the stop
     (``last_row`` + 1 while not found; the first point at or after ``threshold``).

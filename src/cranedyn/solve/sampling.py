@@ -36,6 +36,10 @@ _PROFILE_IDS = {"constant": CONSTANT, "ramp": RAMP, "sine": SINE}
 #: function that leaves it unset inherit the fast-math flags of a compiled caller (the kernel's
 #: ``_run_case`` calls these), and its grid points then differed from numpy's in the last bit.
 _JIT = {"cache": True, "error_model": "numpy", "fastmath": False}
+#: the helpers of the step loops: copied into their caller (numba IR inlining), so that the
+#: compiler hoists what does not change from step to step (v_max/t_a, ...) out of the loop
+#: and a step calls nothing; the operations, and so the bits, are the same
+_INLINE = {**_JIT, "inline": "always"}
 
 
 def compiled_motion(motion) -> tuple[int, tuple[float, ...]] | None:
@@ -56,7 +60,7 @@ def compiled_motion(motion) -> tuple[int, tuple[float, ...]] | None:
     return None
 
 
-@njit(**_JIT)
+@njit(**_INLINE)
 def _shape(kind, s):
     """``_accel_shape`` of :mod:`cranedyn.motion.profiles`: (α, ν, ξ) at s = τ/t_a."""
     if kind == CONSTANT:
@@ -76,7 +80,7 @@ def _shape(kind, s):
     )
 
 
-@njit(**_JIT)
+@njit(**_INLINE)
 def _kinematics(kind, par, t, side):
     """(x, v, a) of the motion at time ``t`` (s); ``side`` as in ``TrolleyMotion.evaluate``."""
     start = par[0]
@@ -109,53 +113,86 @@ def _kinematics(kind, par, t, side):
 
 @njit(**_JIT)
 def _grid_points(edges, counts, first, t):
-    """``TimeGrid.points(first, first + len(t))`` into ``t``, with the same arithmetic."""
+    """``TimeGrid.points(first, first + len(t))`` into ``t``, with the same arithmetic.
+
+    One interval at a time: its inner points in a loop of their own (one multiply-add a point,
+    which the compiler vectorises), then its end, exactly ``hi``."""
     p, before = 0, 0  # interval p, and the steps before it
-    lo, hi = edges[0], edges[1]
-    h = (hi - lo) / counts[0]  # the step of interval p: one division per interval
-    for i in range(t.size):
-        j = first + i
-        while j > before + counts[p]:
+    i, size = 0, t.size
+    while i < size:
+        while first + i > before + counts[p]:
             before += counts[p]
             p += 1
-            lo, hi = edges[p], edges[p + 1]
-            h = (hi - lo) / counts[p]
-        local = j - before
-        t[i] = hi if local == counts[p] else local * h + lo
+        lo, hi = edges[p], edges[p + 1]
+        h = (hi - lo) / counts[p]  # the step of interval p: one division per interval
+        last = min(size, before + counts[p] - first)  # the interval's end is t[last]
+        for q in range(i, last):
+            t[q] = (first + q - before) * h + lo
+        i = max(i, last)
+        if i < size:
+            t[i] = hi
+            i += 1
+
+
+@njit(**_INLINE)
+def _start_row(kind, par, t, k, start, restarts):
+    """The trolley's columns of the start row of step ``k``: the motion at ``t[k]`` from the
+    left (the end of the step before), but at a restart the acceleration from the right,
+    after its jump."""
+    x, v, a = _kinematics(kind, par, t[k], -1)
+    start[k, D_X], start[k, D_V] = x, v
+    start[k, D_A] = _kinematics(kind, par, t[k], 1)[2] if restarts else a
 
 
 @njit(**_JIT)
 def _fill(kind, par, breakpoints, span, monotone, first, t, start, end, on_span, restart,
-          clear=True):  # fmt: skip
-    """The drive of the steps between the points ``t`` (already filled) into ``start``,
-    ``end`` (shape (n, C)), ``on_span`` and ``restart`` (shape (n,)), as ``Drive.sample``
-    makes them; ``first`` is the grid index of ``t[0]``. With ``clear`` every column is
-    written; without, only the trolley's (x, v, a), the others being zero already (the
-    kernel's reused chunk arrays: a third of the sampling's time is these zeros)."""
+          full=True):  # fmt: skip
+    """The drive of the steps between the points ``t`` (already filled, increasing) into
+    ``start``, ``end`` (shape (n, C)), ``on_span`` and ``restart`` (shape (n,)), as
+    ``Drive.sample`` makes them; ``first`` is the grid index of ``t[0]``.
+
+    With ``full`` every column of every row is written. Without, only what the kernel's step
+    loop reads of the reused chunk arrays, whose other columns are zero already: the
+    trolley's (x, v, a) in every end row, and in the start rows of the restarts only
+    (``kernel._run`` reads a step's start row only when the step restarts; the other start
+    rows keep what they held). Writing the zeros and the unread start rows was about half of
+    the sampling's time.
+    """
     n, columns = t.size - 1, start.shape[1]
-    x0, v0, a0 = _kinematics(kind, par, t[0], -1)
-    j = 0  # the first breakpoint not before t[k] (t increases)
-    for k in range(n):
-        x1, v1, a1 = _kinematics(kind, par, t[k + 1], -1)
-        # np.isin(t, breakpoints): a step that starts on one restarts (the run's first always)
-        while j < breakpoints.size and breakpoints[j] < t[k]:
-            j += 1
-        restart[k] = (k == 0 and first == 0) or (j < breakpoints.size and breakpoints[j] == t[k])
-        if clear:
-            for col in range(columns):  # the inputs other than the trolley's: nothing happens
+    if full:
+        for k in range(n):  # the inputs other than the trolley's: nothing happens
+            for col in range(columns):
                 start[k, col] = 0.0
                 end[k, col] = 0.0
-        start[k, D_X], start[k, D_V] = x0, v0
-        start[k, D_A] = _kinematics(kind, par, t[k], 1)[2] if restart[k] else a0
+    # The end of every step, and whether the trolley is on the girder during it
+    # (_on_span of reference.py: a motion that never turns back is between its step-end
+    # positions; otherwise, or with an end off the open span, the midpoint decides).
+    x0 = _kinematics(kind, par, t[0], -1)[0]
+    inside0 = (0 < x0) & (x0 < span)
+    for k in range(n):
+        x1, v1, a1 = _kinematics(kind, par, t[k + 1], -1)
         end[k, D_X], end[k, D_V], end[k, D_A] = x1, v1, a1
-        # _on_span of reference.py: a motion that never turns back is between its step-end
-        # positions; otherwise (or with an end off the open span) the midpoint decides
-        on = monotone and 0 < x0 < span and 0 < x1 < span
+        inside1 = (0 < x1) & (x1 < span)
+        on = monotone & inside0 & inside1
         if not on:
             middle = _kinematics(kind, par, (t[k] + t[k + 1]) / 2, -1)[0]
-            on = 0 < middle < span
+            on = (0 < middle) & (middle < span)
         on_span[k] = on
-        x0, v0, a0 = x1, v1, a1
+        inside0 = inside1
+    # np.isin(t, breakpoints): a step that starts on one restarts (the run's first always).
+    # Both increase: each breakpoint is looked up in t (bisection), not each t[k] among them.
+    restart[:] = False
+    if full:
+        for k in range(n):
+            _start_row(kind, par, t, k, start, False)
+    if first == 0 and n > 0:
+        restart[0] = True
+        _start_row(kind, par, t, 0, start, True)
+    for b in breakpoints:
+        k = np.searchsorted(t[:n], b)
+        if k < n and t[k] == b:
+            restart[k] = True
+            _start_row(kind, par, t, k, start, True)
 
 
 def sample_into(motion, grid, span: float, first: int, t, start, end, on_span, restart) -> None:
