@@ -4,6 +4,7 @@ this directory on ``sys.path``)."""
 from __future__ import annotations
 
 import time
+from contextlib import contextmanager
 
 
 def once(fn) -> tuple[float, float]:
@@ -20,3 +21,24 @@ def best(fn, repeats: int) -> tuple[float, float]:
         w, c = once(fn)
         wall, cpu = min(wall, w), min(cpu, c)
     return wall, cpu
+
+
+@contextmanager
+def thread_time_inside(owner, name: str):
+    """Add up the thread time (s) spent inside the function ``owner.name`` (an attribute of a
+    module or class, e.g. ``kernel._run_case``) while the block runs: yields a one-element
+    list holding the sum, and puts the function back at the end."""
+    inner, spent = getattr(owner, name), [0.0]
+
+    def timed(*args, **kwargs):
+        start = time.thread_time()
+        try:
+            return inner(*args, **kwargs)
+        finally:
+            spent[0] += time.thread_time() - start
+
+    setattr(owner, name, timed)
+    try:
+        yield spent
+    finally:
+        setattr(owner, name, inner)
