@@ -143,7 +143,13 @@ def duty_vs_sweep(n: int) -> dict[str, float]:
         ) as cluster,
         Client(cluster) as client,
     ):
-        client.run(lambda: cranedyn.simulate(duty.classes[0].scenario))  # warm the workers
+        # Warm the workers: both kernels the duty runs, the dynamic model and the quasi-static
+        # twin's force model. (Warming the first only timed the force kernel's load from the
+        # cache, or its compile on a cold cache, about 15 s a worker under load, inside
+        # duty_with_quasi_static_s.)
+        first = duty.classes[0].scenario
+        twin = first.replace({"simulation.model": "force"})
+        client.run(lambda: [cranedyn.simulate(s) for s in (first, twin)])
         folder = Path(tempfile.mkdtemp(prefix="bench-fatigue-"))
         try:
             start = time.perf_counter()
