@@ -18,6 +18,7 @@ import tomli_w
 from scenario_keys import EXAMPLES
 
 from cranedyn.cli import main
+from cranedyn.scenario import load_scenario, load_stored_scenario
 
 SPATIAL = tomllib.loads((EXAMPLES / "spatial_hoist.toml").read_text())
 SPATIAL["girder"]["lateral_second_moment"] = 0.08
@@ -66,6 +67,11 @@ CASES = [
                                                         "0.15 m/s", "'clamped'"]),
     (_table_bridge([0.0, 2.0, 3.0], (1.0, 5.0, 10.0), spline="natural"),
      ["bridge.spline = 'natural'", "t = 1 s", "the bridge rests", "(unit: m/s)"]),
+    # a spline that no table reads, in either section: the same rule and words
+    (_spoilt("bridge", "spline", "natural"), ["bridge.spline = 'natural'", "profile 'constant'",
+                                              'only to profile = "table"']),
+    (_spoilt("motion", "spline", "clamped"), ["motion.spline = 'clamped'", "profile 'constant'",
+                                              'only to profile = "table"']),
     (_spoilt("girder", "lateral_second_moment", -0.08), ["girder.lateral_second_moment = -0.08",
                                                          "> 0", "unit: m^4"]),
     (_spoilt("girder", "lateral_section_modulus", 0.0), ["girder.lateral_section_modulus = 0.0",
@@ -120,3 +126,19 @@ def test_bad_spatial_input_is_one_line_with_exit_code_2(capsys, tmp_path, data, 
         assert part in lines[0], f"{part!r} missing from: {lines[0]}"
     if parts[0].startswith("bridge"):  # the runway runs along y and has no span
         assert "x = 0" not in lines[0] and "span" not in lines[0], lines[0]
+
+
+def test_an_unset_spline_is_never_refused_and_a_stored_default_still_loads():
+    # the default spline beside a profile (never set) loads and survives the round trip
+    scenario = load_scenario(SPATIAL)
+    assert scenario.to_dict()["motion"].keys().isdisjoint({"spline"})
+    assert load_scenario(scenario.to_dict()) == scenario
+    # result files and sweep stores written before the rule hold spline = "clamped" in both
+    # sections, whatever the profile: they read back as the same scenario
+    stored = copy.deepcopy(SPATIAL)
+    stored["motion"]["spline"] = stored["bridge"]["spline"] = "clamped"
+    assert load_stored_scenario(stored) == scenario
+    # where a table reads it, it is kept
+    table = load_scenario(_table_bridge([0.0, 2.0, 3.0], spline="clamped"))
+    assert table.to_dict()["bridge"]["spline"] == "clamped"
+    assert load_stored_scenario(table.to_dict()) == table

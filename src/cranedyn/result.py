@@ -584,9 +584,9 @@ class Result:
     def from_xarray(cls, ds) -> Result:
         """Rebuild a Result from :meth:`to_xarray` output (e.g. a saved netCDF file)."""
         from .model.lifting import LIFTING_KEYS
-        from .scenario import load_scenario
+        from .scenario import load_stored_scenario
 
-        scenario = load_scenario(json.loads(ds.attrs["scenario"]))
+        scenario = load_stored_scenario(json.loads(ds.attrs["scenario"]))
         stop = float(ds.attrs.get("stop_time", -1.0))
         summary = json.loads(ds.attrs.get("summary", "{}"))
         return cls(

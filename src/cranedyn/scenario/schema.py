@@ -271,6 +271,22 @@ def _spline() -> Any:
     )
 
 
+def _unused_spline(section: Motion | Bridge, where: str) -> list[tuple[str, str]]:
+    """A ``spline`` the user set where no table reads it (``where``: ``motion`` or ``bridge``).
+    Only a key the user gave counts (``model_fields_set``): the default never errors."""
+    moves = getattr(section, "moves", None) is not None  # the bridge has no moves
+    if "spline" not in section.model_fields_set or (section.profile == "table" and not moves):
+        return []
+    used = "[[motion.moves]]" if moves else f"profile '{section.profile}'"
+    return [
+        (
+            f"{where}.spline",
+            f"{where}.spline = {section.spline!r} is not used with {used}: spline applies only "
+            'to profile = "table" (the end conditions of the table\'s cubic spline); remove it',
+        )
+    ]
+
+
 def _shaper(profile: str) -> Any:
     """``profile``: whose profile the shaper shapes, for the description."""
     return _field("none", "-", f"anti-sway input shaper convolved with {profile}")
@@ -535,7 +551,8 @@ class Scenario(_Section):
             data["simulation"].pop("dt", None)
         if self.motion.moves is not None:
             del data["motion"]["profile"]  # each move has its own; the default is not one
-        return data
+        # the default spline where no table reads it: given back, it would be refused as unused
+        return _without_unread_spline(data)
 
     def to_toml(self) -> str:
         """The scenario as TOML text that :func:`load_scenario` reads back unchanged."""
@@ -812,6 +829,7 @@ def _consistency_problems(s: Scenario) -> list[tuple[str, str]]:
             "so there is no swing to cancel); allowed: constant, ramp, sine, scurve, table",
         )
     problems.extend(_shaper_problems(m))
+    problems.extend(_unused_spline(m, "motion"))
     problems.extend(_bridge_problems(s))
     problems.extend(_lateral_problems(s))
     problems.extend(_section_problems(s))
@@ -1022,6 +1040,7 @@ def _bridge_problems(s: Scenario) -> list[tuple[str, str]]:
                 )
             )
         problems.extend(_move_problems(b, "bridge"))
+    problems.extend(_unused_spline(b, "bridge"))
     problems.extend(
         (key.replace("motion.", "bridge.", 1), text.replace("motion.", "bridge."))
         for key, text in _shaper_problems(b)
@@ -1374,6 +1393,27 @@ def read_toml_file(path: Path, what: str = "scenario") -> dict[str, Any]:
 
 
 _read_toml = read_toml_file
+
+
+def load_stored_scenario(data: Mapping[str, Any]) -> Scenario:
+    """A scenario that :meth:`Scenario.to_dict` wrote into a file (a result, a sweep store),
+    perhaps by an older cranedyn: those wrote the default ``spline`` beside every profile, which
+    :func:`load_scenario` now refuses where no table reads it, so it is dropped there (the run
+    never read it)."""
+    return load_scenario(_without_unread_spline(data))
+
+
+def _without_unread_spline(data: Mapping[str, Any]) -> dict[str, Any]:
+    """A scenario dictionary without the ``spline`` of a ``[motion]`` or ``[bridge]`` that is
+    not a table (its profile is not ``table``, or it has ``moves``)."""
+    data = dict(data)
+    for name in ("motion", "bridge"):
+        section = data.get(name)
+        if isinstance(section, Mapping) and (
+            section.get("profile") != "table" or "moves" in section
+        ):
+            data[name] = {k: v for k, v in section.items() if k != "spline"}
+    return data
 
 
 def load_scenario(source: str | Path | Mapping[str, Any] | Scenario) -> Scenario:

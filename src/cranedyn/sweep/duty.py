@@ -31,7 +31,7 @@ from ..analysis.fatigue import (
 )
 from ..errors import CranedynError, ScenarioError, did_you_mean
 from ..model.fatigue import SNCurve
-from ..scenario import Scenario, load_scenario
+from ..scenario import Scenario, load_stored_scenario
 from ..scenario.keys import check_key
 from ..scenario.schema import Fatigue
 from .spec import _flatten_axes, load_base
@@ -331,7 +331,7 @@ def _store_duty(data: Mapping[str, Any], folder: Path) -> Duty:
         store = folder / store
     life = _design_life(data)
     ds = open_sweep(store)
-    base = load_scenario(json.loads(ds.attrs["study"])["base"])
+    base = load_stored_scenario(json.loads(ds.attrs["study"])["base"])
     require_section_modulus(base, f"the sweep store '{store}' as a duty (its base scenario)")
     counts_spec = data.get("counts")
     n = ds.sizes["case"]
