@@ -288,14 +288,23 @@ def test_bridge_drive_force_carries_the_lateral_vibration():
 _with = functools.partial(merged, BASE)
 
 
-def test_kernel_equals_reference():
+@pytest.mark.parametrize(
+    ("start", "distance"),
+    [(2.0, 8.0), (9.0, -8.0)],
+    ids=["before-midspan", "past-midspan"],
+)
+def test_kernel_equals_reference(start, distance):
     """More lateral modes than vertical ones (the kernel's shape recurrence runs on past the
     vertical modes), damping, and the static start under the payload released across the
     girder: every history and the summary agree to 1e-10 of their scale (round-off over 1500
-    steps; measured 1e-14)."""
+    steps; measured 5.5e-14 and 5.1e-14, the load height's). The trolley before midspan (x from
+    2 m) and past it (from 9 m toward x = 0: x >= 8.55 m > L/2 = 6 m for all 1.5 s), where the
+    lateral moment's point-load correction is H (L − a)/2, not H a/2: the kernel's taken as
+    H a/2 passes the first case and fails the second."""
     changes = {
         **LATERAL,
         "girder": {"lateral_second_moment": CRANE.I_z, "damping_ratio": 0.03},
+        "motion": {**BASE["motion"], "start": start, "distance": distance},
         "simulation": {"swing": "spherical", "lateral_modes": 3, "duration": 1.5,
                        "initial_girder": "static"},
     }  # fmt: skip
@@ -307,6 +316,8 @@ def test_kernel_equals_reference():
     a, b = runs["reference"], runs["kernel"]
     assert set(a.histories) == set(b.histories)
     assert np.max(np.abs(a.lateral_midspan_deflection)) > 1e-3
+    past = a.trolley_position > CRANE.L / 2
+    assert past.all() if start > CRANE.L / 2 else not past.any()
     for name, values in a.histories.items():
         scale = np.max(np.abs(values)) + 1e-300
         assert np.max(np.abs(b[name] - values)) <= 1e-10 * scale, name
