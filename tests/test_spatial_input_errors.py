@@ -13,6 +13,7 @@ import copy
 import math
 import tomllib
 
+import numpy as np
 import pytest
 import tomli_w
 from scenario_keys import EXAMPLES
@@ -57,9 +58,6 @@ CASES = [
     (_spoilt("bridge", "shaper_cable_range", [10.0, 8.0]), ["bridge.shaper_cable_range",
                                                             "shortest <= longest", "unit: m"]),
     (_spoilt("bridge", "accel_time", 40.0), ["bridge.distance = 12.0", "too short", "unit: m"]),
-    # the runway has no far end: a table's positions need only be >= 0
-    (_table_bridge([0.0, -2.0, -3.0]), ["bridge.times/positions", "-2.0", "must be >= 0",
-                                        "unit: m"]),
     (_table_bridge([0.0, 2.0, math.nan]), ["bridge.positions", "nan", "finite", "unit: m"]),
     # a natural spline that arrives at rest with speed would stop the bridge dead (the trolley
     # moves on past the table's last row), or start it with a jump at 1 s
@@ -142,3 +140,16 @@ def test_an_unset_spline_is_never_refused_and_a_stored_default_still_loads():
     table = load_scenario(_table_bridge([0.0, 2.0, 3.0], spline="clamped"))
     assert table.to_dict()["bridge"]["spline"] == "clamped"
     assert load_stored_scenario(table.to_dict()) == table
+
+
+def test_the_bridge_goes_below_y_0_by_a_table_as_by_a_profile():
+    # Y's origin is arbitrary (docs/model.md, "Spatial moves"): a table's positions take either
+    # sign, as a profile's distance does; both end 3 m toward -y
+    from cranedyn.motion import crane_motion
+
+    table = load_scenario(_table_bridge([0.0, -2.0, -3.0]))
+    profile = load_scenario(_spoilt("bridge", "distance", -3.0))
+    profile = profile.replace({"bridge.accel_time": 2.0, "bridge.shaper": "none"})
+    for scenario in (table, profile):
+        y = crane_motion(scenario).evaluate_bridge(np.array([60.0])).x
+        assert y[0] == pytest.approx(-3.0, abs=1e-12)

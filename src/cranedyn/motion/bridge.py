@@ -14,7 +14,6 @@ and the time both have stopped.
 
 from __future__ import annotations
 
-import math
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -70,8 +69,9 @@ def bridge_motion(scenario: Scenario) -> TrolleyMotion | None:
     if b.profile == "table":
         times, positions = np.array(b.times, float), np.array(b.positions, float)
         where = "bridge.times/positions"
-        # the runway has no far end the model knows: any position >= 0 is allowed
-        check_table(times, positions, math.inf, where)
+        # the model knows no end of the runway, and Y's origin is arbitrary (only Ẏ and Ÿ
+        # enter the equations): any finite position, of either sign, as a profile's move
+        check_table(times, positions, None, where)
         return table_motion(times, positions, b.spline, where)
     base = single_move(b, 0.0, b.distance)
     if b.shaper != "none":

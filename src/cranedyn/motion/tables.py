@@ -4,7 +4,6 @@ spline against the span."""
 from __future__ import annotations
 
 import csv
-import math
 import re
 from pathlib import Path
 
@@ -98,7 +97,7 @@ def _short(text: str, limit: int = 40) -> str:
 def check_table(
     times: np.ndarray,
     positions: np.ndarray,
-    span: float,
+    span: float | None,
     where: str,
     rows: list[str] | None = None,
 ) -> None:
@@ -108,9 +107,10 @@ def check_table(
     ----------
     times, positions : ndarray, shape (n,)
         Times (s) and positions (m).
-    span : float
-        Girder length L (m). Only the table's own positions are checked here; the spline
-        between the rows is checked by :func:`trolley_motion`.
+    span : float or None
+        Girder length L (m): the positions must lie on [0, L]. Only the table's own positions
+        are checked here; the spline between the rows is checked by :func:`trolley_motion`.
+        None: any finite position (the bridge's runway, whose origin is arbitrary).
     where : str
         The table's name in messages, e.g. ``motion.file = 'path'``.
     rows : list of str, optional
@@ -147,14 +147,12 @@ def check_table(
             f"{float(times[k])!r} on {name[k]} is not allowed: times must be strictly "
             "increasing (unit: s)"
         )
-    outside = (positions < 0) | (positions > span)
-    if outside.any():
+    outside = (positions < 0) | (positions > span) if span is not None else ()
+    if np.any(outside):
         k = int(np.argmax(outside))
-        # a span without an end (the bridge's runway) bounds the positions from below only
-        allowed = f"lie on the span [0, {span:g}]" if math.isfinite(span) else "be >= 0"
         raise ScenarioError(
             f"{where}: position {float(positions[k])!r} on {name[k]} is not allowed: must "
-            f"{allowed} (unit: m)"
+            f"lie on the span [0, {span:g}] (unit: m)"
         )
 
 

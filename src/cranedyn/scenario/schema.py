@@ -375,7 +375,7 @@ class Bridge(_Travel):
     start_time: float = _field(0.0, "s", "time the bridge starts to move", ge=0)
     times: tuple[_Number, ...] | None = _times()
     positions: tuple[_Number, ...] | None = _field(
-        None, "m", "inline time table: bridge positions along the runway (>= 0)"
+        None, "m", "inline time table: bridge positions along the runway (either sign)"
     )
     spline: SplineEnds = _spline()
     shaper: ShaperName = _shaper("the bridge's profile")
