@@ -342,3 +342,34 @@ def test_cli_export_and_plot_write_their_files(small, tmp_path):
     with pytest.raises(SystemExit) as exit_:
         main(["sweep-plot", str(path), "--metric", "max_midspan", "--x", "motion.accel_time"])
     assert exit_.value.code == 2
+
+
+def test_a_store_written_by_an_older_cranedyn_resumes(small, client):
+    """An older cranedyn wrote the default ``spline`` beside every profile into the study's
+    base scenario, so its fingerprint differs from this one's for the same study: the store
+    still resumes (nothing computed again), and a really changed study is still refused."""
+    import json
+
+    import zarr
+
+    sweep, path, _ = small
+    group = zarr.open_group(str(path), mode="r+", zarr_format=3)
+    study = json.loads(group.attrs["study"])
+    current = (group.attrs["study"], group.attrs["fingerprint"])
+    study["base"]["motion"]["spline"] = "clamped"  # as cranedyn wrote it before
+    older = json.dumps(study)
+    group.attrs["study"] = older
+    group.attrs["fingerprint"] = "0" * 64
+    try:
+        again = run_sweep(sweep, path, client=client, save_histories=True, progress=False)
+        assert (again.computed, again.skipped, again.done) == (0, 4, 4)
+        changed = load_sweep(
+            sweep_dict(
+                {"motion.accel_time": [1.0, 1.5], "motion.profile": ["constant", "sine"]},
+                histories={"dt": 0.1, "variables": ["midspan_deflection", "swing_angle"]},
+            )
+        )
+        with pytest.raises(CranedynError, match="values of motion.accel_time"):
+            run_sweep(changed, path, client=client, save_histories=True, progress=False)
+    finally:
+        group.attrs["study"], group.attrs["fingerprint"] = current

@@ -36,6 +36,7 @@ import numpy as np
 
 from ..errors import CranedynError, did_you_mean
 from ..result import VARIABLES, atomic_write
+from ..scenario import load_stored_scenario
 
 FORMAT = "cranedyn-sweep"
 FORMAT_VERSION = 1
@@ -102,6 +103,22 @@ def is_sweep_store(path: str | Path) -> bool:
     except (OSError, ValueError):
         return False
     return attrs.get("format") == FORMAT
+
+
+def _as_written_now(study: Mapping[str, Any]) -> dict[str, Any]:
+    """A stored study with its base scenario read back and written again by this cranedyn.
+
+    An older cranedyn wrote the base differently for the same scenario (e.g. the default
+    ``spline`` beside every profile), so its fingerprint differs from this one's although the
+    study is the same; a base that no longer reads is left as it is (it then differs).
+    """
+    study = dict(study)
+    if isinstance(study.get("base"), Mapping):
+        try:
+            study["base"] = load_stored_scenario(study["base"]).to_dict()
+        except (CranedynError, ValueError, TypeError):
+            pass
+    return study
 
 
 def _study_differences(old: Mapping[str, Any], new: Mapping[str, Any]) -> list[str]:
@@ -238,8 +255,11 @@ class SweepStore:
             return f"it was made {made} --save-histories"
         if self.attrs.get("fingerprint") == sweep.fingerprint(save_histories):
             return None
-        old = json.loads(self.attrs.get("study", "{}"))
-        return "changed: " + "; ".join(_study_differences(old, sweep.study(save_histories)))
+        old = _as_written_now(json.loads(self.attrs.get("study", "{}")))
+        new = sweep.study(save_histories)
+        if json.dumps(old, sort_keys=True) == json.dumps(new, sort_keys=True):
+            return None  # the same study, written by an older cranedyn
+        return "changed: " + "; ".join(_study_differences(old, new))
 
     @staticmethod
     def _build(
