@@ -35,7 +35,9 @@ def _write_sweep(tmp_path, axes, **kw):
 
 def test_kill_9_loses_and_duplicates_nothing_and_a_rerun_finishes(tmp_path):
     dt = dt_for_case_seconds(0.15)
-    masses = [1e5 + 2.5e4 * k for k in range(10)]
+    # 20 cases, killed after 3: the 17 left take seconds even when the machine got quicker
+    # since dt was measured (with 10, the sweep could end between two looks at the store)
+    masses = [1e5 + 1.25e4 * k for k in range(20)]
     file, sweep = _write_sweep(
         tmp_path, {"payload.mass": masses}, overrides={"simulation.dt": dt}, batch_size=1
     )
