@@ -110,16 +110,21 @@ def test_histories_on_the_shared_time_grid(small):
     assert np.isnan(short[-1]) and np.isfinite(short[0])
 
 
-def test_rerun_computes_nothing_and_changed_sweep_is_refused(small, client):
-    sweep, path, _ = small
-    again = run_sweep(sweep, path, client=client, save_histories=True, progress=False)
-    assert (again.computed, again.skipped, again.done) == (0, 4, 4)
-    changed = load_sweep(
+def _small_with_another_accel_time():
+    """``small``'s sweep with one value of motion.accel_time changed: a different study."""
+    return load_sweep(
         sweep_dict(
             {"motion.accel_time": [1.0, 1.5], "motion.profile": ["constant", "sine"]},
             histories={"dt": 0.1, "variables": ["midspan_deflection", "swing_angle"]},
         )
     )
+
+
+def test_rerun_computes_nothing_and_changed_sweep_is_refused(small, client):
+    sweep, path, _ = small
+    again = run_sweep(sweep, path, client=client, save_histories=True, progress=False)
+    assert (again.computed, again.skipped, again.done) == (0, 4, 4)
+    changed = _small_with_another_accel_time()
     with pytest.raises(CranedynError) as err:
         run_sweep(changed, path, client=client, save_histories=True, progress=False)
     message = str(err.value)
@@ -363,12 +368,7 @@ def test_a_store_written_by_an_older_cranedyn_resumes(small, client):
     try:
         again = run_sweep(sweep, path, client=client, save_histories=True, progress=False)
         assert (again.computed, again.skipped, again.done) == (0, 4, 4)
-        changed = load_sweep(
-            sweep_dict(
-                {"motion.accel_time": [1.0, 1.5], "motion.profile": ["constant", "sine"]},
-                histories={"dt": 0.1, "variables": ["midspan_deflection", "swing_angle"]},
-            )
-        )
+        changed = _small_with_another_accel_time()
         with pytest.raises(CranedynError, match="values of motion.accel_time"):
             run_sweep(changed, path, client=client, save_histories=True, progress=False)
     finally:
