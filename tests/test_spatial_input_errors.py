@@ -68,8 +68,9 @@ CASES = [
     # a spline that no table reads, in either section: the same rule and words
     (_spoilt("bridge", "spline", "natural"), ["bridge.spline = 'natural'", "profile 'constant'",
                                               'only to profile = "table"']),
-    (_spoilt("motion", "spline", "clamped"), ["motion.spline = 'clamped'", "profile 'constant'",
-                                              'only to profile = "table"']),
+    (_spoilt("motion", "spline", "not-a-knot"), ["motion.spline = 'not-a-knot'",
+                                                 "profile 'constant'",
+                                                 'only to profile = "table"']),
     (_spoilt("girder", "lateral_second_moment", -0.08), ["girder.lateral_second_moment = -0.08",
                                                          "> 0", "unit: m^4"]),
     (_spoilt("girder", "lateral_section_modulus", 0.0), ["girder.lateral_section_modulus = 0.0",
@@ -140,6 +141,8 @@ def test_an_unset_spline_is_never_refused_and_a_stored_default_still_loads():
     table = load_scenario(_table_bridge([0.0, 2.0, 3.0], spline="clamped"))
     assert table.to_dict()["bridge"]["spline"] == "clamped"
     assert load_stored_scenario(table.to_dict()) == table
+    # and a scenario file cranedyn 0.1 saved (spline = "clamped" beside the profile) still runs
+    assert load_scenario(stored) == scenario
 
 
 def test_the_bridge_goes_below_y_0_by_a_table_as_by_a_profile():

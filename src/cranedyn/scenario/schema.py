@@ -265,17 +265,26 @@ def _times() -> Any:
     return _field(None, "s", "inline time table: times")
 
 
+#: the ends of a table's spline when the scenario does not say
+_DEFAULT_SPLINE = "clamped"
+
+
 def _spline() -> Any:
     return _field(
-        "clamped", "-", "end conditions of the table's cubic spline (clamped: at rest at both ends)"
+        _DEFAULT_SPLINE,
+        "-",
+        "end conditions of the table's cubic spline (clamped: at rest at both ends)",
     )
 
 
 def _unused_spline(section: Motion | Bridge, where: str) -> list[tuple[str, str]]:
     """A ``spline`` the user set where no table reads it (``where``: ``motion`` or ``bridge``).
-    Only a key the user gave counts (``model_fields_set``): the default never errors."""
+
+    Only other ends than the default count: ``spline = "clamped"`` beside any profile is what
+    cranedyn 0.1 wrote into every scenario file it saved (``run --out``, ``demo``, results),
+    and those files keep running; the default does nothing there, as it never did."""
     moves = getattr(section, "moves", None) is not None  # the bridge has no moves
-    if "spline" not in section.model_fields_set or (section.profile == "table" and not moves):
+    if section.spline == _DEFAULT_SPLINE or (section.profile == "table" and not moves):
         return []
     used = "[[motion.moves]]" if moves else f"profile '{section.profile}'"
     return [
