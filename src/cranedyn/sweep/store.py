@@ -28,7 +28,7 @@ import json
 import os
 import shutil
 import uuid
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -415,29 +415,23 @@ class SweepStore:
             # A chunk is a few numbers: compressing it costs more than it saves.
             "compressors": None,
         }
-        try:
-            import zarr
-            from zarr.core.sync import sync
-
-            # Concurrently: one array's metadata is a file of its own, and a new store gets
-            # about 45 at its first write.
-            async def create_all() -> list[Any]:
-                import asyncio
-
-                group = self.group._async_group
-                return await asyncio.gather(
-                    *(
-                        group.create_array(name, attributes=attrs, **settings)
-                        for name, attrs in specs.items()
-                    )
-                )
-
-            made = [zarr.Array(a) for a in sync(create_all())]
-        except (ImportError, AttributeError):  # pragma: no cover - other zarr versions
+        # Concurrently: one array's metadata is a file of its own, and a new store gets about
+        # 45 at its first write.
+        made = _in_one_round_trip(
+            lambda: [
+                self.group._async_group.create_array(name, attributes=attrs, **settings)
+                for name, attrs in specs.items()
+            ]
+        )
+        if made is None:  # pragma: no cover - other zarr versions
             made = [
                 self.group.create_array(name, attributes=attrs, **settings)
                 for name, attrs in specs.items()
             ]
+        else:
+            import zarr
+
+            made = [zarr.Array(a) for a in made]
         return {name: _writing(array) for name, array in zip(specs, made, strict=True)}
 
     def write(self, outcomes: Sequence[Mapping[str, Any]]) -> None:
@@ -497,28 +491,39 @@ class SweepStore:
     def _put(self, where: Any, data: Mapping[str, np.ndarray]) -> None:
         """Write several arrays at ``where``; concurrently when zarr's async layer allows."""
         arrays = {name: self._array(name) for name in data}
+        # One round trip to zarr's I/O loop for all arrays instead of one per array: this is
+        # most of the client's cost per batch.
         if isinstance(where, slice):
-            try:
-                from zarr.core.sync import sync
-
-                # One round trip to zarr's I/O loop for all arrays instead of one per array:
-                # this is most of the client's cost per batch.
-                async def write_all() -> None:
-                    import asyncio
-
-                    await asyncio.gather(
-                        *(a._async_array.setitem(where, data[n]) for n, a in arrays.items())
-                    )
-
-                sync(write_all())
+            written = _in_one_round_trip(
+                lambda: [a._async_array.setitem(where, data[n]) for n, a in arrays.items()]
+            )
+            if written is not None:
                 return
-            except (ImportError, AttributeError):  # pragma: no cover - other zarr versions
-                pass
         for name, array in arrays.items():
             if isinstance(where, slice):
                 array[where] = data[name]
             else:
                 array.oindex[where] = data[name]
+
+
+def _in_one_round_trip(coroutines: Callable[[], list[Any]]) -> list[Any] | None:
+    """Run the coroutines that ``coroutines()`` makes concurrently on zarr's I/O loop, in one
+    round trip from this thread, and return their results; None where this zarr has no such
+    loop or asynchronous API (the caller then goes one array at a time)."""
+    try:
+        from zarr.core.sync import sync
+    except ImportError:  # pragma: no cover - other zarr versions
+        return None
+
+    async def gather() -> list[Any]:
+        import asyncio
+
+        return list(await asyncio.gather(*coroutines()))
+
+    try:
+        return sync(gather())
+    except AttributeError:  # pragma: no cover - other zarr versions: no _async_array etc.
+        return None
 
 
 def _writing(array: Any) -> Any:
