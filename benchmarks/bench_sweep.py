@@ -13,31 +13,40 @@ payload mass, cable length and maximum speed varied together (``zip``), so their
 like a real study's. The sweep is one ``run_sweep`` of all the cases into a new Zarr store,
 as ``cranedyn sweep`` runs it (``sweep.run.local_cluster``, no progress bar).
 
-**The measure of the target** is ``overhead_vs_worker_kernel_cpu``: the CPU time of every
+**The measure of the target** is ``overhead_vs_kernel_in_sweep``: the CPU time of every
 sweep process during the sweep (this process: client, scheduler, nannies, store writes; and
-both workers) over 1000 x the kernel alone's CPU time per case, less one. The kernel alone
-(:func:`kernel_calls`) runs an evenly spaced sample of the same cases (100 by default) on both
-workers at once, as the sweep shares the cores, in batches as the sweep runs them (summary
-only), every chunk's drive sampled before the compiled call
-(``kernel.run_many(sample_in_kernel=False)``) and only the compiled calls
-(``kernel._run_case``) timed, with ``time.thread_time``. It is taken in several rounds just
-before and just after the sweep (3 + 3 by default), and its median is the baseline: on a
-shared machine a single sample moved by 20 % from one process to the next.
+both workers) over the kernel's CPU time as it ran in the sweep itself, less one. The kernel
+in the sweep is the compiled calls of the sweep (``kernel._run_case``, timed with
+``time.thread_time`` on the workers) less the drive sampling that each call does inside;
+that sampling's share comes from pairs (:func:`paired_calls`): an evenly spaced sample of
+the same cases (100 by default) on both workers at once, in groups of 10, each group run
+both ways back to back, the drive sampled before the compiled call
+(``kernel.run_many(sample_in_kernel=False)``: the kernel alone) and inside it (as the sweep
+makes the calls), the order alternating; pooled over every group of 3 rounds before the
+sweep and 3 after.
 
-The overhead is split into parts, each a share of that baseline, which add up to the total:
+Why against the kernel in the sweep and not against the kernel alone timed at other
+moments: on this shared 2-core machine a core's speed moves by 20-50 % from one second to
+the next (the same 50 cases took 17 ms of thread CPU a case, then 26 ms, in one process
+beside another), so a baseline from other moments moved the total by +-10 %. A pair's two
+runs see the same speed; the sweep's calls are the same cases at the same moments.
 
-- in-call drive sampling: the compiled calls during the sweep (which sample each chunk's drive
-  themselves) less the kernel alone; itself split into the sampling measured alone (the same
-  rounds, the compiled calls with the sampling inside, as the sweep makes them) and the rest,
-  the compiled calls' slow-down beside the sweep's other processes;
+The overhead is split into parts, each a share of the kernel in the sweep, which add up to
+the total:
+
+- in-call drive sampling: the compiled calls less the kernel in the sweep (the pairs'
+  share);
 - the cases' Python on the workers: the thread CPU of the sweep's task function
   (``sweep.run.run_batch``) less its compiled calls (set-up, Results, summaries, metrics);
 - the workers' other CPU: their process CPU less the task function's thread CPU (dask's event
   loop: deserialising tasks, sending results, heartbeats);
 - the client and scheduler process.
 
-A second total, ``overhead_vs_worker_compiled_call_cpu``, is taken against the compiled calls
-as the sweep makes them (kernel and in-call drive sampling, timed during the sweep itself).
+The earlier measures stay: ``overhead_vs_worker_kernel_cpu`` against the kernel alone as the
+median of the rounds (per-round totals of the same pairs), with its parts
+``overhead_part_*`` (there the calls' slow-down beside the sweep is a part of its own, and
+the host's noise with it); and ``overhead_vs_worker_compiled_call_cpu`` against the compiled
+calls in the sweep, sampling included.
 
 Excluded and reported apart: the cluster's start-up (``cluster_startup_s``: the worker
 processes, loading the compiled kernel, one short warm-up case through the task function, so
@@ -218,35 +227,59 @@ def kernel_alone(scenarios, batch: int) -> dict[str, float]:
     return kernel_calls(scenarios, batch, sample_in_kernel=False)
 
 
-def _workers_calls(client, scenarios, batch: int, sample_in_kernel: bool) -> float:
-    """Compiled-call CPU time (s) per case on the workers, all of them at once (as in the
-    sweep, so that they share the cores and caches as they do there), each on every
-    len(workers)-th case of ``scenarios``."""
+def paired_calls(scenarios, batch: int, pair: int, first: int) -> dict[str, list[float]]:
+    """The kernel alone and the calls with the in-call sampling on the same cases, back to
+    back: ``scenarios`` in groups of ``pair`` cases, each group run both ways (the order
+    alternating from group to group, the kernel alone first when ``first`` + the group's
+    number is even), in batches of ``batch`` as the sweep runs them. The compiled calls'
+    thread CPU (s) of each group, both ways.
+
+    The two runs of a group are a fraction of a second apart: on a shared machine the speed
+    of a core moved by 20-50 % from one second to the next, and a pair sees the same speed."""
+    out: dict[str, list[float]] = {"alone": [], "sampled": []}
+    for g, lo in enumerate(range(0, len(scenarios), pair)):
+        group = scenarios[lo : lo + pair]
+        order = (False, True) if (first + g) % 2 == 0 else (True, False)
+        for sample_in_kernel in order:
+            key = "sampled" if sample_in_kernel else "alone"
+            out[key].append(kernel_calls(group, batch, sample_in_kernel)["cpu"])
+    return out
+
+
+def _workers_paired(client, scenarios, batch: int, pair: int, first: int) -> dict[str, list[float]]:
+    """:func:`paired_calls` on all the workers at once (as in the sweep, so that they share
+    the cores and caches as they do there), each on every len(workers)-th case of
+    ``scenarios``: every group's CPU (s), both ways, the workers' groups together."""
     workers = sorted(client.scheduler_info()["workers"])
     futures = [
         client.submit(
-            kernel_calls,
+            paired_calls,
             scenarios[w :: len(workers)],
             batch,
-            sample_in_kernel,
+            pair,
+            first,
             workers=[addr],
             pure=False,
         )
         for w, addr in enumerate(workers)
     ]
-    return sum(f.result()["cpu"] for f in futures) / len(scenarios)
+    groups: dict[str, list[float]] = {"alone": [], "sampled": []}
+    for f in futures:
+        for key, values in f.result().items():
+            groups[key] += values
+    return groups
 
 
-def _rounds(client, scenarios, batch: int, rounds: int, first: int) -> dict[str, list[float]]:
-    """``rounds`` rounds of the kernel alone and of the calls with the in-call sampling, on
-    the workers, alternating which goes first (round ``first`` + i: the kernel alone first
-    when even)."""
-    out = {"alone": [], "sampled": []}
+def _rounds(client, scenarios, batch: int, pair: int, rounds: int, first: int) -> dict:
+    """``rounds`` rounds of :func:`_workers_paired`: per round the CPU per case of the kernel
+    alone and of the calls with the in-call sampling (``alone``, ``sampled``), and every
+    group's CPU both ways (``groups``)."""
+    out: dict = {"alone": [], "sampled": [], "groups": {"alone": [], "sampled": []}}
     for i in range(rounds):
-        order = (False, True) if (first + i) % 2 == 0 else (True, False)
-        for sample_in_kernel in order:
-            key = "sampled" if sample_in_kernel else "alone"
-            out[key].append(_workers_calls(client, scenarios, batch, sample_in_kernel))
+        groups = _workers_paired(client, scenarios, batch, pair, first + i)
+        for key in ("alone", "sampled"):
+            out[key].append(sum(groups[key]) / len(scenarios))
+            out["groups"][key] += groups[key]
     return out
 
 
@@ -260,37 +293,39 @@ def _spread(values: list[float]) -> float:
 
 
 #: the rows of :func:`breakdown_table`: label, and the JSON key of the part (a fraction of the
-#: kernel alone's CPU)
+#: kernel as it ran in the sweep)
 PARTS = (
-    ("in-call drive sampling (sweep's calls - kernel)", "overhead_part_in_call_sampling"),
-    ("  of it: the sampling, measured alone", "overhead_part_in_call_sampling_alone"),
-    ("  of it: the calls' slow-down beside the sweep", "overhead_part_in_call_slowdown"),
-    ("cases' Python on the workers", "overhead_part_case_python"),
-    ("workers' other CPU", "overhead_part_workers_other"),
-    ("client + scheduler process", "overhead_part_client_scheduler"),
-    ("total vs the kernel alone (target <= 10 %)", "overhead_vs_worker_kernel_cpu"),
+    ("in-call drive sampling (share from the pairs)", "in_sweep_part_in_call_sampling"),
+    ("cases' Python on the workers", "in_sweep_part_case_python"),
+    ("workers' other CPU", "in_sweep_part_workers_other"),
+    ("client + scheduler process", "in_sweep_part_client_scheduler"),
+    ("total vs the kernel in the sweep (target <= 10 %)", "overhead_vs_kernel_in_sweep"),
 )
 
 
 def breakdown_table(out: dict) -> str:
-    """The overhead's parts as a readable table: CPU ms a case and % of the kernel alone."""
-    kernel = out["worker_kernel_cpu_s_per_case"]
-    compiled = out["worker_compiled_cpu_s_per_case"]
-    against_calls = out["overhead_vs_worker_compiled_call_cpu"]
+    """The overhead's parts as a readable table: CPU ms a case and % of the kernel."""
+    kernel = out["kernel_in_sweep_cpu_s_per_case"]
+    alone = out["worker_kernel_cpu_s_per_case"]
+    q10, q90 = out["in_call_sampling_share_pairs_q10_q90"]
     lines = [
         f"{out['cases']}-case sweep on {out['workers']} workers, CPU time; load average "
         f"{out['load_average_start']:.2f} -> {out['load_average_end']:.2f}",
         f"  {'':<50} {'ms/case':>8} {'% kernel':>9}",
-        f"  {'kernel alone, drive pre-sampled (the baseline)':<50} {kernel * 1e3:8.3f}",
-        f"    (median of {out['alone_rounds']} rounds of {out['alone_cases_per_round']} cases "
-        f"on the workers, spread {out['worker_kernel_cpu_spread']:.1%})",
+        f"  {'compiled calls during the sweep':<50} "
+        f"{out['worker_compiled_cpu_s_per_case'] * 1e3:8.3f}",
+        f"  {'kernel in the sweep (less the in-call sampling)':<50} {kernel * 1e3:8.3f}",
+        f"    (sampling {out['in_call_sampling_share_paired']:.2%} of the kernel, pooled over "
+        f"{out['pair_groups']} pairs of {out['pair_cases']} cases; pairs' q10-q90 "
+        f"{q10:.1%} to {q90:.1%})",
     ]
     for label, key in PARTS:
         lines.append(f"  {label:<50} {out[key] * kernel * 1e3:8.3f} {out[key]:9.1%}")
     lines += [
-        f"  {'compiled calls during the sweep':<50} {compiled * 1e3:8.3f}",
-        f"  {'total vs those calls (kernel + in-call sampling)':<50} "
-        f"{against_calls * compiled * 1e3:8.3f} {against_calls:9.1%} of the calls",
+        f"  {'kernel alone, median of the rounds (other moments)':<50} {alone * 1e3:8.3f}",
+        f"    ({out['alone_rounds']} rounds of {out['alone_cases_per_round']} cases, spread "
+        f"{out['worker_kernel_cpu_spread']:.1%}); total against it "
+        f"{out['overhead_vs_worker_kernel_cpu']:.1%}",
         f"  sweep wall {out['sweep_wall_s']:.2f} s (target <= 20 s); cluster start-up "
         f"{out['cluster_startup_s']:.2f} s, not counted; benchmark {out['benchmark_wall_s']:.1f} s",
     ]
@@ -316,6 +351,10 @@ def main() -> None:
     parser.add_argument(
         "--rounds", type=int, default=3,
         help="kernel-alone rounds on the workers before the sweep, and as many after",
+    )  # fmt: skip
+    parser.add_argument(
+        "--pair-cases", type=int, default=10,
+        help="cases of each group run both ways back to back (kernel alone, sampling inside)",
     )  # fmt: skip
     parser.add_argument(
         "--inject-overhead-ms", type=float, default=0.0,
@@ -378,7 +417,7 @@ def main() -> None:
             startup = time.perf_counter() - t0
             if len(client.scheduler_info()["workers"]) != args.workers:
                 raise SystemExit(f"bench_sweep: the cluster has not {args.workers} workers")
-            before = _rounds(client, round_cases, batch, args.rounds, 0)
+            before = _rounds(client, round_cases, batch, args.pair_cases, args.rounds, 0)
             client.run(_install_probes, args.inject_overhead_ms * 1e-3)
             modules = {"client": _modules(), "workers": client.run(_modules)}
             workers_cpu = sum(client.run(time.process_time).values())
@@ -398,7 +437,7 @@ def main() -> None:
                     set().union(*(workers_now[w] - modules["workers"][w] for w in workers_now))
                 ),
             }
-            after = _rounds(client, round_cases, batch, args.rounds, args.rounds)
+            after = _rounds(client, round_cases, batch, args.pair_cases, args.rounds, args.rounds)
         store_bytes = sum(
             p.stat().st_size for p in (folder / "bench.zarr").rglob("*") if p.is_file()
         )
@@ -415,10 +454,18 @@ def main() -> None:
     sampled_rounds = before["sampled"] + after["sampled"]
     worker_kernel = statistics.median(alone_rounds)
     worker_sampled = statistics.median(sampled_rounds)
+    # The in-call sampling's share from the pairs: every group run both ways a fraction of a
+    # second apart, pooled over the groups, the rounds and the workers.
+    pairs = {k: before["groups"][k] + after["groups"][k] for k in ("alone", "sampled")}
+    sampling_share = sum(pairs["sampled"]) / sum(pairs["alone"]) - 1.0
+    pair_shares = [s / a - 1.0 for a, s in zip(pairs["alone"], pairs["sampled"], strict=True)]
     task_cpu = sum(p["task_cpu"] for p in probes)
     compiled_cpu = sum(p["compiled_cpu"] for p in probes)
     sweep_cpu = client_cpu + workers_cpu
     kernel_cpu = worker_kernel * n
+    # The target's measure: the kernel as it ran in the sweep itself, i.e. the compiled calls
+    # timed there less the in-call sampling's share from the pairs.
+    kernel_in_sweep = compiled_cpu / (1.0 + sampling_share)
     # run_sweep's own count of the cases' CPU (process time inside the task function, shared
     # among its cases); the probe's thread time when the report no longer has it
     cases_cpu = getattr(report, "case_cpu_seconds", None) or task_cpu
@@ -456,6 +503,22 @@ def main() -> None:
             statistics.median(after["alone"]),
         ],
         "overhead_vs_worker_kernel_cpu": sweep_cpu / kernel_cpu - 1.0,
+        # -- the target's measure: against the kernel as it ran in the sweep (the compiled
+        # calls timed there, less the in-call sampling's share from the pairs)
+        "overhead_vs_kernel_in_sweep": sweep_cpu / kernel_in_sweep - 1.0,
+        "kernel_in_sweep_cpu_s_per_case": kernel_in_sweep / n,
+        "in_call_sampling_share_paired": sampling_share,
+        "in_call_sampling_share_pairs_q10_q90": [
+            float(np.quantile(pair_shares, 0.1)),
+            float(np.quantile(pair_shares, 0.9)),
+        ],
+        "pair_cases": args.pair_cases,
+        "pair_groups": len(pair_shares),
+        # its parts, each a fraction of the kernel in the sweep; they add up to it
+        "in_sweep_part_in_call_sampling": (compiled_cpu - kernel_in_sweep) / kernel_in_sweep,
+        "in_sweep_part_case_python": (task_cpu - compiled_cpu) / kernel_in_sweep,
+        "in_sweep_part_workers_other": (workers_cpu - task_cpu) / kernel_in_sweep,
+        "in_sweep_part_client_scheduler": client_cpu / kernel_in_sweep,
         # the compiled calls on the workers during the sweep: the kernel, and the drive
         # sampling of the motions sampled inside the call
         "worker_compiled_cpu_s_per_case": compiled_cpu / n,
