@@ -64,3 +64,37 @@ def test_a_bad_class_is_one_line_naming_the_option():
         std.phi2_standard("HC7", 0.5)
     with pytest.raises(CranedynError, match=r"--drive-class = 'HD0'"):
         std.hoisting_speed("HD0", 1.0, 0.1)
+
+
+def test_the_tables_match_the_design_notes():
+    # docs/factors.md (EN 13001-2): β2 and φ2,min of HC1..HC4, β3 slow 0.5 / rapid 1.0, and
+    # the typical φ5 ranges 1.0 (centrifugal), 1.0-1.5 (smooth), 1.5-2.0 (sudden), 3.0
+    # (backlash). HC4 at a non-zero speed: 1.20 + 0.68 x 0.5 = 1.54.
+    assert std.phi2_standard("HC4", 0.5) == pytest.approx(1.54, abs=1e-12)
+    assert std.RELEASE_BETA3 == {"slow (grab)": 0.5, "rapid (magnet)": 1.0}
+    assert [(lo, hi) for lo, hi, _ in std.PHI5_RANGES] == [
+        (1.0, 1.0),
+        (1.0, 1.5),
+        (1.5, 2.0),
+        (3.0, 3.0),
+    ]
+    assert std.phi5_range_of(1.49)[:2] == (1.0, 1.5)
+    assert std.phi5_range_of(1.51)[:2] == (1.5, 2.0)
+    assert std.phi5_range_of(2.01) is None
+    assert std.phi5_range_of(3.0)[:2] == (3.0, 3.0)
+
+
+@pytest.mark.parametrize(
+    ("drive", "v_h", "minimum"),
+    # HD3 and HD5: φ2,min = 1.05 whatever the class (docs/factors.md); HD5 lifts at v_h = 0
+    [("HD1", 0.5, (1.05, 1.10, 1.15, 1.20)), ("HD3", 0.2, (1.05,) * 4), ("HD5", 0.0, (1.05,) * 4)],
+)
+def test_the_phi2_table_shows_the_minimum_the_drive_class_uses(drive, v_h, minimum):
+    rows = std.phi2_table(v_h, drive)
+    assert [r.hoisting_class for r in rows] == ["HC1", "HC2", "HC3", "HC4"]
+    assert [r.phi2_min for r in rows] == pytest.approx(minimum, abs=1e-12)
+    beta2 = (0.17, 0.34, 0.51, 0.68)
+    assert [r.beta2 for r in rows] == list(beta2)
+    assert [r.phi2 for r in rows] == pytest.approx(
+        [m + b * v_h for m, b in zip(minimum, beta2, strict=True)], abs=1e-12
+    )
