@@ -74,12 +74,21 @@ def test_lift_off_peak_grows_with_the_square_root_of_the_stiffness():
         )
 
 
-def test_flexible_girder_with_slack_rope_against_solve_ivp():
+@pytest.mark.parametrize(
+    ("second_moment", "duration", "events"),
+    # I = 0.005 m⁴: girder (6.3e6 N/m) and rope (8e6 N/m) alike; I = 0.001 m⁴: the girder
+    # (1.3e6 N/m) is the softer spring: the load's first peak comes after one period of the
+    # rope alone (0.22 s), and the girder, pulled down when the slack is taken up at 0.1 s,
+    # springs back and slackens the rope once before the lift-off
+    [(0.005, 0.8, ["taut", "lift_off"]), (0.001, 1.2, ["taut", "slack", "taut", "lift_off"])],
+)
+def test_flexible_girder_with_slack_rope_against_solve_ivp(second_moment, duration, events):
     from lifting_equations import VerticalCrane
 
     scenario = lift_off(0.2, rigid=False, **{
+        "girder.second_moment": second_moment,
         "payload.rope_stiffness": None, "payload.rope_EA": 2.0e7, "payload.rope_falls": 4,
-        "payload.slack": 0.01, "hoist.accel_time": 0.1, "simulation.duration": 0.8,
+        "payload.slack": 0.01, "hoist.accel_time": 0.1, "simulation.duration": duration,
     })  # fmt: skip
     run = cranedyn.simulate(scenario)
     girder = scenario.girder
@@ -88,15 +97,28 @@ def test_flexible_girder_with_slack_rope_against_solve_ivp():
         rho_A=girder.density * girder.area, modes=3, x0=10.0, m_c=5000.0, m_p=10000.0, g=G,
         l0=10.0, speed=0.2, accel_time=0.1, EA=2.0e7, falls=4, slack=0.01,
     )  # fmt: skip
-    t, _, force, lift = reference.solve(0.8)
+    # max_step 0.5 ms: the reference's own rows then sample its first peak to ~1e-5
+    t, _, force, lift = reference.solve(duration, max_step=5e-4)
     # Newmark is second order: at dt = 1e-4 s and the girder's third mode (~470 rad/s) the
     # phase error is ~(ω dt)²/12 per radian, the rope force differs by a few 1e-5 of its scale
-    assert run.summary()["lift_off_time_s"] == pytest.approx(lift, rel=1e-6)
+    summary = run.summary()
+    assert summary["lift_off_time_s"] == pytest.approx(lift, rel=1e-6)
     simulated = np.interp(t, run.time, run["rope_tension"])
     assert np.abs(simulated - force).max() <= 2e-4 * force.max()
-    assert run.summary()["phi2_simulated"] == pytest.approx(force.max() / (1e4 * G), rel=1e-4)
-    events = [name for _, name in run.stats["events"]]
-    assert events[:2] == ["taut", "lift_off"]
+    assert summary["phi2_simulated"] == pytest.approx(force.max() / (1e4 * G), rel=1e-4)
+    # The first peak: the largest force within one bounce of the load after lift-off, the
+    # bounce period 2π √(m_p (l / (n EA) + Σ 2 L³ sin²(iπ x/L) / (EI (iπ)⁴))) with the rope
+    # at its lift-off length in series with the girder's 3-mode static flexibility at x.
+    i = np.arange(1, 4)
+    shapes = np.sin(i * np.pi * 10.0 / girder.length) ** 2
+    girder_flexibility = np.sum(2 * girder.length**3 * shapes / (reference.EI * (i * np.pi) ** 4))
+    flexibility = reference.length(lift)[0] / (4 * 2.0e7) + girder_flexibility
+    bounce = 2 * np.pi * np.sqrt(1e4 * flexibility)
+    first = (t >= lift) & (t <= lift + bounce)
+    assert summary["phi2_first_peak"] == pytest.approx(force[first].max() / (1e4 * G), rel=1e-4)
+    assert [name for _, name in run.stats["events"]][: len(events)] == events
+    # the slack (0.01 m) is reeled in by v t² / (2 t_a) at t = √(2 t_a 0.01 / v) = 0.1 s
+    assert run.stats["events"][0][0] == pytest.approx(0.1, rel=1e-9)
 
 
 def test_sudden_release_on_a_rigid_girder():
