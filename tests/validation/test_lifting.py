@@ -121,6 +121,46 @@ def test_flexible_girder_with_slack_rope_against_solve_ivp(second_moment, durati
     assert run.stats["events"][0][0] == pytest.approx(0.1, rel=1e-9)
 
 
+def test_the_report_of_a_lift_off_sets_the_closed_form_and_the_standard_beside_the_run():
+    from cranedyn.analysis.factor_report import factor_report
+
+    run = cranedyn.simulate(lift_off(0.2, rigid=False, **{"simulation.duration": 0.6}))
+    m, k, girder = 10000.0, 1.0e7, run.scenario.girder
+    # rope in series with the 3-mode girder under the trolley at midspan (x = 10 m):
+    # Σ 2 L³ sin²(iπ/2) / (EI (iπ)⁴), the modal series of L³ / 48 EI
+    i = np.arange(1, 4)
+    ei = girder.youngs_modulus * girder.second_moment
+    flexibility = np.sum(
+        2 * girder.length**3 * np.sin(i * np.pi / 2) ** 2 / (ei * (i * np.pi) ** 4)
+    )
+    series = 1 / (1 / k + flexibility)
+    report = factor_report(run, drive_class="HD2")["phi2"]
+    assert report["classical_rigid_support"] == pytest.approx(
+        1 + 0.2 * math.sqrt(series / m) / G, rel=1e-12
+    )
+    # HD2: the creep speed, here the hook's 0.2 m/s at lift-off (after the 0.02 s ramp);
+    # HC2 (β2 0.34, φ2,min 1.10): 1.10 + 0.34 × 0.2 = 1.168
+    assert report["hoisting_speed_used_m_s"] == pytest.approx(0.2, rel=1e-12)
+    rows = {r["hoisting_class"]: r["phi2"] for r in report["standard"]}
+    assert rows["HC2"] == pytest.approx(1.168, abs=1e-12)
+    # CMAA 70: HLF = 0.005 × 0.2 m/s in ft/min (39.37) = 0.19685, within [0.15, 0.5]
+    assert report["cmaa_hoist_load_factor"] == pytest.approx(1.19685, rel=1e-5)
+
+
+def test_the_report_of_a_release_sets_the_standard_beside_the_run():
+    from cranedyn.analysis.factor_report import factor_report
+
+    run = cranedyn.simulate(crane(**{
+        "payload.release_mass": 3000.0, "payload.release_time": 0.05, "simulation.duration": 0.4,
+    }))  # fmt: skip
+    phi3 = factor_report(run)["phi3"]
+    # φ3 = 1 − (Δm/m)(1 + β3) with Δm/m = 0.3: slow (β3 = 0.5) 0.55, rapid (β3 = 1) 0.4; the
+    # instant release of a spring gives 1 − 2 × 0.3 = 0.4
+    assert phi3["standard"] == pytest.approx({"slow (grab)": 0.55, "rapid (magnet)": 0.4})
+    assert phi3["closed_form_instant_release"] == pytest.approx(0.4, abs=1e-12)
+    assert phi3["simulated"] == pytest.approx(0.4, rel=1e-5)
+
+
 def test_sudden_release_on_a_rigid_girder():
     m, dm = 10000.0, 3000.0
     run = cranedyn.simulate(crane(**{
