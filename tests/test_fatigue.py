@@ -138,6 +138,30 @@ def test_partial_factors():
     assert SNCurve(71, gamma_Ff=1.1).damage([28 * MPA], [1.0]) > 0.0
 
 
+def test_partial_factors_on_the_lower_slope_and_the_cut_off():
+    # EN 1993-1-9: the whole curve is divided by γ_Mf, so the knee and the cut-off move with
+    # it: category 71 and γ_Mf = 1.35 give Δσ_D = 0.7368 × 71 / 1.35 = 38.75 MPa and
+    # Δσ_L = 0.4048 × 71 / 1.35 = 21.29 MPa.
+    d_limit = 0.4 ** (1 / 3) * 71 / 1.35
+    cut = 0.05 ** (1 / 5) * d_limit
+    assert (d_limit, cut) == pytest.approx((38.75, 21.29), abs=0.01)
+    curve = SNCurve(71, gamma_Mf=1.35)
+    # 30 MPa: on the m = 5 slope, N = 5e6 (Δσ_D / 30)⁵ with the factored knee
+    assert curve.damage([30 * MPA], [1.0]) == pytest.approx(30**5 / (5e6 * d_limit**5), rel=1e-12)
+    # 45 MPa: above the factored knee, on the m = 3 slope: 45³ / (2e6 (71 / 1.35)³)
+    assert curve.damage([45 * MPA], [1.0]) == pytest.approx(
+        45**3 / (2e6 * (71 / 1.35) ** 3), rel=1e-12
+    )
+    # 21 MPa: below the factored cut-off, harmless; 22 MPa is not
+    assert curve.damage([21 * MPA], [1e9]) == 0.0
+    assert curve.damage([22 * MPA], [1.0]) == pytest.approx(22**5 / (5e6 * d_limit**5))
+    # γ_Ff on the lower slope: 40 MPa and 44 MPa both lie on the m = 5 slope of category 71
+    # (28.8 .. 52.3 MPa), so γ_Ff = 1.1 scales the damage by 1.1⁵
+    assert SNCurve(71, gamma_Ff=1.1).damage([40 * MPA], [1.0]) == pytest.approx(
+        SNCurve(71).damage([40 * MPA], [1.0]) * 1.1**5, rel=1e-12
+    )
+
+
 def test_one_synthetic_history_by_hand():
     # Reversals 0, 100, 60, 100, 80, 100, 75, 100, 0 MPa. ASTM E1049 three-point rule, by hand:
     # 100-60-100 closes a full 40; 100-80-100 a full 20; 100-75-100 a full 25; then 0-100 and
@@ -159,10 +183,13 @@ def test_stress_history_parameter_and_class():
     s_m = stress_history_parameter([100.0, 50.0], [1e5, 8e5])
     assert s_m == pytest.approx(0.1, rel=1e-12)
     assert stress_history_class(s_m) == "S4"
-    assert stress_history_class(0.008) == "S0"
-    assert stress_history_class(0.0081) == "S1"
-    assert stress_history_class(4.0) == "S9"
-    assert stress_history_class(4.1) == "above S9"
+    # fatigue.md (EN 13001-1, as commonly tabulated): the upper bound of each class S0 .. S9
+    bounds = (0.008, 0.016, 0.032, 0.063, 0.125, 0.25, 0.5, 1.0, 2.0, 4.0)
+    for k, bound in enumerate(bounds):
+        assert stress_history_class(bound) == f"S{k}"
+        above = f"S{k + 1}" if k < 9 else "above S9"
+        assert stress_history_class(bound * 1.001) == above
+    assert stress_history_class(0.0) == "S0"
 
 
 # -- section histories ----------------------------------------------------------------------
