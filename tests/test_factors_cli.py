@@ -75,8 +75,10 @@ def test_factors_of_a_trolley_move_reports_phi5_and_nulls(tmp_path, capsys):
 def test_plot_must_be_a_folder(tmp_path, capsys):
     target = tmp_path / "file.png"
     target.write_text("x")
-    code, _, err = _run(capsys, "factors", EXAMPLES / "lift_off.toml", "--plot", target)
-    assert code == 2 and err.startswith("error: --plot") and err.count("\n") == 1
+    for folder in (target, target / "figures"):  # the file itself, or a folder inside it
+        code, _, err = _run(capsys, "factors", EXAMPLES / "lift_off.toml", "--plot", folder)
+        assert code == 2 and err.startswith("error: --plot") and err.count("\n") == 1
+        assert str(target) in err
 
 
 def test_every_factor_figure_has_units_and_a_title(tmp_path):

@@ -195,3 +195,32 @@ def test_the_example_duty_loads():
     assert len(duty.classes) == 6
     assert duty.base.sections == (7.75, 11.625, 15.5)
     assert {c.scenario.payload.mass for c in duty.classes} == {1e5, 2e5, 3e5}
+
+
+@pytest.mark.parametrize(
+    ("options", "parts"),
+    [
+        (["--plot", "{file}"], ["--plot", "afile", "is a file, expected a folder"]),
+        (["--plot", "{file}/figs"], ["--plot", "cannot create the folder", "afile/figs"]),
+        (["--workers", "0"], ["--workers = 0", ">= 1", "worker processes"]),
+        (["--workers", "2", "--scheduler", "tcp://127.0.0.1:1"], ["--workers", "--scheduler"]),
+    ],
+)
+def test_bad_options_are_refused_before_any_run(options, parts, tmp_path, capsys, monkeypatch):
+    import cranedyn.sweep.duty as duty_module
+
+    def no_run(*args, **kwargs):
+        raise AssertionError("the duty ran before its options were checked")
+
+    monkeypatch.setattr(duty_module, "run_duty", no_run)
+    path = tmp_path / "duty.toml"
+    path.write_text(tomli_w.dumps(duty_dict([{"name": "a", "count_per_year": 10}])))
+    (tmp_path / "afile").write_text("x")
+    args = [o.format(file=tmp_path / "afile") for o in options]
+    with pytest.raises(SystemExit) as code:
+        main(["fatigue", str(path), "--quiet", *args])
+    assert code.value.code == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1 and "Traceback" not in err
+    for part in parts:
+        assert part in err, f"{part!r} missing from: {err}"

@@ -47,11 +47,12 @@ def factors_command(
     from ..solve.simulate import simulate
     from .analysis import _save_figure
     from .progress import ProgressBar
+    from .study import output_folder
 
     hoisting_class = _check_class(hoisting_class, std.HOISTING_CLASSES, "--hoisting-class")
     drive_class = _check_class(drive_class, std.DRIVE_CLASSES, "--drive-class") or "HD1"
-    if plot_dir is not None and plot_dir.exists() and not plot_dir.is_dir():
-        raise CranedynError(f"--plot = '{plot_dir}' is a file, not a folder; give a folder")
+    if plot_dir is not None:
+        output_folder(plot_dir, "--plot")
     scenario = load_scenario(scenario_path)
     with ProgressBar("simulating", enabled=False if quiet else None) as bar:
         result = simulate(scenario, progress=bar.steps)

@@ -17,9 +17,26 @@ def fatigue_command(
     quasi_static: bool,
     quiet: bool,
 ) -> dict:
-    """Load and run a duty; print its report (text or JSON); write the figures to ``plot_dir``."""
-    from ..sweep.duty import load_duty, run_duty
+    """Load and run a duty; print its report (text or JSON); write the figures to ``plot_dir``.
 
+    The options are checked before anything runs: a duty can take minutes.
+    """
+    from ..errors import CranedynError
+    from ..sweep.duty import load_duty, run_duty
+    from .study import output_folder
+
+    if plot_dir is not None:
+        output_folder(plot_dir, "--plot")
+    if workers is not None and workers < 1:
+        raise CranedynError(
+            f"--workers = {workers!r} is not allowed: must be a whole number >= 1 (worker "
+            "processes of the local cluster)"
+        )
+    if workers is not None and scheduler is not None:
+        raise CranedynError(
+            "--workers sizes the local cluster only; an existing cluster (--scheduler) sets its "
+            "own workers"
+        )
     duty = load_duty(duty_file)
     report = run_duty(
         duty,
