@@ -17,6 +17,7 @@ compiling anything:
 from __future__ import annotations
 
 import importlib
+import re
 import types
 from pathlib import Path
 
@@ -30,11 +31,12 @@ SRC = Path(cranedyn.__file__).parent
 
 
 def compiled_modules() -> list[str]:
-    """The cranedyn modules that import numba (found in the source, so a new one is seen)."""
+    """The cranedyn modules that import numba's ``njit`` (found in the source, so a new one is
+    seen; :mod:`cranedyn.solve.jit_cache` imports only numba's caching)."""
     names = []
     for path in sorted(SRC.rglob("*.py")):
         text = path.read_text(encoding="utf-8")
-        if "from numba" in text or "import numba" in text:
+        if re.search(r"^(from numba import .*\bnjit\b|import numba\b)", text, re.MULTILINE):
             rel = path.relative_to(SRC.parent).with_suffix("")
             names.append(".".join(rel.parts).removesuffix(".__init__"))
     return names

@@ -23,9 +23,11 @@ chunk of steps. numba is imported here and in :mod:`cranedyn.solve.sampling` (th
 chunk; only this module imports it); the rest of the package imports this
 module only when a kernel run is requested, so ``import cranedyn`` stays light. Compiled code
 is cached (``cache=True``) next to this file, or, where that is read-only, in numba's user
-cache directory (``NUMBA_CACHE_DIR`` chooses another). numba's cache is invalidated only by a
-change to *this* file, which is why the compiled blocks live here and not in a module of their
-own: an edited block in another file would silently run from a stale cache.
+cache directory (``NUMBA_CACHE_DIR`` chooses another). numba keys that cache on this file
+alone; :mod:`cranedyn.solve.jit_cache` adds to the key the source of every module whose
+compiled functions the kernel calls (the sampling) and the value of every constant its
+compiled code reads (the drive's columns), so that an edit to any of them recompiles and an
+unchanged tree loads.
 
 Adding a payload block
 ----------------------
@@ -85,6 +87,7 @@ from ..model.drive import (
 )
 from ..result import SPATIAL_EXTREMES, STEP_EXTREMES, STOP_STATE, stop_threshold
 from .events import locate
+from .jit_cache import follow_dependencies
 from .reference import Drive, NewmarkSettings, Trajectory, output_rows
 from .sampling import _fill, _grid_points, compiled_motion, sample_into
 
@@ -1969,3 +1972,8 @@ def integrate(
         rows_state[:, 0], rows_state[:, 1], rows_state[:, 2], iterations, contact_all,
         stepper.events,
     )  # fmt: skip
+
+
+# The cache of the functions above follows every module and constant compiled into them (the
+# sampling, the drive's columns), not this file alone.
+follow_dependencies(__name__)

@@ -25,6 +25,7 @@ from numba import njit
 
 from ..model.drive import D_A, D_V, D_X
 from ..motion.profiles import SymmetricMove, UniformMotion
+from .jit_cache import follow_dependencies
 from .reference import Drive
 
 #: ids of the motions with a compiled twin
@@ -228,3 +229,7 @@ def sample_into(motion, grid, span: float, first: int, t, start, end, on_span, r
     restart[:] = drive.restart
     # Drive.sample marks its first step as a restart; only a real breakpoint is one.
     restart[0] = first == 0 or bool(np.isin(t[0], motion.breakpoints))
+
+
+# The cache of the functions above follows what is compiled into them, not this file alone.
+follow_dependencies(__name__)
