@@ -15,10 +15,12 @@ Layout (dimension ``case``, and ``time`` with saved histories):
 Why it survives ``kill -9``: the store is created complete (every case ``pending``) in a
 temporary directory and renamed into place; afterwards only this process writes, and the
 chunk along ``case`` equals one task's batch, so each write replaces whole chunk files, which
-zarr's local store does atomically (temporary file + rename). Metrics and histories are
-written before the status, so ``done`` implies the numbers are there; a case killed in
-between is still ``pending`` and is simply computed again. Indices are fixed by the sweep,
-so a case can never be stored twice.
+zarr's local store does atomically (temporary file + rename), and so does this module where it
+writes the files of plain float arrays, and its metadata, itself (byte for byte what zarr
+would write, see ``_RawFloatChunks``). Metrics and histories are written before the status,
+so ``done`` implies the numbers are there; a case killed in between is still ``pending`` and
+is simply computed again. Indices are fixed by the sweep, so a case can never be stored
+twice.
 """
 
 from __future__ import annotations
@@ -174,6 +176,8 @@ class SweepStore:
         self.time = np.asarray(self.group["time"][:]) if "time" in self.group else None
         self._status = np.asarray(self.group["status"][:]).astype(object)
         self._arrays: dict[str, Any] = {}
+        self._raws: dict[str, _RawFloatChunks | None] = {}
+        self._metadata: dict[str, Any] | None = None
 
     # -- opening -------------------------------------------------------------------------
     @staticmethod
@@ -379,19 +383,28 @@ class SweepStore:
         return {s: int(np.sum(self._status == s)) for s in (PENDING, DONE, FAILED)}
 
     # -- writing -------------------------------------------------------------------------
-    def _ensure_metrics(self, names: Sequence[str], kinds: Mapping[str, str]) -> None:
+    def _ensure_metrics(self, names: Sequence[str], kinds: Mapping[str, str]) -> bool:
         """List the metrics ``names`` not yet in the store, creating their arrays (float64,
         NaN where not written; ``kinds`` gives the ``value_kind`` of whole numbers and
-        booleans) in one round trip to zarr's I/O loop."""
+        booleans). Whether there were new ones."""
         new = [name for name in names if name not in self.metrics]
         if not new:
-            return
+            return False
         # An array made before a crash and not yet listed is only listed now.
-        existing = set(self.group.array_keys())
+        existing = set(self._members())
         specs = {name: self._metric_attrs(name, kinds.get(name)) for name in new}
-        specs = {name: attrs for name, attrs in specs.items() if name not in existing}
-        self._arrays.update(self._create_metric_arrays(specs))
+        self._create_metric_arrays(
+            {name: attrs for name, attrs in specs.items() if name not in existing}
+        )
         self.metrics.extend(new)
+        return True
+
+    def _members(self) -> dict[str, Any]:
+        """The metadata of the store's arrays by name: read once (concurrently), then kept up
+        to date by :meth:`_create_metric_arrays` (this process is the store's only writer)."""
+        if self._metadata is None:
+            self._metadata = {name: node.metadata for name, node in self.group.members()}
+        return self._metadata
 
     @staticmethod
     def _metric_attrs(name: str, kind: str | None) -> dict[str, str]:
@@ -404,9 +417,8 @@ class SweepStore:
             attrs["value_kind"] = kind
         return attrs
 
-    def _create_metric_arrays(self, specs: Mapping[str, dict[str, str]]) -> dict[str, Any]:
-        """Create one metric array per ``name -> attributes``; their handles by name."""
-        settings = {
+    def _metric_settings(self) -> dict[str, Any]:
+        return {
             "shape": (self.n,),
             "chunks": (self.chunk,),
             "dtype": "float64",
@@ -415,8 +427,22 @@ class SweepStore:
             # A chunk is a few numbers: compressing it costs more than it saves.
             "compressors": None,
         }
-        # Concurrently: one array's metadata is a file of its own, and a new store gets about
-        # 45 at its first write.
+
+    def _create_metric_arrays(self, specs: Mapping[str, dict[str, str]]) -> None:
+        """Create one metric array per ``name -> attributes``."""
+        template = _metric_template(self.group, self._metric_settings())
+        if template is not None:
+            # Their metadata files written here: zarr's create_array costs about 0.6 ms of CPU
+            # an array (node checks, metadata parsing, a thread hop per file), and a new store
+            # gets about 45 at its first write.
+            for name, attrs in specs.items():
+                metadata = template.update_attributes(attrs)
+                _replace_file(self.path / name / "zarr.json", _metadata_json(metadata))
+                self._members()[name] = metadata
+                self._raws[name] = _RawFloatChunks(metadata, self.path / name)
+            return
+        settings = self._metric_settings()
+        # Concurrently: one array's metadata is a file of its own.
         made = _in_one_round_trip(
             lambda: [
                 self.group._async_group.create_array(name, attributes=attrs, **settings)
@@ -432,7 +458,23 @@ class SweepStore:
             import zarr
 
             made = [zarr.Array(a) for a in made]
-        return {name: _writing(array) for name, array in zip(specs, made, strict=True)}
+        for name, array in zip(specs, made, strict=True):
+            self._arrays[name] = _writing(array)
+            if self._metadata is not None:
+                self._metadata[name] = array.metadata
+
+    def _list_metrics(self) -> None:
+        """Write the metrics' order into the store's attributes, with the consolidated
+        metadata of all its arrays (so that xr.open_zarr sees the new ones; cranedyn's own
+        readers read the arrays' own metadata and never depend on it)."""
+        root = _root_metadata(self.group, {"metrics": list(self.metrics)}, self._members())
+        if root is not None:
+            # One file written, from the metadata this process holds, where zarr writes the
+            # attributes, then reads every array's metadata file to consolidate them.
+            _replace_file(self.path / "zarr.json", _metadata_json(root))
+            return
+        self.group.attrs["metrics"] = self.metrics
+        _consolidate(self.path)
 
     def write(self, outcomes: Sequence[Mapping[str, Any]]) -> None:
         """Store finished cases: metrics and histories first, then error and status."""
@@ -451,16 +493,20 @@ class SweepStore:
         for o in outcomes:
             names.update(dict.fromkeys(o["metrics"]))
             kinds.update(o.get("kinds", {}))
-        known = len(self.metrics)
-        self._ensure_metrics(names, kinds)
-        if len(self.metrics) > known:
+        if self._ensure_metrics(names, kinds):
             # Their order, once for all the new ones (an array made before a crash and not
             # yet listed is found by _ensure_metrics, and listed, at the next write).
-            self.group.attrs["metrics"] = self.metrics
-            # New arrays: refresh the consolidated metadata, so that xr.open_zarr sees them
-            # (cranedyn's own readers read the arrays' own metadata and never depend on it).
-            _consolidate(self.path)
-        data = dict(zip(self.metrics, self._metric_columns(outcomes), strict=True))
+            self._list_metrics()
+        # Whole chunks of the plain float arrays go to their files directly (what zarr would
+        # write, without its per-chunk machinery); the rest through zarr, in one round trip.
+        whole = _whole_chunks(where, self.n, self.chunk)
+        data = {}
+        for name, column in zip(self.metrics, self._metric_columns(outcomes), strict=True):
+            direct = self._raw(name) if whole else None
+            if direct is None:
+                data[name] = column
+            else:
+                direct.write(where, column)
         if self.time is not None:
             blank = np.full(len(self.time), np.nan)
             for name in self.histories:
@@ -487,6 +533,15 @@ class SweepStore:
         if name not in self._arrays:
             self._arrays[name] = _writing(self.group[name])
         return self._arrays[name]
+
+    def _raw(self, name: str) -> _RawFloatChunks | None:
+        """The direct chunk writer of array ``name``; None where it goes through zarr."""
+        if name not in self._raws:
+            direct = _RAW_WRITES and _is_local(self.group.store)
+            metadata = self._members().get(name) if direct else None
+            handled = metadata is not None and _RawFloatChunks.handles(metadata)
+            self._raws[name] = _RawFloatChunks(metadata, self.path / name) if handled else None
+        return self._raws[name]
 
     def _put(self, where: Any, data: Mapping[str, np.ndarray]) -> None:
         """Write several arrays at ``where``; concurrently when zarr's async layer allows."""
@@ -524,6 +579,152 @@ def _in_one_round_trip(coroutines: Callable[[], list[Any]]) -> list[Any] | None:
         return sync(gather())
     except AttributeError:  # pragma: no cover - other zarr versions: no _async_array etc.
         return None
+
+
+#: Whether the store may write the files of plain float arrays, and its own metadata files,
+#: itself (see :class:`_RawFloatChunks`); False sends every write through zarr (the tests
+#: compare the two stores file by file).
+_RAW_WRITES = True
+
+
+def _whole_chunks(where: Any, n: int, chunk: int) -> bool:
+    """Whether ``where`` is a slice of whole chunks of ``chunk`` cases (the last one may end
+    at the store's end, ``n``): a task's batch of a new sweep. A resumed chunk that is partly
+    done (or a non-contiguous ``where``) keeps zarr's read-modify-write."""
+    return (
+        isinstance(where, slice)
+        and where.start % chunk == 0
+        and (where.stop % chunk == 0 or where.stop == n)
+    )
+
+
+def _replace_file(path: Path, content: bytes) -> None:
+    """Replace ``path`` atomically, the way zarr's local store does: a temporary file of
+    zarr's own name pattern beside it (which _clean_partials removes where a kill -9 left
+    one), then a rename; no fsync, as zarr's."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f"{path.name}.{uuid.uuid4().hex}.partial")
+    try:
+        with open(tmp, "wb") as f:
+            f.write(content)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+
+
+class _RawFloatChunks:
+    """Writes whole chunks of a 1-D float array whose chunk files are its raw little-endian
+    bytes, each file replaced atomically (:func:`_replace_file`).
+
+    Zarr writes such a chunk through its codec pipeline, indexers, asyncio tasks and a thread
+    hop per file: about 0.2 ms of CPU for 504 bytes, against some 40 µs here; a batch writes
+    about 46 of them. :meth:`handles` accepts only metadata that makes the file
+    exactly the chunk's bytes (zarr format 3, a regular chunk grid, the default chunk key
+    encoding, one ``bytes`` codec, little endian, no compressor, filter, sharding or storage
+    transformer), and the store uses it only in a local store (:func:`_is_local`). Any other
+    array, or another zarr, goes through zarr. Every chunk is written, as zarr writes them
+    with the store's ``write_empty_chunks`` (see :func:`_writing`).
+    """
+
+    def __init__(self, metadata: Any, folder: Path):
+        self._metadata = metadata
+        self._folder = folder
+        (self._chunk,) = metadata.chunk_grid.chunk_shape
+        self._fill = np.float64(metadata.fill_value)
+
+    @staticmethod
+    def handles(metadata: Any) -> bool:
+        """Whether an array of ``metadata`` stores each chunk as its raw float64 bytes."""
+        try:
+            from zarr.codecs import BytesCodec, Endian
+            from zarr.core.chunk_grids import RegularChunkGrid
+            from zarr.core.chunk_key_encodings import DefaultChunkKeyEncoding
+        except ImportError:  # pragma: no cover - other zarr versions
+            return False
+        codecs = getattr(metadata, "codecs", ())
+        return (
+            getattr(metadata, "zarr_format", None) == 3
+            and len(metadata.shape) == 1
+            and np.dtype(metadata.dtype.to_native_dtype()) == np.float64
+            and isinstance(metadata.chunk_grid, RegularChunkGrid)
+            and type(metadata.chunk_key_encoding) is DefaultChunkKeyEncoding
+            and len(codecs) == 1
+            and type(codecs[0]) is BytesCodec
+            and codecs[0].endian == Endian.little
+            and not metadata.storage_transformers
+        )
+
+    def write(self, where: slice, values: np.ndarray) -> None:
+        """Write ``values`` (shape (where.stop - where.start,)) at the whole chunks ``where``."""
+        values = np.asarray(values, dtype="<f8")
+        for first in range(where.start, where.stop, self._chunk):
+            block = values[first - where.start : first - where.start + self._chunk]
+            if len(block) < self._chunk:
+                # The array's last chunk: zarr pads it to the chunk shape with the fill value.
+                padding = np.full(self._chunk - len(block), self._fill, dtype="<f8")
+                block = np.concatenate([block, padding])
+            key = self._metadata.encode_chunk_key((first // self._chunk,))
+            _replace_file(self._folder / key, block.tobytes())
+
+
+def _is_local(store: Any) -> bool:
+    try:
+        from zarr.storage import LocalStore
+    except ImportError:  # pragma: no cover - other zarr versions
+        return False
+    return type(store) is LocalStore  # a subclass may keep its files otherwise
+
+
+def _metric_template(group: Any, settings: Mapping[str, Any]) -> Any:
+    """The metadata zarr gives a metric array of ``settings`` (without attributes), made in
+    memory; None where the store writes its arrays through zarr (see _RawFloatChunks)."""
+    if not _RAW_WRITES or not _is_local(group.store):
+        return None
+    import zarr
+
+    try:
+        metadata = zarr.create_array(zarr.storage.MemoryStore(), **settings).metadata
+    except (AttributeError, TypeError):  # pragma: no cover - other zarr versions
+        return None
+    return metadata if _RawFloatChunks.handles(metadata) else None
+
+
+def _root_metadata(group: Any, attributes: Mapping[str, Any], members: Mapping[str, Any]):
+    """The metadata of the store's root: ``group``'s with ``attributes`` updated and the
+    consolidated metadata of the arrays ``members`` (name -> metadata), as
+    zarr.consolidate_metadata makes it; None where that is not what zarr would write (no
+    such members, a member that is a group, another zarr)."""
+    import dataclasses
+
+    try:
+        from zarr.core.group import ConsolidatedMetadata, GroupMetadata
+        from zarr.core.metadata import ArrayV3Metadata
+    except ImportError:  # pragma: no cover - other zarr versions
+        return None
+    root = getattr(group, "metadata", None)
+    if (
+        not _RAW_WRITES
+        or not members
+        or not _is_local(group.store)
+        or not isinstance(root, GroupMetadata)
+        or root.zarr_format != 3
+        # zarr nests a group's members into its consolidated metadata: not done here
+        or not all(isinstance(m, ArrayV3Metadata) for m in members.values())
+    ):
+        return None
+    return dataclasses.replace(
+        root,
+        attributes={**root.attributes, **attributes},
+        consolidated_metadata=ConsolidatedMetadata(metadata=dict(members)),
+    )
+
+
+def _metadata_json(metadata: Any) -> bytes:
+    """The bytes of the ``zarr.json`` file zarr writes for ``metadata``."""
+    from zarr.buffer import default_buffer_prototype
+
+    return metadata.to_buffer_dict(default_buffer_prototype())["zarr.json"].to_bytes()
 
 
 def _writing(array: Any) -> Any:
