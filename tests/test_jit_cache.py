@@ -176,9 +176,19 @@ def test_numba_internals_that_changed_leave_numbas_own_cache(demo_modules, monke
     def changed(stamp):
         raise AttributeError("numba's caching is not what jit_cache expects")
 
-    monkeypatch.setattr(jit_cache, "_cache_class", changed)
-    assert jit_cache.follow_dependencies("demo_pkg.plain") is None
+    def unreadable(name):
+        raise OSError(f"no source for {name}")
+
+    with monkeypatch.context() as patch:
+        patch.setattr(jit_cache, "_cache_class", changed)
+        assert jit_cache.follow_dependencies("demo_pkg.plain") is None
+    with monkeypatch.context() as patch:
+        patch.setattr(jit_cache, "_source", unreadable)
+        assert jit_cache.follow_dependencies("demo_pkg.plain") is None
     assert plain.combined._cache is before
+    # and the same module is set up once numba's internals and the sources are there
+    assert jit_cache.follow_dependencies("demo_pkg.plain") is not None
+    assert jit_cache.follows(plain.combined)
 
 
 def test_the_digest_is_the_same_in_a_fresh_process():

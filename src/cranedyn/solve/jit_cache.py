@@ -197,8 +197,10 @@ def follow_dependencies(module_name: str) -> tuple[str, ...] | None:
     follow its dependencies (see the module docstring). Call it at the end of the module,
     before anything is compiled.
 
-    Returns the names of the modules whose sources the caches follow, or None where numba's
-    caching internals are not as expected: numba's own cache (keyed on the file) then stays.
+    Returns the names of the modules whose sources the caches follow, or None where there is
+    nothing to set up (no cached function, or set up already), a source cannot be read, or
+    numba's caching internals are not as expected: numba's own cache (keyed on the function's
+    file alone) then stays.
     """
     module = sys.modules[module_name]
     own = [
@@ -209,7 +211,10 @@ def follow_dependencies(module_name: str) -> tuple[str, ...] | None:
     ]  # fmt: skip
     if FunctionCache is None or not own:
         return None
-    stamp, modules = digest(module)
+    try:
+        stamp, modules = digest(module)
+    except OSError:  # a dependency's source cannot be read: numba's own caches stay
+        return None
     try:
         cache_class = _cache_class(stamp)
         caches = [cache_class(d.py_func) for d in own]
