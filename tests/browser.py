@@ -115,3 +115,27 @@ def drag_slider(page, control: str, dx: float) -> float:
     assert page.evaluate(value) != before, f"the drag did not move {control} from {before}"
     page.wait_for_function("() => window.__latency.drawn !== null", timeout=60_000)
     return page.evaluate("() => window.__latency.drawn - window.__latency.release")
+
+
+def run_shown(page) -> int:
+    """The number of the run the page shows (0 before the first)."""
+    return page.evaluate(
+        "() => Number((Bokeh.documents[0].get_model_by_name('readouts').text"
+        '.match(/data-run="(\\d+)"/) || [0, 0])[1])'
+    )
+
+
+def wait_for_run(page, after: int, error: str = "", timeout_ms: float = 60_000) -> None:
+    """Wait until the page shows a run newer than ``after``, or an error other than
+    ``error`` (the one shown before the change)."""
+    page.wait_for_function(
+        """([after, error]) => {
+          const doc = Bokeh.documents[0];
+          const match = doc.get_model_by_name('readouts').text.match(/data-run="(\\d+)"/);
+          const shown = doc.get_model_by_name('error').text;
+          return (match && Number(match[1]) > after)
+            || (shown.startsWith('error:') && shown !== error);
+        }""",
+        arg=[after, error],
+        timeout=timeout_ms,
+    )

@@ -458,3 +458,127 @@ def test_a_sequence_of_moves_is_kept_until_a_single_profile_is_picked(base):
     assert [m.distance for m in kept.motion.moves] == [10.0, -5.0]
     single = build_scenario(sequence.to_dict(), {"profile": "sine"}, controls)
     assert single.motion.moves is None and single.motion.profile == "sine"
+
+
+# -- leftover state: every profile and setting from any starting scenario -----------------
+def _table_scenario(qd300, spline: str = "natural") -> cranedyn.Scenario:
+    """The QD crane on an inline time table from 2 m to 29 m (a smooth start and stop)."""
+    data = qd300.to_dict()
+    data["motion"] = {
+        "profile": "table",
+        "times": [0.0, 10.0, 35.0, 60.0, 70.0],
+        "positions": [2.0, 4.0, 15.5, 27.0, 29.0],
+        "spline": spline,
+    }
+    data["simulation"].pop("duration", None)
+    return cranedyn.load_scenario(data)
+
+
+@pytest.mark.parametrize("profile", ["constant", "ramp", "sine", "scurve", "uniform"])
+def test_a_table_is_left_out_of_every_other_profile_and_comes_back(qd300, profile):
+    table = _table_scenario(qd300)
+    controls = controls_for(table)
+    assert [v for v, _ in controls[0].options][-1] == "table"
+    built = build_scenario(table.to_dict(), {"profile": profile}, controls)
+    m = built.motion
+    assert (m.profile, m.file, m.times, m.positions) == (profile, None, None, None)
+    assert m.spline == "clamped"  # the default: a natural spline is only allowed for a table
+    # the move starts where the table started and by default travels as far (2 m -> 29 m)
+    assert m.start == 2.0
+    if profile != "uniform":
+        assert m.start + m.distance == 29.0
+    back = build_scenario(table.to_dict(), {"profile": "table"}, controls)
+    untouched = build_scenario(table.to_dict(), {}, controls)
+    assert back.to_dict() == untouched.to_dict()
+    assert (back.motion.times, back.motion.spline) == (table.motion.times, "natural")
+
+
+def test_a_table_file_is_left_out_of_a_profile():
+    from cranedyn.paper.studies import example_path
+
+    table = cranedyn.load_scenario(example_path("table_move.toml"))
+    built = build_scenario(table.to_dict(), {"profile": "sine"})
+    assert (built.motion.profile, built.motion.file) == ("sine", None)
+    # table_move.csv runs from 2 m to 29 m (the example's header says so)
+    assert (built.motion.start, built.motion.start + built.motion.distance) == (2.0, 29.0)
+    assert build_scenario(table.to_dict(), {}).motion.file == table.motion.file
+
+
+def test_a_typed_shaper_length_replaces_the_scenarios_cable_range(qd300):
+    ranged = qd300.replace({"motion.shaper": "zv", "motion.shaper_cable_range": [8.0, 12.0]})
+    controls = controls_for(ranged)
+    box = next(c for c in controls if c.name == "shaper_length")
+    assert box.value is None and "8-12 m" in box.empty
+    kept = build_scenario(ranged.to_dict(), {}, controls)
+    assert kept.motion.shaper_cable_range == (8.0, 12.0)
+    typed = build_scenario(ranged.to_dict(), {"shaper_length": 9.0}, controls)
+    assert typed.motion.shaper_cable_range is None
+    # omega = sqrt(g / l), g = 9.8 in this example
+    assert typed.motion.shaper_frequency == pytest.approx(math.sqrt(9.8 / 9.0), rel=1e-15)
+
+
+def test_a_standing_trolley_runs_for_the_time_after_the_stop():
+    from cranedyn.paper.studies import example_path
+
+    grab = cranedyn.load_scenario(example_path("grab_release.toml"))  # profile none, 4 s
+    controls = controls_for(grab)
+    assert controls[0].value == "none" and "none" in dict(controls[0].options)
+    assert build_scenario(grab.to_dict(), {}, controls).simulation.duration == 4.0
+    assert build_scenario(grab.to_dict(), {"after_stop": 2.5}, controls).simulation.duration == 2.5
+    with pytest.raises(ScenarioError, match=r"^time simulated after the stop = 0.0 .*> 0"):
+        build_scenario(grab.to_dict(), {"after_stop": 0.0}, controls)
+    # to a move and back
+    moving = build_scenario(grab.to_dict(), {"profile": "constant"}, controls)
+    assert (moving.motion.start, moving.motion.profile) == (11.0, "constant")
+    still = build_scenario(moving.to_dict(), {"profile": "none"}, controls)
+    assert (still.motion.max_speed, still.motion.distance) == (None, None)
+
+
+def test_the_move_ends_when_the_hoist_stops():
+    from cranedyn.paper.studies import example_path
+
+    lift = cranedyn.load_scenario(example_path("lift_off.toml"))  # the trolley stands still
+    # the hoist's constant-acceleration profile: 2 t_a + (d - v t_a) / v
+    v, t_a, d = 0.1333, 0.5, 0.5
+    end = 2 * t_a + (d - v * t_a) / v
+    built = build_scenario(lift.to_dict(), {"after_stop": 5.0})
+    assert built.simulation.duration == pytest.approx(end + 5.0, rel=1e-12)
+
+
+def test_a_fine_step_keeps_fewer_rows_rather_than_being_refused(qd300):
+    # 70 s in steps of 10 us: 7e6 rows would need about 3 GB, over the 2 GB budget
+    fine = qd300.replace({"simulation.dt": 1e-5, "simulation.output_every": 4})
+    built = build_scenario(fine.to_dict(), {})
+    assert built.simulation.output_every == math.ceil(69.795 / 1e-5 / MAX_ROWS)
+
+
+def _settings(controls):
+    """Each option of every drop-down and both ends of every slider, one at a time."""
+    for control in controls:
+        if hasattr(control, "options"):
+            yield from ({control.name: value} for value, _ in control.options)
+        elif control.optional:
+            yield from ({control.name: value} for value in (None, 1.0, 1000.0))
+        else:
+            yield from ({control.name: value} for value in (control.start, control.end))
+
+
+@pytest.mark.parametrize(
+    "example",
+    ["qd300t31m", "table_move", "moving_mass_70kg", "grab_release", "lift_off", "spatial_hoist"],
+)
+def test_every_setting_builds_or_says_why_in_one_line(example):
+    from cranedyn.paper.studies import example_path
+
+    scenario = cranedyn.load_scenario(example_path(f"{example}.toml"))
+    controls = controls_for(scenario)
+    base = scenario.to_dict()
+    build_scenario(base, {}, controls)  # the page opens on a run of the scenario itself
+    profiles = [value for value, _ in controls[0].options]
+    for profile in profiles:  # every profile from the scenario, with no shaper
+        build_scenario(base, {"profile": profile, "shaper": "none"}, controls)
+    for values in _settings(controls):
+        try:
+            build_scenario(base, values, controls)
+        except ScenarioError as exc:
+            assert "\n" not in str(exc), values

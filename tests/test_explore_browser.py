@@ -18,6 +18,7 @@ import os
 import re
 import subprocess
 import sys
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -29,7 +30,9 @@ from browser import (
     is_loopback,
     not_blank,
     require_browser,
+    run_shown,
     wait_for_explorer,
+    wait_for_run,
 )
 from test_cli_errors import cli
 
@@ -55,14 +58,15 @@ def chromium():
         browser.close()
 
 
-@pytest.fixture
-def explorer_url(tmp_path):
-    """``cranedyn explore`` on a free loopback port; its URL from the first line of stdout."""
+@contextmanager
+def _explore(tmp_path: Path, *scenario: str):
+    """``cranedyn explore [SCENARIO]`` on a free loopback port; its URL from the first line
+    of stdout."""
     log = tmp_path / "explore.log"
     with (
         log.open("w") as stderr,
         subprocess.Popen(
-            [sys.executable, "-m", "cranedyn", "explore", "--port", "0", "--no-browser"],
+            [sys.executable, "-m", "cranedyn", "explore", *scenario, "--port", "0", "--no-browser"],
             stdout=subprocess.PIPE,
             stderr=stderr,
             text=True,
@@ -76,6 +80,13 @@ def explorer_url(tmp_path):
         finally:
             process.terminate()
             process.wait(timeout=20)
+
+
+@pytest.fixture
+def explorer_url(tmp_path):
+    """The explorer on the default scenario (the QD-300t/31m move)."""
+    with _explore(tmp_path) as url:
+        yield url
 
 
 def _run_json(path: Path) -> tuple[dict, str]:
@@ -204,6 +215,52 @@ def test_explorer_in_chromium(chromium, explorer_url, tmp_path):
     outside = sorted({url for url in requests if not is_loopback(url)})
     assert not outside, f"requests left the loopback address: {outside}"
     assert any(url.startswith("ws://127.0.0.1") for url in requests)  # the live connection
+
+
+def _pick(page, control: str, label: str) -> None:
+    """Choose ``label`` in a drop-down and wait until the page shows its run (or error)."""
+    run, error = run_shown(page), _error(page)
+    page.locator(f".cd-{control} select").select_option(label=label)
+    wait_for_run(page, run, error)
+
+
+def _error(page) -> str:
+    return page.evaluate("() => Bokeh.documents[0].get_model_by_name('error').text")
+
+
+def test_profile_switches_away_from_a_table_and_back(chromium, tmp_path):
+    """Opened on a table move, every other profile runs, and the table comes back as it was."""
+    from cranedyn.explore.controls import PROFILE_LABELS
+    from cranedyn.paper.studies import example_path
+
+    labels = PROFILE_LABELS | {"table": "table (from the scenario)"}
+    with _explore(tmp_path, str(example_path("table_move.toml"))) as url:
+        context = chromium.new_context(viewport={"width": 1400, "height": 1240})
+        page = context.new_page()
+        page.goto(url)
+        wait_for_explorer(page)
+        assert _error(page) == ""
+        table = _readouts(page)
+        for profile in ("constant", "scurve", "uniform", "sine", "table"):
+            _pick(page, "profile", labels[profile])
+            assert _error(page) == "", (profile, _error(page))
+            command = page.evaluate(
+                "() => Bokeh.documents[0].get_model_by_name('run_command').text"
+            )
+            assert f'profile = "{profile}"' in command
+            table_keys = re.findall(r"^(file|times|positions|spline) = ", command, re.M)
+            assert bool(table_keys) == (profile == "table"), command
+        # back on the table: the numbers of the first run (the run time aside)
+        back = _readouts(page)
+        del back["run_time"], table["run_time"]
+        assert back == table
+        # a combination the schema refuses: one line on the page, the last result kept
+        _pick(page, "shaper", "ZV")
+        assert _error(page) == ""
+        _pick(page, "profile", "uniform")
+        assert _error(page).startswith("error: motion.shaper = 'zv' is not allowed")
+        assert page.get_by_text(_error(page)).is_visible()
+        context.close()
 
 
 @pytest.fixture(scope="module")

@@ -164,8 +164,7 @@ class Explorer:
         elif control.integer:
             widget = Spinner(low=control.start, high=control.end, step=control.step, **common)
         elif control.optional:
-            empty = "the cable length" if control.key is None else "none"
-            widget = NumericInput(mode="float", placeholder=f"empty: {empty}", **common)
+            widget = NumericInput(mode="float", placeholder=f"empty: {control.empty}", **common)
         else:
             places = _decimals(control.step, control.value)
             number_format = "0[.]" + "0" * places if places else "0"

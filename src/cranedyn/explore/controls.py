@@ -8,10 +8,18 @@ rather than copied into a key:
 * ``shaper_length``, the cable length the shaper is designed for, sets
   ``motion.shaper_frequency = √(g / l_design)`` (empty: designed for the cable length itself);
 * ``after_stop``, the time simulated after the move ends, sets
-  ``simulation.duration = end of the move + after_stop`` (0: the run ends at the stop);
+  ``simulation.duration = end of the move + after_stop`` (0: the run ends at the stop); the
+  move ends when both the trolley and the hoist have stopped (at t = 0 when nothing moves:
+  then the run lasts ``after_stop``);
 * the plotted time histories keep every k-th step (``simulation.output_every``) so that a run
   sends at most :data:`MAX_ROWS` points to the browser; the summary's extremes are still
   taken over every step, and the exported scenario carries the same value.
+
+A profile takes only the keys it uses, so every profile can be picked whatever the starting
+scenario gave: a time table (``motion.file`` or ``motion.times``/``motion.positions``, with
+its ``spline``) is left out of any other profile, which starts where the table started
+(``motion.start``); the table takes no ``start``. A shaper design cable length typed in
+replaces the scenario's ``motion.shaper_cable_range``; left empty, the range is kept.
 """
 
 from __future__ import annotations
@@ -37,6 +45,10 @@ PROFILE_LABELS = {
 SHAPER_LABELS = {"none": "none", "zv": "ZV", "zvd": "ZVD", "zvdd": "ZVDD", "ei": "EI"}
 #: the profile value of a scenario whose motion is a ``[[motion.moves]]`` sequence
 MOVES = "moves"
+#: the profile of a trolley standing still (offered when the scenario starts with it)
+STANDING = {"none": "none (the trolley stands still)"}
+#: the motion keys of a time table: no other profile takes them
+TABLE_KEYS = ("file", "times", "positions", "spline")
 
 #: the motion keys each profile takes from the controls (those the schema says it needs); the
 #: controls' other motion keys are left out of the scenario (a table or a sequence of moves
@@ -84,6 +96,8 @@ class NumberControl:
     value: float | None
     optional: bool = False
     integer: bool = False
+    #: what an empty ``optional`` box means (shown in the box)
+    empty: str = "none"
 
     @property
     def title(self) -> str:
@@ -144,10 +158,35 @@ def _mass_slider(name: str, key: str, label: str, kg: float) -> NumberControl:
 
 
 def _move_end(scenario) -> float:
-    """End time (s) of the scenario's move (the default duration of a run)."""
+    """End time (s) of the scenario's move: when both the trolley and the hoist have stopped
+    (the default duration of a run; 0 when nothing moves)."""
+    from ..motion import rope_length, trolley_motion
+
+    return max(trolley_motion(scenario).end_time, rope_length(scenario).end_time)
+
+
+def table_ends(motion: Mapping[str, Any]) -> tuple[float, float]:
+    """First and last position (m) of the time table of a scenario's ``motion`` section (as
+    :meth:`Scenario.to_dict` gives it: inline, or a CSV file with an absolute path)."""
+    if motion.get("positions") is not None:
+        positions = motion["positions"]
+    else:
+        from ..motion import read_table
+
+        positions = read_table(motion["file"])[1]
+    return float(positions[0]), float(positions[-1])
+
+
+def _table_speed(scenario) -> float:
+    """Highest trolley speed (m/s) along the scenario's time table, 4 significant digits."""
+    import numpy as np
+
     from ..motion import trolley_motion
 
-    return trolley_motion(scenario).end_time
+    motion = trolley_motion(scenario)
+    t = np.linspace(0.0, motion.end_time, 4001)
+    peak = float(np.max(np.abs(motion.evaluate(t).v)))
+    return float(f"{peak:.4g}") if peak > 0 else 0.5
 
 
 def controls_for(scenario) -> list[Control]:
@@ -165,21 +204,34 @@ def controls_for(scenario) -> list[Control]:
     )
     profiles = dict(PROFILE_LABELS)
     profile = MOVES if m.moves else m.profile
+    speed = m.max_speed if m.max_speed is not None else 0.5
+    start = m.start or 0.0
+    distance = m.distance
     if profile == "table":
         profiles["table"] = "table (from the scenario)"
+        # the other profiles start where the table starts, and by default travel as far
+        start, end = table_ends(scenario.to_dict()["motion"])
+        distance = end - start if end != start else None
+        speed = _table_speed(scenario)
     elif profile == MOVES:
         profiles[MOVES] = "the scenario's sequence of moves"
-    speed = m.max_speed if m.max_speed is not None else 0.5
-    accel = m.accel_time if m.accel_time is not None else 2.0
+    elif profile in STANDING:
+        profiles |= STANDING
+    if distance is None:
+        distance = max(g.length - start, 0.1) / 2
+    # by default a time to reach the speed that the distance allows (as the schema wants)
+    accel = m.accel_time if m.accel_time is not None else min(2.0, abs(distance) / speed / 2)
     # an S-curve's limits; by default the constant profile's acceleration, reached in a
     # quarter of the acceleration time
     max_accel = m.max_accel if m.max_accel is not None else speed / accel
     max_jerk = m.max_jerk if m.max_jerk is not None else 4 * max_accel / accel
-    start = m.start or 0.0
-    distance = m.distance if m.distance is not None else max(g.length - start, 0.1) / 2
     design_length = (
         None if m.shaper_frequency is None else sim.gravity / m.shaper_frequency**2
     )  # the shaper's √(g / l) inverted
+    design_empty = "the cable length"
+    if m.shaper_cable_range is not None:
+        low, high = m.shaper_cable_range
+        design_empty = f"the scenario's range {low:g}-{high:g} m"
     duration = sim.duration
     after = max(0.0, duration - _move_end(scenario)) if duration is not None else 0.0
     controls: list[Control] = [
@@ -241,6 +293,7 @@ def controls_for(scenario) -> list[Control]:
             0.01,
             design_length,
             optional=True,
+            empty=design_empty,
         ),
         _mass_slider("payload_mass", "payload.mass", "payload mass", p.mass),
         _mass_slider("trolley_mass", "trolley.mass", "trolley mass", t.mass),
@@ -351,18 +404,11 @@ def build_scenario(base: Mapping[str, Any], values: Mapping[str, Any], controls=
     by_name = {c.name: c for c in controls}
     shown = {c.name: c.value for c in controls} | dict(values)
     profile = shown.get("profile", data.get("motion", {}).get("profile"))
-    motion = data.setdefault("motion", {})
-    if profile == MOVES:
-        motion.pop("profile", None)  # each move has its own
-    else:
-        motion.pop("moves", None)  # a single move replaces the sequence
-    for key in MOTION_KEYS - set(PROFILE_KEYS.get(profile, ())):
-        motion.pop(key.partition(".")[2], None)
+    _fit_motion(data.setdefault("motion", {}), profile)
+    unused = MOTION_KEYS - set(PROFILE_KEYS.get(profile, ()))
     for name, value in shown.items():
         control = by_name.get(name)
-        if control is None or control.key is None:
-            continue
-        if control.key in MOTION_KEYS - set(PROFILE_KEYS.get(profile, ())):
+        if control is None or control.key is None or control.key in unused:
             continue
         if control.key == "motion.profile" and value == MOVES:
             continue
@@ -373,7 +419,7 @@ def build_scenario(base: Mapping[str, Any], values: Mapping[str, Any], controls=
             # 12 digits: 123.4 t is 123400.0 kg in the file, not 123400.00000000001
             value = int(round(value)) if control.integer else _si(value * control.factor)
         _set(data, control.key, value)
-    # derived: the shaper's design frequency
+    # derived: the shaper's design frequency (typed in, it replaces a designed-for range)
     design = shown.get("shaper_length")
     frequency = None
     if design is not None:
@@ -385,20 +431,69 @@ def build_scenario(base: Mapping[str, Any], values: Mapping[str, Any], controls=
             )
         gravity = data.get("simulation", {}).get("gravity", 9.81)
         frequency = math.sqrt(gravity / design)
+        _set(data, "motion.shaper_cable_range", None)
     _set(data, "motion.shaper_frequency", frequency)
-    # derived: the duration, from the end of the move (which the motion keys fix)
-    _set(data, "simulation.duration", None)
-    _set(data, "simulation.output_every", None)
-    scenario = load_scenario(data)
     after = float(shown.get("after_stop") or 0.0)
     if after < 0 or not math.isfinite(after):
         raise ScenarioError(
             f"time simulated after the stop = {after!r} is not allowed: must be >= 0 (unit: s)"
         )
-    duration = _move_end(scenario) + after if after > 0 else None
-    steps = (duration if duration is not None else _move_end(scenario)) / scenario.simulation.dt
-    every = max(1, math.ceil(steps / MAX_ROWS))
-    changes = {"simulation.duration": duration} if duration is not None else {}
-    if every > 1:
-        changes["simulation.output_every"] = every
-    return scenario.replace(changes) if changes else scenario
+    # derived: the duration, from the end of the move (which the motion keys fix), and the
+    # kept rows; both are set before the scenario is checked against the memory budget
+    provisional = _provisional(data, after)
+    end = _move_end(provisional)
+    if end == 0 and after == 0:
+        raise ScenarioError(
+            "time simulated after the stop = 0.0 is not allowed here: nothing moves (profile "
+            "'none' and no hoist motion), so the run needs a time > 0 (unit: s)"
+        )
+    duration = end + after if after > 0 else None
+    steps = (end + after) / provisional.simulation.dt
+    _set(data, "simulation.duration", duration)
+    _set(data, "simulation.output_every", max(1, math.ceil(steps / MAX_ROWS)))
+    return load_scenario(data)
+
+
+def _fit_motion(motion: dict[str, Any], profile: str | None) -> None:
+    """Drop from the ``motion`` section what ``profile`` does not take (in place): the other
+    profiles' keys, a sequence of moves, a time table; a move from where a table started."""
+    if profile == MOVES:
+        motion.pop("profile", None)  # each move has its own
+    else:
+        motion.pop("moves", None)  # a single move replaces the sequence
+    for key in MOTION_KEYS - set(PROFILE_KEYS.get(profile, ())):
+        motion.pop(key.partition(".")[2], None)
+    if profile == "table":
+        motion.pop("start", None)  # the table gives the positions
+    elif any(motion.get(key) is not None for key in TABLE_KEYS[:3]):
+        if motion.get("start") is None:
+            motion["start"] = table_ends(motion)[0]
+        for key in TABLE_KEYS:
+            motion.pop(key, None)
+
+
+def _provisional(data: dict[str, Any], after: float):
+    """The scenario of ``data`` with its natural duration (or, when nothing moves, lasting
+    ``after``), checked but not yet against the memory budget: enough to find when its move
+    ends, before ``output_every`` is chosen."""
+    from ..scenario import load_scenario
+
+    trial = copy_sections(data, "simulation")
+    sim = trial["simulation"]
+    sim.pop("output_every", None)
+    sim["memory_budget"] = 1e300  # the kept rows are chosen from the move's end
+    sim.pop("duration", None)
+    try:
+        return load_scenario(trial)
+    except ScenarioError:
+        if trial["motion"].get("profile") != "none":
+            raise
+        # nothing moves, so there is no natural end: the run lasts `after` (the caller
+        # refuses 0, naming the control rather than simulation.duration)
+        sim["duration"] = after if after > 0 else 1.0
+        return load_scenario(trial)
+
+
+def copy_sections(data: Mapping[str, Any], *sections: str) -> dict[str, Any]:
+    """A copy of ``data`` with fresh copies of the named sections (the rest shared)."""
+    return dict(data) | {name: dict(data.get(name, {})) for name in sections}
