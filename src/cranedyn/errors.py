@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import functools
+import math
 from collections.abc import Callable, Iterable
 from typing import Any
 
@@ -133,10 +134,12 @@ def numerical_failures_as_errors(run: Callable[..., Any]) -> Callable[..., Any]:
         # Finite histories can still overflow in derived numbers (moments, stresses); find
         # out now rather than when the summary is printed.
         if hasattr(result, "summary"):
+            # Only the floats are checked: a Result's summary without its warnings is enough.
+            numbers = getattr(result, "summary_without_warnings", result.summary)
             with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
-                summary = result.summary()
+                summary = numbers()
             for key, value in summary.items():
-                if isinstance(value, float) and not np.isfinite(value):
+                if isinstance(value, float) and not math.isfinite(value):
                     raise SimulationError(
                         f"the summary value {key} = {value} is not finite; {_MAGNITUDES}",
                         float("nan"),

@@ -253,6 +253,10 @@ _SUMMARY_ORDER = (
 )
 
 
+#: the run's keys of the summary when nothing is taken from the histories
+_NOTHING_FOUND = dict.fromkeys(_SUMMARY_ORDER)
+
+
 def _history_summary(h: dict[str, np.ndarray], t: np.ndarray, stop_time: float | None):
     """The extremes of the summary from time histories ``h`` at times ``t`` (s), and the state
     at the first row at or after ``stop_time`` (s; None: the trolley does not stop in the run).
@@ -361,6 +365,7 @@ class Result:
     def __setattr__(self, name: str, value: Any) -> None:
         # Replacing any of the run's data makes a cached summary and section histories stale.
         self.__dict__.pop("_summary", None)
+        self.__dict__.pop("_summary_values", None)
         self.__dict__.pop("_sections", None)
         self.__dict__.pop("_warnings", None)
         object.__setattr__(self, name, value)
@@ -433,7 +438,23 @@ class Result:
         """
         cached = self.__dict__.get("_summary")
         if cached is None:
-            cached = self.__dict__["_summary"] = self._compute_summary()
+            from .model.checks import run_warnings
+
+            out = self.summary_without_warnings()
+            found = run_warnings(self.scenario, out)
+            self.__dict__["_warnings"] = found
+            out["warnings"] = [w.code for w in found]
+            cached = self.__dict__["_summary"] = out
+        return dict(cached)
+
+    def summary_without_warnings(self) -> dict[str, Any]:
+        """:meth:`summary` but its last key, ``warnings``: the same keys in the same order,
+        the same values. Where only the numbers are read (a sweep stores no warning codes,
+        the finiteness check reads only floats) the warnings are not worked out. Computed
+        once per Result; each call returns a fresh copy."""
+        cached = self.__dict__.get("_summary_values")
+        if cached is None:
+            cached = self.__dict__["_summary_values"] = self._compute_summary()
         return dict(cached)
 
     def _compute_summary(self) -> dict[str, Any]:
@@ -448,7 +469,8 @@ class Result:
             "model": self.scenario.simulation.model,
             "modes": self.scenario.simulation.modes,
             "duration_s": duration,
-            **{key: found.get(key) for key in _SUMMARY_ORDER},
+            # (a run of the integrators finds nothing here: every key None, as from found)
+            **({key: found.get(key) for key in _SUMMARY_ORDER} if found else _NOTHING_FOUND),
             "trolley_stop_time_s": self.stop_time,
         }
         from .model.lifting import lifting_summary  # phi2, phi3, phi5 (needs the scenario)
@@ -483,11 +505,6 @@ class Result:
         out.update(fatigue_summary(self))
         out["steps"] = int(self.stats.get("steps", len(t) - 1))
         out.update(run_summary(self.stats))
-        from .model.checks import run_warnings
-
-        found = run_warnings(self.scenario, out)
-        self.__dict__["_warnings"] = found
-        out["warnings"] = [w.code for w in found]
         return out
 
     @property

@@ -67,7 +67,9 @@ def _setup(scenario: Scenario, dt: float | None = None):
     )
     model = build_model(scenario)
     u0, v0 = model.initial_state(
-        float(motion.evaluate(grid.points(0, 1), side=-1).x[0]),
+        # grid point 0 is the first edge, t = 0 (grid.points(0, 1) makes it, at ten times
+        # the cost)
+        float(motion.evaluate(grid.edges[:1], side=-1).x[0]),
         sim.initial_girder == "static",
         scenario.payload.initial_angle,
         scenario.payload.initial_rate,

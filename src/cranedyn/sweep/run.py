@@ -29,26 +29,31 @@ DEFAULT_HISTORY_DT = 0.05
 # -- running cases (on the workers) ----------------------------------------------------------
 def numeric_metrics(summary: Mapping[str, Any]) -> dict[str, float]:
     """The numeric entries of a summary as floats; None becomes NaN, text is left out."""
-    out = {}
-    for key, value in summary.items():
-        if value is None:
-            out[key] = math.nan
-        elif isinstance(value, (bool, int, float, np.integer, np.floating)):
-            out[key] = float(value)
-    return out
+    return metrics_and_kinds(summary)[0]
 
 
 def metric_kinds(summary: Mapping[str, Any]) -> dict[str, str]:
     """``"int"`` or ``"bool"`` for the summary entries that are whole numbers or booleans
     (``steps``, ``modes``, ``deflection_limit_exceeded``): stored as floats like every metric,
     exported back as what they are."""
-    kinds = {}
+    return metrics_and_kinds(summary)[1]
+
+
+def metrics_and_kinds(summary: Mapping[str, Any]) -> tuple[dict[str, float], dict[str, str]]:
+    """:func:`numeric_metrics` and :func:`metric_kinds` of a summary, in one pass over it."""
+    metrics, kinds = {}, {}
     for key, value in summary.items():
+        if type(value) is float:  # most entries: the general tests below, at a fifth the cost
+            metrics[key] = value
+        elif value is None:
+            metrics[key] = math.nan
+        elif isinstance(value, (bool, int, float, np.integer, np.floating)):
+            metrics[key] = float(value)
         if isinstance(value, (bool, np.bool_)):
             kinds[key] = "bool"
         elif isinstance(value, (int, np.integer)):
             kinds[key] = "int"
-    return kinds
+    return metrics, kinds
 
 
 def run_batch(
@@ -118,12 +123,14 @@ def run_batch(
         if history_time is not None:
             for name in variables:
                 histories[name] = np.interp(history_time, outcome.time, outcome[name], right=np.nan)
+        # The warning codes are text, which no metric holds: they are not worked out.
+        metrics, kinds = metrics_and_kinds(outcome.summary_without_warnings())
         done = {
             "index": index,
             "status": "done",
             "error": "",
-            "metrics": numeric_metrics(outcome.summary()),
-            "kinds": metric_kinds(outcome.summary()),
+            "metrics": metrics,
+            "kinds": kinds,
             "histories": histories,
             **share,
         }
