@@ -230,3 +230,17 @@ def test_slack_rope_is_seen_between_kept_rows(short_qd300):
     assert reference.summary()["min_rope_tension_N"] == pytest.approx(
         full["min_rope_tension_N"], rel=1e-9
     )
+
+
+def test_the_summary_without_warnings_is_the_summary_but_its_warnings(short_qd300):
+    """What a sweep stores: every key of the summary but the last, ``warnings``, in the same
+    order with the same values; the warnings still come with summary() afterwards."""
+    whirl = short_qd300.replace({"payload.initial_angle": 3.0, "payload.initial_rate": 3.0})
+    for scenario in (short_qd300, whirl):
+        result = cranedyn.simulate(scenario)
+        numbers = result.summary_without_warnings()
+        full = result.summary()
+        assert list(full)[-1] == "warnings" and list(numbers) == list(full)[:-1]
+        assert numbers == {key: full[key] for key in numbers}
+        assert full["warnings"] == [w.code for w in result.warnings]
+    assert "wheel_lift_off" in full["warnings"]

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+import pickle
 import subprocess
 import sys
 from pathlib import Path
@@ -265,7 +267,7 @@ def _move_time(scenario) -> float:
 
 
 def test_a_batch_takes_scenarios_and_dictionaries_alike():
-    from cranedyn.sweep.run import run_batch
+    from cranedyn.sweep.run import PackedCases, run_batch
 
     sweep = _sweep(
         {"payload.mass": [1e5, 2e5]},
@@ -275,3 +277,35 @@ def test_a_batch_takes_scenarios_and_dictionaries_alike():
     as_dicts = run_batch([(c.index, c.scenario.to_dict()) for c in sweep.cases])
     assert [o["metrics"] for o in as_objects] == [o["metrics"] for o in as_dicts]
     assert [o["status"] for o in as_objects] == ["done", "done"]
+    # as a task ships them: pickled once into one object
+    packed = run_batch(PackedCases([(c.index, c.scenario) for c in sweep.cases]))
+    assert [o["metrics"] for o in packed] == [o["metrics"] for o in as_objects]
+    assert [o["kinds"] for o in packed] == [o["kinds"] for o in as_objects]
+
+
+def test_packed_cases_come_back_as_given():
+    from cranedyn.sweep.run import PackedCases
+
+    sweep = _sweep({"payload.mass": [1e5, 2e5, 3e5]})
+    cases = [(c.index, c.scenario) for c in sweep.cases] + [(9, {"title": "a dictionary"})]
+    packed = PackedCases(cases)
+    assert len(packed) == 4
+    back = pickle.loads(pickle.dumps(packed)).unpack()
+    assert back == cases
+    for (_, scenario), (_, given) in zip(back, cases, strict=True):
+        fields = getattr(given, "model_fields_set", None)
+        assert getattr(scenario, "model_fields_set", None) == fields
+
+
+def test_metrics_and_kinds_in_one_pass_as_apart():
+    from cranedyn.sweep.run import metrics_and_kinds
+
+    summary = {
+        "f": 1.5, "i": 3, "b": True, "nb": np.bool_(False), "ni": np.int64(4),
+        "nf": np.float64(2.5), "none": None, "s": "text", "l": ["code"],
+    }  # fmt: skip
+    metrics, kinds = metrics_and_kinds(summary)
+    # as numeric_metrics and metric_kinds have always had them (numpy's bool_ is a kind only)
+    assert list(metrics) == ["f", "i", "b", "ni", "nf", "none"]
+    assert all(type(v) is float for v in metrics.values()) and math.isnan(metrics["none"])
+    assert kinds == {"i": "int", "b": "bool", "nb": "bool", "ni": "int"}

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import os
+import pickle
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -56,8 +57,34 @@ def metrics_and_kinds(summary: Mapping[str, Any]) -> tuple[dict[str, float], dic
     return metrics, kinds
 
 
+class PackedCases:
+    """A task's ``(index, scenario)`` cases, pickled once on the client.
+
+    dask's scheduler unpickles every task argument it receives and pickles it again for the
+    worker: a batch of 63 validated scenarios took 0.8 ms each way there (pydantic's
+    ``__setstate__`` / ``__getstate__`` for every section), in the client's process. As one
+    ``bytes`` object the scheduler only passes it on; :func:`run_batch` unpickles it on the
+    worker, as dask would have.
+    """
+
+    __slots__ = ("count", "data")
+
+    def __init__(self, cases: Sequence[tuple[int, Any]]):
+        from distributed.protocol.pickle import dumps  # pickle, else cloudpickle
+
+        self.count = len(cases)
+        self.data = dumps(list(cases))
+
+    def __len__(self) -> int:
+        return self.count
+
+    def unpack(self) -> list[tuple[int, Any]]:
+        """The cases, as given."""
+        return pickle.loads(self.data)
+
+
 def run_batch(
-    cases: Sequence[tuple[int, Any]],
+    cases: Sequence[tuple[int, Any]] | PackedCases,
     history_time: np.ndarray | None = None,
     variables: Sequence[str] = (),
     measure: Callable[[Any], Any] | None = None,
@@ -68,7 +95,8 @@ def run_batch(
     ----------
     cases
         ``(index, scenario)`` pairs: a validated :class:`~cranedyn.scenario.Scenario` (used
-        as it is) or anything :func:`~cranedyn.scenario.load_scenario` accepts.
+        as it is) or anything :func:`~cranedyn.scenario.load_scenario` accepts; or such
+        pairs as :class:`PackedCases`.
     history_time : ndarray, shape (n_t,), optional
         Shared time grid (s) onto which the histories are interpolated; None: no histories.
     variables
@@ -93,6 +121,8 @@ def run_batch(
     from ..solve.simulate import run_cases
 
     wall, cpu = time.perf_counter(), time.process_time()
+    if isinstance(cases, PackedCases):
+        cases = cases.unpack()
     outcomes: list[Any] = [None] * len(cases)
     loaded = []
     for j, (_, data) in enumerate(cases):
@@ -488,7 +518,7 @@ def compute_batches(
         first, last = payload[0][0], payload[-1][0]
         future = client.submit(
             run_batch,
-            list(payload),
+            PackedCases(payload),
             history_time,
             variables,
             measure,
