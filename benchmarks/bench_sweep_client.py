@@ -6,7 +6,11 @@ the store writes, and the client + scheduler process of a LocalCluster.
 
 * ``cases``: :func:`cranedyn.sweep.run.run_batch` in this process on 40 of the 1,000 cases of
   ``bench_sweep.py`` (one batch): its CPU time per case minus the thread time inside the
-  compiled calls (``kernel._run_case``): scenario set-up, Result, summary, metrics.
+  compiled calls (``kernel._run_case``): scenario set-up, Result, summary, metrics
+  (``case_python_ms``); and the same Python alone, the compiled calls replayed (each writes
+  back what it wrote when it ran, so the outcomes are the same, checked), the best of 10 x
+  ``--rounds`` rounds (``case_python_replayed_ms``, with the replay's own copies of 8 small
+  arrays a case: steadier, being no difference of two large numbers).
 * ``store``: :meth:`SweepStore.write` of the 16 batches of a 1,000-case sweep into a new
   store, in this process (its CPU time, zarr's I/O threads included); the batches carry the
   outcomes of 63 real cases, repeated under every index.
@@ -55,14 +59,55 @@ def _timed_kernel() -> list[float]:
     return spent
 
 
+#: the arguments of ``kernel._run_case`` that it writes and the Python after it reads
+WRITTEN = ("u", "vel", "acc", "extremes", "rows_h", "rows_state", "counters", "info")
+
+
+def _replayed_kernel(recorded: list) -> dict:
+    """From now on, the compiled call does no work: it writes back what the same call wrote
+    when it ran (``recorded``, in call order: its return value and the :data:`WRITTEN`
+    arrays). The Python around it then runs alone, its CPU no longer the small difference of
+    two large ones."""
+    import inspect
+
+    from cranedyn.solve import kernel
+
+    names = list(inspect.signature(kernel._run_case.py_func).parameters)
+    where = [names.index(name) for name in WRITTEN]
+    state = {"call": 0}
+
+    def replay(*a):
+        value, arrays = recorded[state["call"] % len(recorded)]
+        state["call"] += 1
+        for k, array in zip(where, arrays, strict=True):
+            a[k][...] = array
+        return value
+
+    def record(*a):
+        value = real(*a)
+        recorded.append((value, [np.array(a[k], copy=True) for k in where]))
+        return value
+
+    real = kernel._run_case
+    state["record"], state["replay"], state["real"] = record, replay, real
+    return state
+
+
 def cases_part(rounds: int) -> dict[str, float]:
-    """CPU (ms) per case of run_batch beyond the compiled calls."""
+    """CPU (ms) per case of run_batch beyond the compiled calls: with the compiled calls
+    timed and subtracted, and with them replayed (no work; the same numbers)."""
+    from cranedyn.solve import kernel
     from cranedyn.sweep.run import run_batch
 
     sweep = make_sweep(1000, 0.001, 10, None)
     _warm_up()
     cases = [(i, sweep.cases[i].scenario) for i in range(0, 1000, 25)]
     run_batch(cases[:2])
+    recorded: list = []
+    calls = _replayed_kernel(recorded)
+    kernel._run_case = calls["record"]
+    expected = run_batch(cases)
+    kernel._run_case = calls["real"]
     spent = _timed_kernel()
     other, total = [], []
     for _ in range(rounds):
@@ -72,7 +117,24 @@ def cases_part(rounds: int) -> dict[str, float]:
         cpu = time.thread_time() - start
         total.append(cpu / len(cases) * 1e3)
         other.append((cpu - spent[0]) / len(cases) * 1e3)
-    return {"case_python_ms": min(other), "run_batch_ms": min(total)}
+    kernel._run_case = calls["replay"]
+    replayed = []
+    try:
+        for _ in range(10 * rounds):
+            calls["call"] = 0
+            start = time.thread_time()
+            outcomes = run_batch(cases)
+            replayed.append((time.thread_time() - start) / len(cases) * 1e3)
+    finally:
+        kernel._run_case = calls["real"]
+    same = [(o["status"], o["metrics"]) for o in outcomes]
+    if same != [(o["status"], o["metrics"]) for o in expected]:
+        raise SystemExit("bench_sweep_client: the replayed calls changed the cases' outcomes")
+    return {
+        "case_python_ms": min(other),
+        "run_batch_ms": min(total),
+        "case_python_replayed_ms": min(replayed),
+    }
 
 
 def store_part(rounds: int) -> dict[str, float]:
