@@ -74,9 +74,9 @@ def direct_files(monkeypatch):
     written = []
     replace = store_module._replace_file
 
-    def recording(path, content):
-        written.append((path.parent.name, path.name))
-        replace(path, content)
+    def recording(path, content, **options):
+        written.append((Path(path).parent.name, Path(path).name))
+        replace(path, content, **options)
 
     monkeypatch.setattr(store_module, "_replace_file", recording)
     return written
@@ -87,14 +87,14 @@ def test_a_store_written_directly_equals_one_written_by_zarr(
     tmp_path, monkeypatch, direct_files, histories
 ):
     direct = _write_store(tmp_path / "direct.zarr", histories)
-    # The chunks of a_m and b_N at 4-7 and 8-9, and c_count's at 8-9, their metadata and the
-    # root's (twice, a metric appears in the second batch); chunk 0, written in parts, and
-    # everything else goes through zarr.
-    chunks = [("c", "1"), ("c", "1"), ("c", "2"), ("c", "2"), ("c", "2")]
+    # The chunks of a_m, b_N, error and status at 4-7 and 8-9, and c_count's at 8-9, their
+    # metadata and the root's (twice, a metric appears in the second batch); chunk 0, written
+    # in parts, and the histories go through zarr.
+    chunks = [("c", "1")] * 4 + [("c", "2")] * 5
     metadata = [("a_m", "zarr.json"), ("b_N", "zarr.json"), ("c_count", "zarr.json")]
     root = [(direct.name, "zarr.json")] * 2
     assert sorted(direct_files) == sorted(chunks + metadata + root)
-    monkeypatch.setattr(store_module, "_RAW_WRITES", False)
+    monkeypatch.setattr(store_module, "_DIRECT_WRITES", False)
     direct_files.clear()
     through_zarr = _write_store(tmp_path / "zarr.zarr", histories)
     assert direct_files == []
@@ -120,12 +120,13 @@ def test_what_the_store_holds_is_what_was_written(tmp_path):
 
 
 def test_arrays_stored_otherwise_go_through_zarr(tmp_path):
-    """Only a float64 array whose chunk file is exactly its bytes is written directly: a
-    compressed one (as another cranedyn could have made it), a big-endian one, another data
-    type, a 2-D one, a sharded one and a zarr 2 one go through zarr; so does every array of
-    a store that is not zarr's local store."""
+    """Only float64 arrays whose chunk file is exactly their bytes, and strings with zarr's
+    vlen-utf8 and zstd codecs, are written directly: a compressed float array (as another
+    cranedyn could have made it), a big-endian one, another data type, a 2-D one, a sharded
+    one, a zarr 2 one, strings with another compressor or none go through zarr; so does every
+    array of a store that is not zarr's local store."""
     import zarr
-    from zarr.codecs import BytesCodec
+    from zarr.codecs import BytesCodec, GzipCodec, ZstdCodec
 
     def metadata(zarr_format=3, **settings):
         kind = {"shape": (N,), "chunks": (CHUNK,), "dtype": "float64", "fill_value": np.nan}
@@ -133,17 +134,23 @@ def test_arrays_stored_otherwise_go_through_zarr(tmp_path):
         store = zarr.storage.MemoryStore()
         return zarr.create_array(store, zarr_format=zarr_format, **kind).metadata
 
-    handles = store_module._RawFloatChunks.handles
-    assert handles(metadata(compressors=None))
-    assert not handles(metadata())  # zarr's default: zstd
+    def handled(m):
+        return store_module._DirectChunks.encoder(m) is not None
+
+    strings = {"dtype": str, "fill_value": ""}
+    assert handled(metadata(compressors=None))
+    assert handled(metadata(**strings, compressors=ZstdCodec(level=0)))
+    assert not handled(metadata())  # zarr's default: zstd
     others = [
         metadata(compressors=None, serializer=BytesCodec(endian="big")),
         metadata(compressors=None, dtype="float32"),
         metadata(compressors=None, shape=(N, 2), chunks=(CHUNK, 2)),
         metadata(compressors=None, shards=(2 * CHUNK,)),
         metadata(compressors=None, zarr_format=2),
+        metadata(**strings, compressors=GzipCodec()),
+        metadata(**strings, compressors=None),
     ]
-    assert [handles(m) for m in others] == [False] * len(others)
+    assert [handled(m) for m in others] == [False] * len(others)
     assert store_module._is_local(zarr.storage.LocalStore(tmp_path))
     assert not store_module._is_local(zarr.storage.MemoryStore())
 
@@ -167,7 +174,7 @@ def test_a_compressed_metric_array_is_written_through_zarr(tmp_path, direct_file
         )
         store.write(BATCHES[0])
     assert ("c", "1") in direct_files and ("a_m", "zarr.json") not in direct_files
-    assert sorted(f for f in direct_files if f[0] == "c") == [("c", "1")]  # b_N's only
+    assert sorted(f for f in direct_files if f[0] == "c") == [("c", "1")] * 3  # not a_m's
     ds = open_sweep(path).load()
     np.testing.assert_array_equal(ds["a_m"].values[4:8], [2.0, 2.5, 3.0, 3.5])
     assert ds.attrs["metrics"] == ["a_m", "b_N"]
@@ -194,7 +201,7 @@ def test_a_write_stopped_in_the_middle_leaves_its_cases_pending(tmp_path, monkey
         with pytest.raises(KeyboardInterrupt):
             store.write(BATCHES[0])
     monkeypatch.undo()
-    assert [p.relative_to(path).as_posix() for p in replaced[2:]] == ["zarr.json", "a_m/c/1"]
+    assert [Path(p).relative_to(path).as_posix() for p in replaced[2:]] == ["zarr.json", "a_m/c/1"]
     assert list(path.rglob("*.partial")) == []
     with SweepStore.open_existing(path, _sweep(False), save_histories=False) as store:
         assert store.todo().tolist() == list(range(N))

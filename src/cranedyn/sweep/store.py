@@ -16,15 +16,16 @@ Why it survives ``kill -9``: the store is created complete (every case ``pending
 temporary directory and renamed into place; afterwards only this process writes, and the
 chunk along ``case`` equals one task's batch, so each write replaces whole chunk files, which
 zarr's local store does atomically (temporary file + rename), and so does this module where it
-writes the files of plain float arrays, and its metadata, itself (byte for byte what zarr
-would write, see ``_RawFloatChunks``). Metrics and histories are written before the status,
-so ``done`` implies the numbers are there; a case killed in between is still ``pending`` and
-is simply computed again. Indices are fixed by the sweep, so a case can never be stored
-twice.
+writes the chunk files of the metrics, status and error, and its metadata, itself (byte for
+byte what zarr would write, see ``_DirectChunks``). Metrics and histories are written before
+the status, so ``done`` implies the numbers are there; a case killed in between is still
+``pending`` and is simply computed again. Indices are fixed by the sweep, so a case can never
+be stored twice.
 """
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import json
 import os
@@ -176,7 +177,7 @@ class SweepStore:
         self.time = np.asarray(self.group["time"][:]) if "time" in self.group else None
         self._status = np.asarray(self.group["status"][:]).astype(object)
         self._arrays: dict[str, Any] = {}
-        self._raws: dict[str, _RawFloatChunks | None] = {}
+        self._direct: dict[str, _DirectChunks | None] = {}
         self._metadata: dict[str, Any] | None = None
 
     # -- opening -------------------------------------------------------------------------
@@ -439,7 +440,7 @@ class SweepStore:
                 metadata = template.update_attributes(attrs)
                 _replace_file(self.path / name / "zarr.json", _metadata_json(metadata))
                 self._members()[name] = metadata
-                self._raws[name] = _RawFloatChunks(metadata, self.path / name)
+                self._direct[name] = _DirectChunks.of(metadata, self.path / name)
             return
         settings = self._metric_settings()
         # Concurrently: one array's metadata is a file of its own.
@@ -497,16 +498,7 @@ class SweepStore:
             # Their order, once for all the new ones (an array made before a crash and not
             # yet listed is found by _ensure_metrics, and listed, at the next write).
             self._list_metrics()
-        # Whole chunks of the plain float arrays go to their files directly (what zarr would
-        # write, without its per-chunk machinery); the rest through zarr, in one round trip.
-        whole = _whole_chunks(where, self.n, self.chunk)
-        data = {}
-        for name, column in zip(self.metrics, self._metric_columns(outcomes), strict=True):
-            direct = self._raw(name) if whole else None
-            if direct is None:
-                data[name] = column
-            else:
-                direct.write(where, column)
+        data = dict(zip(self.metrics, self._metric_columns(outcomes), strict=True))
         if self.time is not None:
             blank = np.full(len(self.time), np.nan)
             for name in self.histories:
@@ -534,17 +526,30 @@ class SweepStore:
             self._arrays[name] = _writing(self.group[name])
         return self._arrays[name]
 
-    def _raw(self, name: str) -> _RawFloatChunks | None:
+    def _writer(self, name: str) -> _DirectChunks | None:
         """The direct chunk writer of array ``name``; None where it goes through zarr."""
-        if name not in self._raws:
-            direct = _RAW_WRITES and _is_local(self.group.store)
+        if name not in self._direct:
+            direct = _DIRECT_WRITES and _is_local(self.group.store)
             metadata = self._members().get(name) if direct else None
-            handled = metadata is not None and _RawFloatChunks.handles(metadata)
-            self._raws[name] = _RawFloatChunks(metadata, self.path / name) if handled else None
-        return self._raws[name]
+            writer = _DirectChunks.of(metadata, self.path / name) if metadata else None
+            self._direct[name] = writer
+        return self._direct[name]
 
     def _put(self, where: Any, data: Mapping[str, np.ndarray]) -> None:
-        """Write several arrays at ``where``; concurrently when zarr's async layer allows."""
+        """Write several arrays at ``where``: whole chunks of the arrays the store can write
+        itself directly (what zarr would write, without its per-chunk machinery), the rest
+        concurrently through zarr, in one round trip when its async layer allows."""
+        if _whole_chunks(where, self.n, self.chunk):
+            rest = {}
+            for name, values in data.items():
+                writer = self._writer(name)
+                if writer is None:
+                    rest[name] = values
+                else:
+                    writer.write(where, values)
+            data = rest
+        if not data:
+            return
         arrays = {name: self._array(name) for name in data}
         # One round trip to zarr's I/O loop for all arrays instead of one per array: this is
         # most of the client's cost per batch.
@@ -581,10 +586,10 @@ def _in_one_round_trip(coroutines: Callable[[], list[Any]]) -> list[Any] | None:
         return None
 
 
-#: Whether the store may write the files of plain float arrays, and its own metadata files,
-#: itself (see :class:`_RawFloatChunks`); False sends every write through zarr (the tests
+#: Whether the store may write the chunk files of its 1-D arrays, and its metadata files,
+#: itself (see :class:`_DirectChunks`); False sends every write through zarr (the tests
 #: compare the two stores file by file).
-_RAW_WRITES = True
+_DIRECT_WRITES = True
 
 
 def _whole_chunks(where: Any, n: int, chunk: int) -> bool:
@@ -598,74 +603,107 @@ def _whole_chunks(where: Any, n: int, chunk: int) -> bool:
     )
 
 
-def _replace_file(path: Path, content: bytes) -> None:
+def _replace_file(path: Path | str, content: bytes, folder_exists: bool = False) -> None:
     """Replace ``path`` atomically, the way zarr's local store does: a temporary file of
     zarr's own name pattern beside it (which _clean_partials removes where a kill -9 left
-    one), then a rename; no fsync, as zarr's."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f"{path.name}.{uuid.uuid4().hex}.partial")
+    one), then a rename; no fsync, as zarr's. With ``folder_exists`` its folder is not made.
+
+    In os calls rather than pathlib and ``open``: 40 µs a file instead of 75 µs (load 9),
+    and a batch writes about 48.
+    """
+    if not folder_exists:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+    # the name zarr gives it (uuid4().hex: 32 random hex digits)
+    tmp = f"{path}.{os.urandom(16).hex()}.partial"
     try:
-        with open(tmp, "wb") as f:
-            f.write(content)
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o666)
+        try:
+            view = memoryview(content)
+            while view:
+                view = view[os.write(fd, view) :]
+        finally:
+            os.close(fd)
         os.replace(tmp, path)
     except BaseException:
-        tmp.unlink(missing_ok=True)
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
         raise
 
 
-class _RawFloatChunks:
-    """Writes whole chunks of a 1-D float array whose chunk files are its raw little-endian
-    bytes, each file replaced atomically (:func:`_replace_file`).
+class _DirectChunks:
+    """Writes whole chunks of a 1-D array whose chunk files the store can make itself, byte
+    for byte as zarr makes them, each file replaced atomically (:func:`_replace_file`).
 
-    Zarr writes such a chunk through its codec pipeline, indexers, asyncio tasks and a thread
-    hop per file: about 0.2 ms of CPU for 504 bytes, against some 40 µs here; a batch writes
-    about 46 of them. :meth:`handles` accepts only metadata that makes the file
-    exactly the chunk's bytes (zarr format 3, a regular chunk grid, the default chunk key
-    encoding, one ``bytes`` codec, little endian, no compressor, filter, sharding or storage
-    transformer), and the store uses it only in a local store (:func:`_is_local`). Any other
-    array, or another zarr, goes through zarr. Every chunk is written, as zarr writes them
-    with the store's ``write_empty_chunks`` (see :func:`_writing`).
+    Zarr writes a chunk through its codec pipeline, indexers, asyncio tasks and a thread hop
+    per file (two with a compressor): about 0.2 ms of CPU for a chunk of 63 numbers, against
+    some 40 µs here, and a batch writes about 48 of them. :meth:`encoder` knows two kinds of
+    array (zarr format 3, a regular chunk grid, the default chunk key encoding, no sharding
+    or storage transformer): float64 with one little-endian ``bytes`` codec (the file is the
+    chunk's raw bytes: the metrics), and variable-length strings with the ``vlen-utf8`` codec
+    and a ``zstd`` compressor (status and error), made by the numcodecs codecs that zarr's
+    own codecs call. Any other array, or another zarr, goes through zarr; and the store does this
+    only in a local store (:func:`_is_local`). Every chunk is written, as zarr writes them with
+    the store's ``write_empty_chunks`` (see :func:`_writing`).
     """
 
-    def __init__(self, metadata: Any, folder: Path):
+    def __init__(self, metadata: Any, folder: Path, encode: Callable[[np.ndarray], bytes]):
         self._metadata = metadata
         self._folder = folder
+        self._encode = encode
         (self._chunk,) = metadata.chunk_grid.chunk_shape
-        self._fill = np.float64(metadata.fill_value)
+        self._folders: set[str] = set()  # the chunk folders made
+
+    @classmethod
+    def of(cls, metadata: Any, folder: Path) -> _DirectChunks | None:
+        """The writer of the array of ``metadata`` in ``folder``; None where zarr writes it."""
+        encode = cls.encoder(metadata)
+        return None if encode is None else cls(metadata, folder, encode)
 
     @staticmethod
-    def handles(metadata: Any) -> bool:
-        """Whether an array of ``metadata`` stores each chunk as its raw float64 bytes."""
+    def encoder(metadata: Any) -> Callable[[np.ndarray], bytes] | None:
+        """How a whole chunk (its values padded to the chunk shape) becomes its file's bytes
+        for an array of ``metadata``; None where the store leaves that to zarr."""
         try:
-            from zarr.codecs import BytesCodec, Endian
+            from numcodecs.vlen import VLenUTF8
+            from numcodecs.zstd import Zstd
+            from zarr.codecs import BytesCodec, Endian, VLenUTF8Codec, ZstdCodec
             from zarr.core.chunk_grids import RegularChunkGrid
             from zarr.core.chunk_key_encodings import DefaultChunkKeyEncoding
+            from zarr.core.dtype import Float64, VariableLengthUTF8
         except ImportError:  # pragma: no cover - other zarr versions
-            return False
-        codecs = getattr(metadata, "codecs", ())
-        return (
+            return None
+        if not (
             getattr(metadata, "zarr_format", None) == 3
             and len(metadata.shape) == 1
-            and np.dtype(metadata.dtype.to_native_dtype()) == np.float64
             and isinstance(metadata.chunk_grid, RegularChunkGrid)
             and type(metadata.chunk_key_encoding) is DefaultChunkKeyEncoding
-            and len(codecs) == 1
-            and type(codecs[0]) is BytesCodec
-            and codecs[0].endian == Endian.little
             and not metadata.storage_transformers
-        )
+        ):
+            return None
+        codecs, kinds = metadata.codecs, tuple(type(c) for c in metadata.codecs)
+        if type(metadata.data_type) is Float64 and kinds == (BytesCodec,):
+            if codecs[0].endian != Endian.little:
+                return None
+            return lambda block: np.asarray(block, dtype="<f8").tobytes()
+        if type(metadata.data_type) is VariableLengthUTF8 and kinds == (VLenUTF8Codec, ZstdCodec):
+            vlen, zstd = VLenUTF8(), Zstd(level=codecs[1].level, checksum=codecs[1].checksum)
+            return lambda block: zstd.encode(vlen.encode(block))
+        return None
 
     def write(self, where: slice, values: np.ndarray) -> None:
         """Write ``values`` (shape (where.stop - where.start,)) at the whole chunks ``where``."""
-        values = np.asarray(values, dtype="<f8")
         for first in range(where.start, where.stop, self._chunk):
             block = values[first - where.start : first - where.start + self._chunk]
             if len(block) < self._chunk:
                 # The array's last chunk: zarr pads it to the chunk shape with the fill value.
-                padding = np.full(self._chunk - len(block), self._fill, dtype="<f8")
-                block = np.concatenate([block, padding])
-            key = self._metadata.encode_chunk_key((first // self._chunk,))
-            _replace_file(self._folder / key, block.tobytes())
+                fill = np.full(self._chunk - len(block), self._metadata.fill_value, block.dtype)
+                block = np.concatenate([block, fill])
+            path = os.path.join(
+                self._folder, self._metadata.encode_chunk_key((first // self._chunk,))
+            )
+            folder = os.path.dirname(path)
+            _replace_file(path, self._encode(block), folder_exists=folder in self._folders)
+            self._folders.add(folder)
 
 
 def _is_local(store: Any) -> bool:
@@ -678,8 +716,8 @@ def _is_local(store: Any) -> bool:
 
 def _metric_template(group: Any, settings: Mapping[str, Any]) -> Any:
     """The metadata zarr gives a metric array of ``settings`` (without attributes), made in
-    memory; None where the store writes its arrays through zarr (see _RawFloatChunks)."""
-    if not _RAW_WRITES or not _is_local(group.store):
+    memory; None where the store writes its arrays through zarr (see _DirectChunks)."""
+    if not _DIRECT_WRITES or not _is_local(group.store):
         return None
     import zarr
 
@@ -687,7 +725,7 @@ def _metric_template(group: Any, settings: Mapping[str, Any]) -> Any:
         metadata = zarr.create_array(zarr.storage.MemoryStore(), **settings).metadata
     except (AttributeError, TypeError):  # pragma: no cover - other zarr versions
         return None
-    return metadata if _RawFloatChunks.handles(metadata) else None
+    return metadata if _DirectChunks.encoder(metadata) is not None else None
 
 
 def _root_metadata(group: Any, attributes: Mapping[str, Any], members: Mapping[str, Any]):
@@ -704,7 +742,7 @@ def _root_metadata(group: Any, attributes: Mapping[str, Any], members: Mapping[s
         return None
     root = getattr(group, "metadata", None)
     if (
-        not _RAW_WRITES
+        not _DIRECT_WRITES
         or not members
         or not _is_local(group.store)
         or not isinstance(root, GroupMetadata)
