@@ -145,6 +145,9 @@ def test_the_report_of_a_lift_off_sets_the_closed_form_and_the_standard_beside_t
     assert rows["HC2"] == pytest.approx(1.168, abs=1e-12)
     # CMAA 70: HLF = 0.005 × 0.2 m/s in ft/min (39.37) = 0.19685, within [0.15, 0.5]
     assert report["cmaa_hoist_load_factor"] == pytest.approx(1.19685, rel=1e-5)
+    # one class, named in any case, as on the command line
+    (row,) = factor_report(run, "hc2", "hd2")["phi2"]["standard"]
+    assert row["hoisting_class"] == "HC2" and row["phi2"] == pytest.approx(1.168, abs=1e-12)
 
 
 def test_the_report_of_a_release_sets_the_standard_beside_the_run():

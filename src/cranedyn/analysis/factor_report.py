@@ -79,12 +79,16 @@ def factor_report(
         The hoist drive class that picks v_h.
     """
     s, summary = result.scenario, result.summary()
-    classes = list(std.HOISTING_CLASSES) if hoisting_class is None else [hoisting_class]
-    for name in classes:
-        std.phi2_standard(name, 0.0, drive_class)  # a one-line error for a bad class
+    # the classes in the table's spelling (HC2, HD4), whatever the case given
+    drive_class = std.checked_class(drive_class, std.DRIVE_CLASSES, "--drive-class")
+    classes = (
+        list(std.HOISTING_CLASSES)
+        if hoisting_class is None
+        else [std.checked_class(hoisting_class, std.HOISTING_CLASSES, "--hoisting-class")]
+    )
     v_max, v_lift = _speeds(s, summary)
     v_h = std.hoisting_speed(drive_class, v_max, v_max if v_lift is None else v_lift)
-    out: dict[str, Any] = {"summary": summary, "drive_class": drive_class.upper()}
+    out: dict[str, Any] = {"summary": summary, "drive_class": drive_class}
     lift = summary.get("lift_off_time_s")
     if s.payload.initial == "grounded":
         from ..motion.hoist import rope_length

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ..errors import CranedynError
+from ..errors import CranedynError, did_you_mean
 
 #: EN 13001-2 hoisting classes: (β2 in s/m, φ2,min)
 HOISTING_CLASSES: dict[str, tuple[float, float]] = {
@@ -57,10 +57,15 @@ CMAA_HLF_PER_FPM, CMAA_HLF_MIN, CMAA_HLF_MAX = 0.005, 0.15, 0.50
 FT_PER_MIN = 0.3048 / 60  # m/s
 
 
-def _class(name: str, table: dict, option: str) -> str:
+def checked_class(name: str, table: dict, option: str) -> str:
+    """``name`` as the table spells it (``"hc2"`` -> ``"HC2"``); a one-line CranedynError
+    naming ``option``, the allowed classes and the nearest one for any other."""
     key = name.strip().upper()
     if key not in table:
-        raise CranedynError(f"{option} = {name!r} is not allowed: allowed {', '.join(table)}")
+        raise CranedynError(
+            f"{option} = {name!r} is not allowed: allowed {', '.join(table)}"
+            + did_you_mean(key, list(table), cutoff=0.5)
+        )
     return key
 
 
@@ -75,7 +80,7 @@ def hoisting_speed(drive_class: str, max_speed: float, creep_speed: float) -> fl
     creep_speed : float
         v_h,cs, the slow speed the load is picked up at (m/s).
     """
-    key = _class(drive_class, DRIVE_CLASSES, "--drive-class")
+    key = checked_class(drive_class, DRIVE_CLASSES, "--drive-class")
     return {
         "HD1": max_speed,
         "HD2": creep_speed,
@@ -88,8 +93,10 @@ def hoisting_speed(drive_class: str, max_speed: float, creep_speed: float) -> fl
 def phi2_standard(hoisting_class: str, speed: float, drive_class: str = "HD1") -> float:
     """EN 13001-2 φ2 = φ2,min + β2 v_h for a hoisting class at hoisting speed v_h (m/s); with
     drive class HD3 or HD5 φ2,min is 1.05 whatever the class."""
-    beta2, phi2_min = HOISTING_CLASSES[_class(hoisting_class, HOISTING_CLASSES, "--hoisting-class")]
-    if _class(drive_class, DRIVE_CLASSES, "--drive-class") in ("HD3", "HD5"):
+    beta2, phi2_min = HOISTING_CLASSES[
+        checked_class(hoisting_class, HOISTING_CLASSES, "--hoisting-class")
+    ]
+    if checked_class(drive_class, DRIVE_CLASSES, "--drive-class") in ("HD3", "HD5"):
         phi2_min = 1.05
     return phi2_min + beta2 * abs(speed)
 

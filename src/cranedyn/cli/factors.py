@@ -10,22 +10,6 @@ from pathlib import Path
 
 import typer
 
-from ..errors import CranedynError
-
-
-def _check_class(value: str | None, allowed, option: str) -> str | None:
-    if value is None:
-        return None
-    from ..errors import did_you_mean
-
-    key = value.strip().upper()
-    if key not in allowed:
-        raise CranedynError(
-            f"{option} = {value!r} is not allowed: allowed {', '.join(allowed)}"
-            + did_you_mean(key, list(allowed), cutoff=0.5)
-        )
-    return key
-
 
 def _number(value) -> str:
     return "-" if value is None else f"{value:.4g}"
@@ -49,8 +33,9 @@ def factors_command(
     from .progress import ProgressBar
     from .study import output_folder
 
-    hoisting_class = _check_class(hoisting_class, std.HOISTING_CLASSES, "--hoisting-class")
-    drive_class = _check_class(drive_class, std.DRIVE_CLASSES, "--drive-class") or "HD1"
+    if hoisting_class is not None:
+        hoisting_class = std.checked_class(hoisting_class, std.HOISTING_CLASSES, "--hoisting-class")
+    drive_class = std.checked_class(drive_class or "HD1", std.DRIVE_CLASSES, "--drive-class")
     if plot_dir is not None:
         output_folder(plot_dir, "--plot")
     scenario = load_scenario(scenario_path)
