@@ -224,3 +224,19 @@ def test_bad_options_are_refused_before_any_run(options, parts, tmp_path, capsys
     assert err.startswith("error: ") and err.count("\n") == 1 and "Traceback" not in err
     for part in parts:
         assert part in err, f"{part!r} missing from: {err}"
+
+
+def test_a_class_the_force_model_cannot_run_says_to_leave_out_the_quasi_static_twin():
+    hoisting = {
+        "hoist.profile": "constant",
+        "hoist.speed": 0.1,
+        "hoist.accel_time": 1.0,
+        "hoist.distance": 0.5,
+    }
+    duty = load_duty(duty_dict([{"name": "lift", "count_per_year": 10, "overrides": hoisting}]))
+    with pytest.raises(ScenarioError) as info:
+        run_duty(duty, progress=False)
+    text = str(info.value)
+    assert "\n" not in text
+    for part in ("duty class 'lift'", "force", "hoist.profile", "--no-quasi-static"):
+        assert part in text, f"{part!r} missing from: {text}"

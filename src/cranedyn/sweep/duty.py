@@ -248,10 +248,16 @@ def _runs(duty: Duty, quasi_static: bool) -> list[tuple[int, dict[str, Any]]]:
     runs = [(i, c.scenario.to_dict()) for i, c in enumerate(duty.classes)]
     if quasi_static:
         n = len(duty.classes)
-        runs += [
-            (n + i, c.scenario.replace({"simulation.model": "force"}).to_dict())
-            for i, c in enumerate(duty.classes)
-        ]
+        for i, c in enumerate(duty.classes):
+            try:
+                twin = c.scenario.replace({"simulation.model": "force"})
+            except ScenarioError as exc:
+                raise ScenarioError(
+                    f"duty class '{c.name}': its quasi-static twin (the same move through the "
+                    f"force model) cannot run: {exc}; run the duty with --no-quasi-static "
+                    "(quasi_static=False)"
+                ) from None
+            runs.append((n + i, twin.to_dict()))
     return runs
 
 
