@@ -45,6 +45,15 @@ MOTION = {"profile": "constant", "start": 2.0, "max_speed": 0.8, "accel_time": 2
 #: ramps, from t = 0.5 s
 BRIDGE = {"profile": "constant", "max_speed": 0.6, "accel_time": 1.5, "distance": 2.4,
           "start_time": 0.5}  # fmt: skip
+#: the same two moves as drives of the solve_ivp reference: its own trapezoid
+#: (spatial_reference.trapezoid), written apart from cranedyn's motion code, on these numbers
+TROLLEY_DRIVE = ref.trapezoid(
+    MOTION["start"], MOTION["max_speed"], MOTION["accel_time"], MOTION["distance"]
+)
+BRIDGE_DRIVE = ref.delayed(
+    ref.trapezoid(0.0, BRIDGE["max_speed"], BRIDGE["accel_time"], BRIDGE["distance"]),
+    BRIDGE["start_time"],
+)
 
 BASE = {
     "girder": girder(),

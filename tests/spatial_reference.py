@@ -313,3 +313,26 @@ def trapezoid(start: float, speed: float, accel_time: float, distance: float) ->
 
     drive.breakpoints = (0.0, t1, t2, t3)
     return drive
+
+
+def delayed(drive: Drive, delay: float) -> Drive:
+    """``drive`` started ``delay`` (s) later, standing at its start until then; its
+    breakpoints shift with it."""
+
+    def later(t):
+        return drive(t - delay)
+
+    later.breakpoints = tuple(np.add(drive.breakpoints, delay))
+    return later
+
+
+def breakpoints(*drives: Drive) -> np.ndarray:
+    """The sorted breakpoints (s) of all the drives that have them, once each."""
+    found = [np.asarray(d.breakpoints, float) for d in drives if hasattr(d, "breakpoints")]
+    return np.unique(np.concatenate(found)) if found else np.zeros(0)
+
+
+def away_from(t, points, gap: float = 1e-3) -> np.ndarray:
+    """Mask of the times ``t`` (s) more than ``gap`` (s) from every one of ``points``: where
+    a history that jumps with an acceleration at the drives' breakpoints is compared."""
+    return np.min(np.abs(np.subtract.outer(np.asarray(t, float), points)), axis=1) > gap

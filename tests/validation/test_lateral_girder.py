@@ -15,7 +15,17 @@ import functools
 import numpy as np
 import pytest
 import spatial_reference as ref
-from spatial_cranes import BASE, CABLE, CRANE, GIRDER_31M, LATERAL, SPATIAL, merged
+from spatial_cranes import (
+    BASE,
+    BRIDGE_DRIVE,
+    CABLE,
+    CRANE,
+    GIRDER_31M,
+    LATERAL,
+    SPATIAL,
+    TROLLEY_DRIVE,
+    merged,
+)
 
 import cranedyn
 from cranedyn.errors import ScenarioError
@@ -348,13 +358,8 @@ def test_against_solve_ivp_with_both_axes_accelerating():
     vibration's inertia is 5.8 kN of it (a laterally rigid drive force misses that).
     """
     t = np.linspace(0.0, 6.0, 301)
-    trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
-    bridge_move = ref.trapezoid(0.0, 0.6, 1.5, 2.4)
-
-    def bridge(time):
-        return bridge_move(time - 0.5)
-
-    breaks = np.union1d(trolley.breakpoints, np.add(bridge_move.breakpoints, 0.5))
+    trolley, bridge = TROLLEY_DRIVE, BRIDGE_DRIVE
+    breaks = ref.breakpoints(trolley, bridge)
     damped = dataclasses.replace(CRANE, zeta=0.02, zeta_z=0.02)
     sol = ref.solve(
         damped, 2, 2, trolley, bridge, ref.constant(CABLE), t, breakpoints=breaks,
@@ -378,7 +383,7 @@ def test_against_solve_ivp_with_both_axes_accelerating():
     # The forces jump with a and Ÿ at the drives' breakpoints (t = 0 among them), where the
     # two take different one-sided limits (43 N of rope tension at t = 0, whatever dt): the
     # convergence rate is taken away from them, the bounds everywhere.
-    far = np.min(np.abs(np.subtract.outer(t, breaks)), axis=1) > 1e-3
+    far = ref.away_from(t, breaks, 1e-3)
     errors, rates = {}, {}
     for dt in (1e-3, 5e-4):  # the finer run is kept for the summary's checks below
         simulation = {**LATERAL["simulation"], "dt": dt}

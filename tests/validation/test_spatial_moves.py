@@ -13,7 +13,7 @@ import functools
 import numpy as np
 import pytest
 import spatial_reference as ref
-from spatial_cranes import BASE, CABLE, CRANE, SPATIAL, merged
+from spatial_cranes import BASE, BRIDGE_DRIVE, CABLE, CRANE, SPATIAL, TROLLEY_DRIVE, merged
 
 import cranedyn
 from cranedyn.errors import ScenarioError
@@ -83,13 +83,8 @@ def test_against_solve_ivp_with_both_axes_accelerating():
     both).
     """
     t = np.linspace(0.0, 6.0, 301)
-    trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
-    bridge_move = ref.trapezoid(0.0, 0.6, 1.5, 2.4)
-
-    def bridge(time):
-        return bridge_move(time - 0.5)
-
-    breaks = np.union1d(trolley.breakpoints, np.add(bridge_move.breakpoints, 0.5))
+    trolley, bridge = TROLLEY_DRIVE, BRIDGE_DRIVE
+    breaks = ref.breakpoints(trolley, bridge)
     sol = ref.solve(
         CRANE, 2, 0, trolley, bridge, ref.constant(CABLE), t, breakpoints=breaks,
         theta0=(0.05, -0.04), rate0=(0.0, 0.02),
@@ -102,7 +97,7 @@ def test_against_solve_ivp_with_both_axes_accelerating():
         for name, expected, _ in _outputs(sol, t, bridge):
             got = np.interp(t, run.time, getattr(run, name))
             if name == "bridge_acceleration":  # a jump: compare away from the breakpoints
-                far = np.min(np.abs(np.subtract.outer(t, breaks)), axis=1) > 1e-3
+                far = ref.away_from(t, breaks, 1e-3)
                 got, expected = got[far], expected[far]
             errors.setdefault(name, []).append(np.max(np.abs(got - expected)))
     for name, _, bound in _outputs(sol, t, bridge):

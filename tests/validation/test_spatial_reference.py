@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import spatial_reference as ref
-from spatial_cranes import BASE, CABLE, CRANE, merged
+from spatial_cranes import BASE, CABLE, CRANE, TROLLEY_DRIVE, merged
 
 import cranedyn
 
@@ -33,7 +33,7 @@ def test_in_the_plane_it_is_the_planar_coupled_model():
     7.71e-8 rad, wheel load 1.65e3 -> 407 N, rope tension 1.32e3 -> 326 N). Each bound below
     is about twice its output's error at dt = 0.2 ms.
     """
-    move = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
+    move = TROLLEY_DRIVE
     t = np.linspace(0.0, 8.0, 401)
     sol = ref.solve(
         CRANE, 2, 0, move, ref.constant(0.0), ref.constant(CABLE), t,

@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 import spatial_cranes
 import spatial_reference as ref
-from spatial_cranes import BASE, CABLE, LATERAL, merged
+from spatial_cranes import BASE, BRIDGE_DRIVE, CABLE, LATERAL, TROLLEY_DRIVE, merged
 
 import cranedyn
 from cranedyn.analysis import factors as std
@@ -61,18 +61,9 @@ def _release_stretch(k, angle, angle_y, rate_y):
 @pytest.fixture(scope="module")
 def solve_ivp_answer():
     t = np.linspace(0.0, 6.0, 301)
-    trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
-    bridge_move = ref.trapezoid(0.0, 0.6, 1.5, 2.4)
-    hoist_move = ref.trapezoid(CABLE, 0.2, 0.5, -1.0)  # the rope shortens by 1 m
-
-    def bridge(time):
-        return bridge_move(time - 0.5)
-
-    def rope(time):
-        return hoist_move(time - 1.0)
-
-    breaks = np.unique(np.concatenate([trolley.breakpoints, np.add(bridge_move.breakpoints, 0.5),
-                                       np.add(hoist_move.breakpoints, 1.0)]))  # fmt: skip
+    trolley, bridge = TROLLEY_DRIVE, BRIDGE_DRIVE
+    rope = ref.delayed(ref.trapezoid(CABLE, 0.2, 0.5, -1.0), 1.0)  # the rope shortens by 1 m
+    breaks = ref.breakpoints(trolley, bridge, rope)
     stretch0 = _release_stretch(CRANE.EA / CABLE, THETA0[0], *THETA0[1:], RATE0[1])
     return ref.solve(
         CRANE, 2, 2, trolley, bridge, rope, t, breakpoints=breaks, theta0=THETA0, rate0=RATE0,
@@ -109,7 +100,7 @@ def test_against_solve_ivp_flexible_girder_both_axes_and_the_hoist(solve_ivp_ans
     t = sol.t
     # the drive force m_c a jumps with a at the trolley's breakpoints, where the two take
     # different one-sided limits: it is compared away from them
-    far = np.min(np.abs(np.subtract.outer(t, [0.0, 2.0, 10.0, 12.0])), axis=1) > 1e-3
+    far = ref.away_from(t, TROLLEY_DRIVE.breakpoints, 1e-3)
     errors = {}
     for dt in (1e-3, 5e-4):
         run = cranedyn.simulate(_with(FLEXIBLE, {"simulation": {"dt": dt}}))

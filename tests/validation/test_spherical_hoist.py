@@ -21,7 +21,7 @@ import pytest
 import spatial_cranes
 import spatial_reference as ref
 from hoist_work import hoist_work
-from spatial_cranes import CABLE, CRANE, LATERAL, merged
+from spatial_cranes import BRIDGE_DRIVE, CABLE, CRANE, LATERAL, TROLLEY_DRIVE, merged
 
 import cranedyn
 from cranedyn.model.drive import D_DL, D_LD
@@ -102,28 +102,15 @@ def test_against_solve_ivp_hoisting_with_both_axes_on_a_girder_bending_both_ways
     drives' breakpoints, so they are compared away from those.
     """
     t = np.linspace(0.0, 6.0, 301)
-    trolley = ref.trapezoid(2.0, 0.8, 2.0, 8.0)
-    bridge_move = ref.trapezoid(0.0, 0.6, 1.5, 2.4)
-    hoist_move = ref.trapezoid(CABLE, 0.5, 1.0, -2.0)
-
-    def bridge(time):
-        return bridge_move(time - 0.5)
-
-    def rope(time):
-        return hoist_move(time - 0.3)
-
-    breaks = np.unique(
-        np.concatenate(
-            [trolley.breakpoints, np.add(bridge_move.breakpoints, 0.5),
-             np.add(hoist_move.breakpoints, 0.3)]
-        )
-    )  # fmt: skip
+    trolley, bridge = TROLLEY_DRIVE, BRIDGE_DRIVE
+    rope = ref.delayed(ref.trapezoid(CABLE, 0.5, 1.0, -2.0), 0.3)
+    breaks = ref.breakpoints(trolley, bridge, rope)
     damped = dataclasses.replace(CRANE, zeta=0.02, zeta_z=0.02)
     sol = ref.solve(
         damped, 2, 2, trolley, bridge, rope, t, breakpoints=breaks,
         theta0=(0.05, -0.04), rate0=(0.0, 0.02),
     )  # fmt: skip
-    far = np.min(np.abs(np.subtract.outer(t, breaks)), axis=1) > 1e-3
+    far = ref.away_from(t, breaks, 1e-3)
     expected = [
         ("midspan_deflection", sol.midspan_deflection, 1.7e-5),
         ("trolley_deflection", sol.trolley_deflection, 1.3e-5),
