@@ -760,7 +760,7 @@ def _root_metadata(group: Any, attributes: Mapping[str, Any], members: Mapping[s
 
 def _metadata_json(metadata: Any) -> bytes:
     """The bytes of the ``zarr.json`` file zarr writes for ``metadata``."""
-    from zarr.buffer import default_buffer_prototype
+    from zarr.core.buffer import default_buffer_prototype  # loaded with zarr (zarr.buffer is not)
 
     return metadata.to_buffer_dict(default_buffer_prototype())["zarr.json"].to_bytes()
 
