@@ -57,6 +57,9 @@ def test_phi5_ranges():
     assert std.phi5_range_of(1.3)[2] == "drive forces that change smoothly"
     assert std.phi5_range_of(1.8)[2] == "sudden changes of the drive force"
     assert std.phi5_range_of(2.5) is None
+    # a drive's φ5 of exactly 1 (no dynamic amplification) is a smoothly changing drive force:
+    # the 1.0 of centrifugal forces is not a drive's range
+    assert std.phi5_range_of(1.0)[2] == "drive forces that change smoothly"
 
 
 def test_a_bad_class_is_one_line_naming_the_option():

@@ -115,10 +115,15 @@ def phi3_standard(released: float, mass: float, beta3: float) -> float:
     return 1.0 - released / mass * (1.0 + beta3)
 
 
+#: the row of :data:`PHI5_RANGES` that is not a drive's: a simulated φ5 is one of a drive
+PHI5_NOT_A_DRIVE = "centrifugal forces"
+
+
 def phi5_range_of(phi5: float) -> tuple[float, float, str] | None:
-    """The first typical φ5 range (:data:`PHI5_RANGES`) that contains a value, or None."""
+    """The first typical φ5 range of a drive (:data:`PHI5_RANGES` without the centrifugal
+    forces' 1.0) that contains a value, or None."""
     for low, high, when in PHI5_RANGES:
-        if low - 1e-9 <= phi5 <= high + 1e-9:
+        if when != PHI5_NOT_A_DRIVE and low - 1e-9 <= phi5 <= high + 1e-9:
             return low, high, when
     return None
 
