@@ -159,6 +159,9 @@ BAD = [
         ["duty class 'a'", "payload.mass", "> 0", "unit: kg"],
     ),
     ({"classes": []}, ["duty.classes", "missing"]),
+    # a [classes] table where [[classes]] tables were meant, and a name that is not text
+    ({"classes": {"name": "a"}}, ["duty.classes", "not allowed", "[[classes]]"]),
+    ({"classes": [{"name": 5, "count_per_year": 1}]}, ["duty.classes[0].name", "5", "text"]),
 ]
 
 

@@ -162,6 +162,11 @@ def _duty_base(data: Mapping[str, Any], folder: Path) -> Scenario:
 
 
 def _classes(spec: Any, base: Scenario) -> tuple[MoveClass, ...]:
+    if isinstance(spec, Mapping):
+        raise ScenarioError(
+            "duty.classes = a table is not allowed: write each move class as its own "
+            "[[classes]] table (double brackets), with name, count_per_year and overrides"
+        )
     if not isinstance(spec, list) or not spec:
         raise ScenarioError(
             "duty.classes: missing; give one [[classes]] table per kind of move, with name, "
@@ -174,6 +179,10 @@ def _classes(spec: Any, base: Scenario) -> tuple[MoveClass, ...]:
             raise ScenarioError(f"{where} = {item!r} is not allowed: must be a table")
         _unknown_keys(item, CLASS_KEYS, where)
         name = item.get("name")
+        if "name" in item and not isinstance(name, str):
+            raise ScenarioError(
+                f'{where}.name = {name!r} is not allowed: must be text, e.g. "300 t, long cable"'
+            )
         if not isinstance(name, str) or not name.strip():
             raise ScenarioError(f"{where}.name: missing; give each class a name (text)")
         where = f"duty class '{name}'"
