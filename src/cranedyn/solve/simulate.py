@@ -503,8 +503,6 @@ def _summary_needs_rows(scenario: Scenario) -> bool:
     a section modulus), any design quantity the integrators do not take step by step, and
     the lift-off and release factors (``phi2_*``, ``phi3_simulated``: from the rows after the
     event)."""
-    from ..result import STEP_EXTREMES
-
     p = scenario.payload
     return (
         scenario.section_moduli() is not None
