@@ -297,7 +297,7 @@ def test_time_slider_draws_the_shape_at_that_time(short_qd300):
     mid = int(np.argmin(abs(x - short_qd300.girder.length / 2)))
     assert x[mid] == short_qd300.girder.length / 2
     assert -y[mid] / scale == pytest.approx(result.midspan_deflection[k], rel=1e-12)
-    assert f"deflection drawn ×{scale:g}" in explorer.shape_figure.title.text
+    assert f"deflection drawn ×{scale:g}" in explorer.shape_label.text
     explorer.runner.close()
 
 
@@ -582,3 +582,137 @@ def test_every_setting_builds_or_says_why_in_one_line(example):
             build_scenario(base, values, controls)
         except ScenarioError as exc:
             assert "\n" not in str(exc), values
+
+
+# -- the rows the plots are sent ------------------------------------------------------------
+def test_the_kept_rows_have_every_bins_extremes():
+    import numpy as np
+
+    from cranedyn.explore.decimate import BIN_PIXELS, envelope_rows
+
+    rng = np.random.default_rng(7)
+    t = np.sort(rng.uniform(0.0, 70.0, 1996))
+    t[0], t[-1] = 0.0, 70.0
+    # a fast vibration (k-th-row sampling would alias it), a slow swing, and noise
+    columns = [np.sin(2 * np.pi * 4.3 * t), 0.1 * np.sin(t), rng.normal(size=t.size)]
+    pixels = 460
+    rows = envelope_rows(t, columns, pixels)
+    assert rows[0] == 0 and rows[-1] == t.size - 1 and np.all(np.diff(rows) > 0)
+    bins = pixels // BIN_PIXELS
+    assert len(rows) <= 2 * len(columns) * bins + 2 < t.size
+    # each bin of BIN_PIXELS pixels along t, drawn from the kept rows, spans what all rows do
+    edges = np.linspace(0.0, 70.0, bins + 1)
+    kept = np.zeros(t.size, bool)
+    kept[rows] = True
+    for low, high in zip(edges[:-1], edges[1:], strict=True):
+        inside = (t >= low) & ((t < high) | (high == 70.0))
+        for values in columns:
+            assert values[inside & kept].max() == values[inside].max()
+            assert values[inside & kept].min() == values[inside].min()
+
+
+def test_short_histories_are_sent_whole():
+    import numpy as np
+
+    from cranedyn.explore.decimate import envelope_rows
+
+    t = np.linspace(0.0, 1.0, 300)
+    assert np.array_equal(envelope_rows(t, [t**2], 460), np.arange(300))
+
+
+# -- one message per update ---------------------------------------------------------------
+class _Socket:
+    def __init__(self):
+        self.sent = []
+
+    async def send_message(self, message):
+        self.sent.append(message)
+
+
+class _Connection:
+    """A server connection as the session sees it: one PATCH-DOC per event, by default."""
+
+    def __init__(self):
+        from bokeh.protocol import Protocol
+
+        self.protocol = Protocol()
+        self._socket = _Socket()
+
+    def send_patch_document(self, event):
+        return self._socket.send_message(self.protocol.create("PATCH-DOC", [event]))
+
+
+def _served_document(connection):
+    """A Bokeh document wired to a stand-in of the server session (its pending writes)."""
+    from types import SimpleNamespace
+
+    from bokeh.document import Document
+
+    doc = Document()
+    session = SimpleNamespace(_pending_writes=[], _subscribed_connections={connection})
+    context = SimpleNamespace(_session=session)
+    doc._session_context = lambda: context
+    doc.callbacks.on_change(
+        lambda event: session._pending_writes.append(connection.send_patch_document(event))
+    )
+    return doc, session
+
+
+def test_an_update_reaches_the_page_as_one_message():
+    import asyncio
+
+    from bokeh.models import ColumnDataSource, Div, Slider
+
+    from cranedyn.explore.batch import one_message
+
+    async def update(batched: bool):
+        connection = _Connection()
+        doc, session = _served_document(connection)
+        source, text = ColumnDataSource({"x": [0.0]}), Div(text="")
+        slider = Slider(start=0.0, end=1.0, value=0.0)
+        for model in (source, text, slider):
+            doc.add_root(model)
+        # a model callback's own changes join the batch
+        slider.on_change("value", lambda attr, old, new: setattr(text, "styles", {"x": "1"}))
+        for write in session._pending_writes:  # the roots' own messages
+            await write
+        session._pending_writes.clear()
+        connection._socket.sent.clear()
+        if batched:
+            with one_message(doc):
+                source.data = {"x": [1.0, 2.0]}
+                text.text = "run 1"
+                slider.value = 0.5
+        else:
+            doc.hold("combine")
+            source.data = {"x": [1.0, 2.0]}
+            text.text = "run 1"
+            slider.value = 0.5
+            doc.unhold()
+        for write in session._pending_writes:
+            await write
+        return connection._socket.sent
+
+    (message,) = asyncio.run(update(True))
+    kinds = [(e["kind"], e.get("attr")) for e in message.content["events"]]
+    assert sorted(kinds) == sorted(
+        [("ColumnDataChanged", "data"), ("ModelChanged", "text"), ("ModelChanged", "value"),
+         ("ModelChanged", "styles")]
+    )  # fmt: skip
+    assert len(asyncio.run(update(False))) == 4  # what Bokeh alone sends
+
+
+def test_outside_a_server_session_the_changes_are_applied_as_usual():
+    from bokeh.document import Document
+    from bokeh.models import Div
+
+    from cranedyn.explore.batch import one_message
+
+    doc, text = Document(), Div(text="")
+    doc.add_root(text)
+    seen = []
+    doc.on_change(seen.append)
+    with one_message(doc):
+        text.text = "run 1"
+        assert seen == []  # held
+    assert len(seen) == 1 and text.text == "run 1"

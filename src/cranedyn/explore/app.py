@@ -22,7 +22,9 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import CranedynError
+from .batch import one_message
 from .controls import ChoiceControl, build_scenario, controls_for
+from .decimate import envelope_rows
 from .readouts import number, readouts, readouts_html
 from .runner import LatestRunner, Superseded
 
@@ -30,6 +32,16 @@ log = logging.getLogger(__name__)
 
 #: points along the girder for the deflected shape
 SHAPE_POINTS = 101
+#: width and height (pixels) of each time plot; the rows sent follow the width
+PLOT_WIDTH, PLOT_HEIGHT = 460, 250
+#: the time histories the plots draw: column name -> (history, factor to the shown unit)
+HISTORY_COLUMNS = {
+    "midspan": ("midspan_deflection", 1e3),  # mm
+    "trolley": ("trolley_deflection", 1e3),  # mm
+    "theta": ("swing_angle", 1.0),  # rad
+    "rate": ("swing_rate", 1.0),  # rad/s
+    "wheel": ("wheel_load", 1e-3),  # kN
+}
 #: seconds before the first progress update of a run (a quicker run shows none: a status
 #: line would cost the page a relayout), and between the next ones
 PROGRESS_EVERY = 0.5
@@ -227,12 +239,14 @@ class Explorer:
             check()
             self._push(self._show_error, f"unexpected error: {type(exc).__name__}: {exc}")
             return
+        histories = plotted_histories(result)
         girder = ModalGirder.from_scenario(scenario)
         x = np.linspace(0.0, scenario.girder.length, SHAPE_POINTS)
         scale, swing_scale = drawing_scales(result, girder, x)
         toml_text = scenario.to_toml()
         shown = {
             "result": result,
+            "histories": histories,
             "summary": summary,
             "girder": girder,
             "x": x,
@@ -250,25 +264,16 @@ class Explorer:
 
     def _show_error(self, message: str) -> None:
         kept = " (showing the last good result)" if self.shown is not None else ""
-        self.error.text = f"error: {message}{kept}"
-        self.status.text = "error: the last change was not run"
+        with one_message(self.doc):
+            self.error.text = f"error: {message}{kept}"
+            self.status.text = "error: the last change was not run"
 
     def _show_result(self, shown: dict) -> None:
-        self.doc.hold("combine")
-        try:
+        with one_message(self.doc):
             self.runs += 1
             self.shown = shown
             result = shown["result"]
-            h = result.histories
-            # float32 for the wire: 7 digits are more than a plot shows, half the bytes
-            self.histories.data = {
-                "t": result.time.astype(np.float32),
-                "midspan": (h["midspan_deflection"] * 1e3).astype(np.float32),
-                "trolley": (h["trolley_deflection"] * 1e3).astype(np.float32),
-                "theta": h["swing_angle"].astype(np.float32),
-                "rate": h["swing_rate"].astype(np.float32),
-                "wheel": (h["wheel_load"] * 1e-3).astype(np.float32),
-            }
+            self.histories.data = shown["histories"]
             self.time_slider.end = float(result.time[-1])
             at = float(shown["summary"]["time_of_max_midspan_deflection_s"])
             if self.time_slider.value != at:
@@ -283,14 +288,13 @@ class Explorer:
                 f"run {self.runs}"
                 + (f" ({superseded} superseded run(s) dropped)" if superseded else "")
                 + f"; time histories every {result.scenario.simulation.output_every} step(s)"
+                + f", {len(shown['histories']['t'])} of {len(result.time)} rows drawn"
             )
             self.readouts.text = (
                 f'<div data-run="{self.runs}"><p style="margin:0;color:#555555">{status}</p>'
                 + readouts_html(shown["readouts"])
                 + "</div>"
             )
-        finally:
-            self.doc.unhold()
 
     def _draw_shape(self, t: float) -> None:
         shown = self.shown
@@ -316,26 +320,28 @@ class Explorer:
             "rate": [float(result.swing_rate[k])],
         }
         swing = f", swing angle drawn ×{swing_scale:g}" if swing_scale != 1 else ""
-        self.shape_figure.title.text = (
-            f"deflected girder at t = {number(float(result.time[k]), unit='s')} "
+        # a label inside the plot, not its title: a new title text would make the page lay
+        # out the whole document again, a label is only repainted
+        self.shape_label.text = (
+            f"t = {number(float(result.time[k]), unit='s')} "
             f"(deflection drawn ×{scale:g}{swing}); midspan deflection "
             f"{number(float(result.midspan_deflection[k]), 1e3, 'mm')}"
         )
         margin = 0.06 * scenario.girder.length
-        self.shape_figure.x_range.update(start=-margin, end=scenario.girder.length + margin)
-        self.shape_figure.y_range.update(
-            start=-1.15 * l - 0.05 * scenario.girder.length, end=0.12 * scenario.girder.length
-        )
+        left, top = -margin, 0.12 * scenario.girder.length
+        self.shape_figure.x_range.update(start=left, end=scenario.girder.length + margin)
+        self.shape_figure.y_range.update(start=-1.15 * l - 0.05 * scenario.girder.length, end=top)
+        self.shape_label.update(x=left, y=top)
 
     # -- plots -----------------------------------------------------------------------------
     def _plots(self):
         from bokeh.layouts import column, gridplot
-        from bokeh.models import ColumnDataSource, HoverTool, Range1d, Slider
+        from bokeh.models import ColumnDataSource, HoverTool, Label, Range1d, Slider
         from bokeh.plotting import figure
 
         empty = {"t": [], "midspan": [], "trolley": [], "theta": [], "rate": [], "wheel": []}
         self.histories = ColumnDataSource(empty, name="histories")
-        size = {"width": 460, "height": 250}
+        size = {"width": PLOT_WIDTH, "height": PLOT_HEIGHT}
         tools = "pan,box_zoom,wheel_zoom,reset,save"
 
         def time_figure(title: str, y_label: str, **extra):
@@ -386,7 +392,7 @@ class Explorer:
         for fig in (deflection, wheel, swing):
             fig.vspan(x="t", source=self.now, line_color="#e7298a", line_width=1)
         shape = figure(
-            title="deflected girder",
+            title="deflected girder (exaggerated: the factor is in the top-left label)",
             x_axis_label="position along the girder x (m)",
             y_axis_label="height (m; deflection exaggerated)",
             width=940,
@@ -424,6 +430,11 @@ class Explorer:
             "x", "y", source=self.bodies, marker="marker", size="size", color="color",
             legend_field="part",
         )  # fmt: skip
+        self.shape_label = Label(
+            x=0.0, y=0.0, x_offset=6, y_offset=-6, text="", text_baseline="top",
+            text_font_size="12px", name="shape_label",
+        )  # fmt: skip
+        shape.add_layout(self.shape_label)
         shape.legend.orientation = "horizontal"
         shape.add_layout(shape.legend[0], "above")  # the payload swings anywhere inside
         self.shape_figure = shape
@@ -440,6 +451,18 @@ class Explorer:
         slider.on_change("value", lambda attr, old, new: self._draw_shape(new))
         grid = gridplot([[deflection, wheel], [swing, phase]], toolbar_location="right")
         return column(grid, shape, slider), slider
+
+
+def plotted_histories(result) -> dict[str, np.ndarray]:
+    """The columns of the plots' data source: the rows :func:`~.decimate.envelope_rows` keeps
+    for the plots' width, in the shown units, as float32 (7 digits are more than a plot
+    shows, and half the bytes of float64)."""
+    h = result.histories
+    values = {name: h[key] * factor for name, (key, factor) in HISTORY_COLUMNS.items()}
+    rows = envelope_rows(result.time, list(values.values()), PLOT_WIDTH)
+    return {"t": result.time[rows].astype(np.float32)} | {
+        name: column[rows].astype(np.float32) for name, column in values.items()
+    }
 
 
 def make_document(base, download_name: str):
