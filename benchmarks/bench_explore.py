@@ -15,9 +15,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import statistics
-import subprocess
 import sys
 from pathlib import Path
 
@@ -27,6 +25,7 @@ from browser import (  # noqa: E402
     CHROMIUM_ARGS,
     LATENCY_PROBE,
     drag_slider,
+    explorer_server,
     wait_for_explorer,
 )
 
@@ -37,30 +36,19 @@ def main() -> None:
     args = parser.parse_args()
     from playwright.sync_api import sync_playwright
 
-    server = subprocess.Popen(
-        [sys.executable, "-m", "cranedyn", "explore", "--port", "0", "--no-browser"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.DEVNULL,
-        text=True,
-    )
-    try:
-        url = re.search(r"http://\S+/", server.stdout.readline()).group(0)
-        with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-            page = browser.new_page(viewport={"width": 1400, "height": 1240})
-            page.goto(url)
-            wait_for_explorer(page)
-            page.evaluate(LATENCY_PROBE)
-            latencies, runs = [], []
-            for k in range(args.drags):
-                control = ("cable_length", "max_speed")[k % 2]
-                dx = (30, -24, -30, 24)[k % 4]  # each slider back and forth
-                latencies.append(drag_slider(page, control, dx))
-                runs.append(page.locator("td[data-key=run_time]").inner_text())
-            browser.close()
-    finally:
-        server.terminate()
-        server.wait(timeout=20)
+    with explorer_server() as url, sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        page = browser.new_page(viewport={"width": 1400, "height": 1240})
+        page.goto(url)
+        wait_for_explorer(page)
+        page.evaluate(LATENCY_PROBE)
+        latencies, runs = [], []
+        for k in range(args.drags):
+            control = ("cable_length", "max_speed")[k % 2]
+            dx = (30, -24, -30, 24)[k % 4]  # each slider back and forth
+            latencies.append(drag_slider(page, control, dx))
+            runs.append(page.locator("td[data-key=run_time]").inner_text())
+        browser.close()
     for ms, run in zip(latencies, runs, strict=True):
         print(f"  {ms:7.1f} ms   (run: {run})")
     print(

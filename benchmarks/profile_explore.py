@@ -18,9 +18,7 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import statistics
-import subprocess
 import sys
 from pathlib import Path
 
@@ -30,6 +28,7 @@ from browser import (  # noqa: E402
     CHROMIUM_ARGS,
     LATENCY_PROBE,
     drag_slider,
+    explorer_server,
     wait_for_explorer,
 )
 
@@ -59,59 +58,47 @@ def main() -> None:
     args = parser.parse_args()
     from playwright.sync_api import sync_playwright
 
-    server = subprocess.Popen(
-        [sys.executable, "-m", "cranedyn", "explore", "--port", "0", "--no-browser"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.DEVNULL,
-        text=True,
-    )
     rows = []
     load = [os.getloadavg()[0]]
-    try:
-        url = re.search(r"http://\S+/", server.stdout.readline()).group(0)
-        with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
-            page = browser.new_page(viewport={"width": 1400, "height": 1240})
-            page.add_init_script(FRAME_PROBE)
-            page.goto(url)
-            wait_for_explorer(page)
-            page.evaluate(LATENCY_PROBE)
-            cdp = page.context.new_cdp_session(page)
-            cdp.send("Performance.enable")
+    with explorer_server() as url, sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        page = browser.new_page(viewport={"width": 1400, "height": 1240})
+        page.add_init_script(FRAME_PROBE)
+        page.goto(url)
+        wait_for_explorer(page)
+        page.evaluate(LATENCY_PROBE)
+        cdp = page.context.new_cdp_session(page)
+        cdp.send("Performance.enable")
 
-            def metrics() -> dict[str, float]:
-                got = cdp.send("Performance.getMetrics")["metrics"]
-                return {m["name"]: 1e3 * m["value"] for m in got if m["name"] in METRICS}
+        def metrics() -> dict[str, float]:
+            got = cdp.send("Performance.getMetrics")["metrics"]
+            return {m["name"]: 1e3 * m["value"] for m in got if m["name"] in METRICS}
 
-            for k in range(args.drags):
-                page.wait_for_timeout(200)
-                page.evaluate("() => { window.__frames = []; }")
-                before = metrics()
-                latency = drag_slider(page, ("cable_length", "max_speed")[k % 2], (30, -24)[k % 2])
-                page.wait_for_timeout(150)
-                after = metrics()
-                release, drawn = page.evaluate(
-                    "() => [window.__latency.release, window.__latency.drawn]"
-                )
-                frames = [f for f in page.evaluate("() => window.__frames") if release <= f[0]]
-                shown = [f for f in frames if f[0] <= drawn]
-                patches = [f[0] for f in shown if f[2]]
-                first = patches[0] if patches else drawn
-                rows.append(
-                    {
-                        "latency": latency,
-                        "server": first - release,
-                        "page": drawn - first,
-                        "patches": len(patches),
-                        "kB": sum(f[1] for f in shown) / 1e3,
-                    }
-                    | {name: after[name] - before[name] for name in METRICS}
-                )
-            browser.close()
-    finally:
-        server.terminate()
-        server.wait(timeout=20)
-        load.append(os.getloadavg()[0])
+        for k in range(args.drags):
+            page.wait_for_timeout(200)
+            page.evaluate("() => { window.__frames = []; }")
+            before = metrics()
+            latency = drag_slider(page, ("cable_length", "max_speed")[k % 2], (30, -24)[k % 2])
+            page.wait_for_timeout(150)
+            after = metrics()
+            probe = "() => [window.__latency.release, window.__latency.drawn]"
+            release, drawn = page.evaluate(probe)
+            frames = [f for f in page.evaluate("() => window.__frames") if release <= f[0]]
+            shown = [f for f in frames if f[0] <= drawn]
+            patches = [f[0] for f in shown if f[2]]
+            first = patches[0] if patches else drawn
+            rows.append(
+                {
+                    "latency": latency,
+                    "server": first - release,
+                    "page": drawn - first,
+                    "patches": len(patches),
+                    "kB": sum(f[1] for f in shown) / 1e3,
+                }
+                | {name: after[name] - before[name] for name in METRICS}
+            )
+        browser.close()
+    load.append(os.getloadavg()[0])
     for row in rows:
         print(
             f"  {row['latency']:6.1f} ms = server {row['server']:5.1f} + page {row['page']:5.1f}"

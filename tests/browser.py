@@ -9,7 +9,11 @@ from __future__ import annotations
 
 import ipaddress
 import os
+import re
 import shutil
+import subprocess
+import sys
+from contextlib import contextmanager
 from pathlib import Path
 from urllib.parse import urlsplit
 
@@ -139,3 +143,24 @@ def wait_for_run(page, after: int, error: str = "", timeout_ms: float = 60_000) 
         arg=[after, error],
         timeout=timeout_ms,
     )
+
+
+@contextmanager
+def explorer_server(*scenario: str, stderr=subprocess.DEVNULL):
+    """``cranedyn explore [SCENARIO]`` on a free loopback port; yields the URL it prints on the
+    first line of stdout, and stops the server on exit."""
+    with subprocess.Popen(
+        [sys.executable, "-m", "cranedyn", "explore", *scenario, "--port", "0", "--no-browser"],
+        stdout=subprocess.PIPE,
+        stderr=stderr,
+        text=True,
+    ) as process:
+        try:
+            line = process.stdout.readline()
+            match = re.search(r"http://127\.0\.0\.1:\d+/", line)
+            if match is None:
+                raise RuntimeError(f"cranedyn explore printed no URL on stdout: {line!r}")
+            yield match.group(0)
+        finally:
+            process.terminate()
+            process.wait(timeout=20)

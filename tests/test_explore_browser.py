@@ -27,6 +27,7 @@ from browser import (
     CHROMIUM_ARGS,
     LATENCY_PROBE,
     drag_slider,
+    explorer_server,
     is_loopback,
     not_blank,
     require_browser,
@@ -60,26 +61,10 @@ def chromium():
 
 @contextmanager
 def _explore(tmp_path: Path, *scenario: str):
-    """``cranedyn explore [SCENARIO]`` on a free loopback port; its URL from the first line
-    of stdout."""
-    log = tmp_path / "explore.log"
-    with (
-        log.open("w") as stderr,
-        subprocess.Popen(
-            [sys.executable, "-m", "cranedyn", "explore", *scenario, "--port", "0", "--no-browser"],
-            stdout=subprocess.PIPE,
-            stderr=stderr,
-            text=True,
-        ) as process,
-    ):
-        try:
-            line = process.stdout.readline()
-            match = re.search(r"http://127\.0\.0\.1:\d+/", line)
-            assert match, f"no URL on stdout: {line!r}; stderr: {log.read_text()}"
-            yield match.group(0)
-        finally:
-            process.terminate()
-            process.wait(timeout=20)
+    """The explorer's URL, its stderr in ``explore.log`` of the test's folder."""
+    with (tmp_path / "explore.log").open("w") as stderr:
+        with explorer_server(*scenario, stderr=stderr) as url:
+            yield url
 
 
 @pytest.fixture
