@@ -150,6 +150,24 @@ def test_the_report_of_a_lift_off_sets_the_closed_form_and_the_standard_beside_t
     assert row["hoisting_class"] == "HC2" and row["phi2"] == pytest.approx(1.168, abs=1e-12)
 
 
+def test_a_lift_off_after_the_hoist_stopped_has_the_closed_form_of_zero_speed():
+    from cranedyn.analysis.factor_report import factor_report
+
+    # The hoist stops after reeling in 90 % of the stretch m g / k_s that lifts the load
+    # (k_s: rope 1e7 N/m in series with 48 EI / L³ = 6.3e6 N/m); the girder, still springing
+    # down, pulls the rest, and the load leaves the floor while the hook stands still:
+    # F_max = m g + 0 · √(k m), φ2 = 1 by the closed form (the simulated φ2 above it is the
+    # girder's own swing).
+    series = 1 / (1 / 1.0e7 + 20.0**3 / (48 * 2.1e11 * 0.005))
+    run = cranedyn.simulate(lift_off(0.2, rigid=False, **{
+        "hoist.distance": 0.9 * 10000.0 * G / series, "simulation.duration": 0.8,
+    }))  # fmt: skip
+    report = factor_report(run)["phi2"]
+    assert report["lift_off_time_s"] > 0.02 + 0.9 * 10000.0 * G / series / 0.2  # hoist stopped
+    assert report["hoisting_speed_at_lift_off_m_s"] == 0.0
+    assert report["classical_rigid_support"] == pytest.approx(1.0, abs=1e-12)
+
+
 def test_the_report_of_a_release_sets_the_standard_beside_the_run():
     from cranedyn.analysis.factor_report import factor_report
 

@@ -114,7 +114,7 @@ def factor_report(
             else std.hoisting_class_of(overall, v_h, drive_class),
             "classical_rigid_support": None
             if length is None
-            else classical_phi2(s, v_lift or v_max, length),
+            else classical_phi2(s, v_lift, length),  # the hook's speed at the lift-off
             "cmaa_hoist_load_factor": 1.0 + std.cmaa_hoist_load_factor(v_max),
         }
     out["girder_daf"] = summary.get("dynamic_amplification_factor")
