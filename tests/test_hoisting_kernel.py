@@ -86,14 +86,25 @@ def test_the_cases_exercise_every_event():
     assert names == {"taut", "lift_off", "slack"}
 
 
-def test_decimated_output_keeps_the_factor_keys_of_every_step():
-    scenario = CASES["lift-off with slack rope"]
+@pytest.mark.parametrize(
+    ("case", "keys"),
+    [
+        (
+            "lift-off with slack rope",
+            ("lift_off_time_s", "max_drive_force_N", "min_rope_force_N", "phi2_simulated"),
+        ),
+        # a travelling trolley: the drive force's peak falls between kept rows
+        ("pendulum raising (sine) while travelling", ("max_drive_force_N", "phi5_simulated")),
+    ],
+)
+def test_decimated_output_keeps_the_factor_keys_of_every_step(case, keys):
+    scenario = CASES[case]
     full = cranedyn.simulate(scenario).summary()
     for integrator in ("kernel", "reference"):
         thin = cranedyn.simulate(
             scenario.replace({"simulation.output_every": 7, "simulation.integrator": integrator})
         ).summary()
-        for key in ("lift_off_time_s", "max_drive_force_N", "min_rope_force_N", "phi2_simulated"):
+        for key in keys:
             assert thin[key] == pytest.approx(full[key], rel=1e-9), (integrator, key)
 
 
