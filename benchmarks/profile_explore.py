@@ -78,7 +78,9 @@ def main() -> None:
             page.wait_for_timeout(200)
             page.evaluate("() => { window.__frames = []; }")
             before = metrics()
-            latency = drag_slider(page, ("cable_length", "max_speed")[k % 2], (30, -24)[k % 2])
+            control = ("cable_length", "max_speed")[k % 2]
+            dx = (30, -24, -30, 24)[k % 4]  # each slider back and forth, as bench_explore.py
+            latency = drag_slider(page, control, dx)
             page.wait_for_timeout(150)
             after = metrics()
             probe = "() => [window.__latency.release, window.__latency.drawn]"
