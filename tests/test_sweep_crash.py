@@ -34,10 +34,11 @@ def _write_sweep(tmp_path, axes, **kw):
 
 
 def test_kill_9_loses_and_duplicates_nothing_and_a_rerun_finishes(tmp_path):
-    dt = dt_for_case_seconds(0.15)
-    # 20 cases, killed after 3: the 17 left take seconds even when the machine got quicker
-    # since dt was measured (with 10, the sweep could end between two looks at the store)
-    masses = [1e5 + 1.25e4 * k for k in range(20)]
+    dt = dt_for_case_seconds(0.25)
+    # 24 cases of 0.25 s, killed after 3: the 21 left take 2.6 s on the 2 workers, still about
+    # 1 s when the machine got 3 times quicker since dt was measured (at load 9, 20 cases of
+    # 0.15 s once ended between two looks at the store; 10 did so more often)
+    masses = [1e5 + 1e4 * k for k in range(24)]
     file, sweep = _write_sweep(
         tmp_path, {"payload.mass": masses}, overrides={"simulation.dt": dt}, batch_size=1
     )
