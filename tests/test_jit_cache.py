@@ -182,9 +182,14 @@ def test_numba_internals_that_changed_leave_numbas_own_cache(demo_modules, monke
     with monkeypatch.context() as patch:
         patch.setattr(jit_cache, "_cache_class", changed)
         assert jit_cache.follow_dependencies("demo_pkg.plain") is None
-    with monkeypatch.context() as patch:
-        patch.setattr(jit_cache, "_source", unreadable)
-        assert jit_cache.follow_dependencies("demo_pkg.plain") is None
+
+    def fileless(name):  # what inspect.getsource says of a module without a file
+        raise TypeError(f"<module {name!r}> is a built-in module")
+
+    for source in (unreadable, fileless):
+        with monkeypatch.context() as patch:
+            patch.setattr(jit_cache, "_source", source)
+            assert jit_cache.follow_dependencies("demo_pkg.plain") is None
     assert plain.combined._cache is before
     # and the same module is set up once numba's internals and the sources are there
     assert jit_cache.follow_dependencies("demo_pkg.plain") is not None

@@ -213,7 +213,9 @@ def follow_dependencies(module_name: str) -> tuple[str, ...] | None:
         return None
     try:
         stamp, modules = digest(module)
-    except OSError:  # a dependency's source cannot be read: numba's own caches stay
+    except (OSError, TypeError):
+        # a dependency's source cannot be read (inspect.getsource raises TypeError for a
+        # module without a file): numba's own caches stay
         return None
     try:
         cache_class = _cache_class(stamp)
