@@ -19,8 +19,9 @@ shapes ``sin(iπx/L)``, ``cos(iπx/L)`` come from the angle-addition recurrence 
 stable), so each step costs two transcendental calls instead of 2N.
 
 The step loop is one compiled function (``_run``) that allocates its work arrays once per
-chunk of steps. numba is imported here and in :mod:`cranedyn.solve.sampling` (the drive of a
-chunk; only this module imports it); the rest of the package imports this
+chunk of steps. numba is imported here, in :mod:`cranedyn.solve.sampling` (the drive of a
+chunk) and in :mod:`cranedyn.solve.jit_cache` (the cache set-up), which only this module
+imports; the rest of the package imports this
 module only when a kernel run is requested, so ``import cranedyn`` stays light. Compiled code
 is cached (``cache=True``) next to this file, or, where that is read-only, in numba's user
 cache directory (``NUMBA_CACHE_DIR`` chooses another). numba keys that cache on this file
