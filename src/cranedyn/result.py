@@ -253,10 +253,6 @@ _SUMMARY_ORDER = (
 )
 
 
-#: the run's keys of the summary when nothing is taken from the histories
-_NOTHING_FOUND = dict.fromkeys(_SUMMARY_ORDER)
-
-
 def _history_summary(h: dict[str, np.ndarray], t: np.ndarray, stop_time: float | None):
     """The extremes of the summary from time histories ``h`` at times ``t`` (s), and the state
     at the first row at or after ``stop_time`` (s; None: the trolley does not stop in the run).
@@ -469,8 +465,7 @@ class Result:
             "model": self.scenario.simulation.model,
             "modes": self.scenario.simulation.modes,
             "duration_s": duration,
-            # (a run of the integrators finds nothing here: every key None, as from found)
-            **({key: found.get(key) for key in _SUMMARY_ORDER} if found else _NOTHING_FOUND),
+            **{key: found.get(key) for key in _SUMMARY_ORDER},
             "trolley_stop_time_s": self.stop_time,
         }
         from .model.lifting import lifting_summary  # phi2, phi3, phi5 (needs the scenario)
